@@ -1,0 +1,1 @@
+# api: proto <-> core conversion (filled next)

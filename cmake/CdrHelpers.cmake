@@ -1,0 +1,27 @@
+# cdr_cc_library(NAME <name> SRCS ... HDRS ... DEPS ...)
+# Defines target cdr_<name> with alias cdr::<name>; headers are included as
+# "core/<folder>/<file>.h" relative to the source root.
+function(cdr_cc_library)
+  cmake_parse_arguments(ARG "" "NAME" "SRCS;HDRS;DEPS" ${ARGN})
+  set(target cdr_${ARG_NAME})
+  if(ARG_SRCS)
+    add_library(${target} STATIC ${ARG_SRCS} ${ARG_HDRS})
+    target_include_directories(${target} PUBLIC ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} PUBLIC ${ARG_DEPS})
+  else()
+    add_library(${target} INTERFACE ${ARG_HDRS})
+    target_include_directories(${target} INTERFACE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(${target} INTERFACE ${ARG_DEPS})
+  endif()
+  add_library(cdr::${ARG_NAME} ALIAS ${target})
+endfunction()
+
+# cdr_cc_test(NAME <name> SRCS ... DEPS ...) — one GoogleTest binary, one ctest entry
+# per test case (gtest_discover_tests), so failures name the behaviour.
+function(cdr_cc_test)
+  cmake_parse_arguments(ARG "" "NAME" "SRCS;DEPS" ${ARGN})
+  add_executable(${ARG_NAME} ${ARG_SRCS})
+  target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main)
+  gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR}")
+endfunction()

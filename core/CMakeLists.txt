@@ -1,0 +1,11 @@
+# One library per folder; core/ knows nothing of gRPC or protobuf.
+add_subdirectory(common)
+add_subdirectory(model)
+add_subdirectory(motion)
+add_subdirectory(random)
+add_subdirectory(prediction)
+add_subdirectory(probability)
+add_subdirectory(trellis)
+add_subdirectory(search)
+add_subdirectory(validation)
+add_subdirectory(resolver)

@@ -1,0 +1,3 @@
+cdr_cc_library(NAME model
+  HDRS encounter.h
+  DEPS cdr::common)

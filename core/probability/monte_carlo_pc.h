@@ -1,0 +1,64 @@
+// Monte Carlo PC (Table I), exact in distribution: R intruder position samples
+// per step (prediction/intruder_samples.h) against the ownship Gaussian drawn
+// from fixed standard normals keyed by (intruder, step, sample). The estimate
+// is hits / R; conflict when it reaches the threshold delta (eq. 14).
+// Cost per Evaluate: one pass over R samples, or O(1) when a bounding-box test
+// proves no sample can hit (the result is the same either way).
+#ifndef CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
+#define CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
+
+#include <memory>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/prediction/intruder_samples.h"
+#include "core/probability/pc_estimator.h"
+#include "core/random/standard_draws.h"
+
+namespace cdr {
+
+struct MonteCarloPcOptions {
+  double threshold = 1e-3;  // delta of eq. 14
+};
+
+class MonteCarloPcEstimator final : public PcEstimator {
+ public:
+  // `clouds[b]` are intruder b's samples, `ownship_draws[b]` the draws whose
+  // ownship_normal arrays serve intruder b. All clouds share R and cover at
+  // least `steps` steps.
+  static absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> Create(
+      const std::vector<SampleCloud>& clouds,
+      const std::vector<std::shared_ptr<const StandardDraws>>& ownship_draws,
+      const ProtectedZone& zone, int steps, const MonteCarloPcOptions& options);
+
+  int num_intruders() const override { return num_intruders_; }
+  int num_steps() const override { return steps_; }
+  int samples() const { return samples_; }
+  PcResult Evaluate(int intruder, int step, const OwnshipPosition& own) const override;
+  // Hit count behind Evaluate (the estimate is hits / samples()).
+  int CountHitsAt(int intruder, int step, const OwnshipPosition& own) const;
+
+ private:
+  MonteCarloPcEstimator() = default;
+
+  struct Block {  // one (intruder, step)
+    std::size_t offset;         // into the sample arrays
+    Vector3d reference;         // scaled-frame origin of the float samples
+    Vector3d box_min, box_max;  // scaled bounding box of the samples (relative)
+    double max_normal_norm;     // max ||u_r|| over the ownship normals
+  };
+  const Block& BlockAt(int intruder, int step) const {
+    return blocks_[static_cast<std::size_t>(intruder) * steps_ + (step - 1)];
+  }
+
+  int num_intruders_ = 0, steps_ = 0, samples_ = 0;
+  std::size_t padded_ = 0;  // samples rounded up to a multiple of 16
+  Vector3d scale_;          // diagonal of Lambda
+  double threshold_ = 1e-3;
+  std::vector<Block> blocks_;
+  std::vector<float> bx_, by_, bz_, u0_, u1_, u2_;
+};
+
+}  // namespace cdr
+
+#endif  // CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_

@@ -1,0 +1,41 @@
+// The probability-of-conflict interface the search sees. PC^(b)_n for
+// intruder b at step n = P(||Lambda (x_A,n - x_B,n)|| <= 1) (eqs. 1-2, 13), with
+// x_A,n ~ N(ownship position mean, covariance) at that step.
+// Implementations are pure functions of (construction inputs, b, n, ownship
+// position): every search algorithm sees exactly the same PC (SPEC §3).
+#ifndef CDR_CORE_PROBABILITY_PC_ESTIMATOR_H_
+#define CDR_CORE_PROBABILITY_PC_ESTIMATOR_H_
+
+#include "core/common/linalg.h"
+#include "core/model/encounter.h"
+
+namespace cdr {
+
+// Ownship position distribution at a step: mean (ENU, m) and a lower factor L
+// of its covariance (L L' = P).
+struct OwnshipPosition {
+  Vector3d mean = Vector3d::Zero();
+  Matrix3d factor = Matrix3d::Zero();
+};
+
+// The ownship position distribution of a kinematic Gaussian.
+OwnshipPosition OwnshipPositionOf(const Gaussian& state);
+
+struct PcResult {
+  double pc = 0.0;        // the estimate
+  bool conflict = false;  // the conflict test of eq. 14/16 (pc >= delta for Monte Carlo)
+};
+
+class PcEstimator {
+ public:
+  virtual ~PcEstimator() = default;
+  virtual int num_intruders() const = 0;
+  virtual int num_steps() const = 0;
+  // PC of intruder `intruder` (0-based) at step `step` (1..num_steps()).
+  // Thread-compatible: const calls may run concurrently.
+  virtual PcResult Evaluate(int intruder, int step, const OwnshipPosition& own) const = 0;
+};
+
+}  // namespace cdr
+
+#endif  // CDR_CORE_PROBABILITY_PC_ESTIMATOR_H_

@@ -1,0 +1,5 @@
+cdr_cc_library(NAME resolver
+  SRCS resolver.cc prepared_encounter.cc
+  HDRS resolver.h prepared_encounter.h
+  DEPS cdr::validation cdr::search cdr::prediction cdr::probability cdr::trellis
+       absl::time absl::status absl::statusor)

@@ -1,0 +1,88 @@
+#include "core/resolver/prepared_encounter.h"
+
+#include <cmath>
+#include <limits>
+
+#include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
+#include "core/random/standard_draws.h"
+
+namespace cdr {
+
+absl::Status ValidateOptions(const ResolverOptions& o) {
+  if (o.samples < 1 || o.samples > o.max_samples)
+    return absl::InvalidArgumentError(absl::StrCat(
+        "options.samples: ", o.samples, " is not in 1..", o.max_samples, " (the cap)"));
+  if (!std::isfinite(o.pc_threshold) || o.pc_threshold <= 0 || o.pc_threshold > 1)
+    return absl::InvalidArgumentError("options.pc_threshold: must be in (0, 1]");
+  return absl::OkStatus();
+}
+
+absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& encounter,
+                                                            const ResolverOptions& options) {
+  CDR_RETURN_IF_ERROR(ValidateOptions(options));
+  CDR_RETURN_IF_ERROR(ValidateEncounter(encounter, options.caps));
+  PreparedEncounter p;
+  p.encounter_ = std::make_shared<const Encounter>(encounter);
+  const Ownship& own = encounter.ownship;
+  const int n = encounter.horizon_steps;
+  CDR_ASSIGN_OR_RETURN(Trellis trellis,
+                       Trellis::Create(static_cast<int>(own.modes.size()), n, own.start_mode,
+                                       own.end_mode, own.transition_cost,
+                                       own.allowed_transitions));
+  p.trellis_ = std::make_shared<const Trellis>(std::move(trellis));
+  p.dynamics_ = std::make_shared<const std::vector<ModeDynamics>>(
+      DiscretizeModes(own.modes, encounter.step_s, own.noise));
+
+  auto clouds = std::make_shared<std::vector<SampleCloud>>();
+  std::vector<std::shared_ptr<const StandardDraws>> draws;
+  for (size_t b = 0; b < encounter.intruders.size(); ++b) {
+    draws.push_back(GetStandardDraws(options.seed, static_cast<int>(b), options.samples, n));
+    auto cloud = SampleIntruder(encounter.intruders[b], encounter.step_s, n, *draws.back());
+    if (!cloud.ok())
+      return absl::InvalidArgumentError(
+          absl::StrCat("encounter.intruders[", b, "]: ", cloud.status().message()));
+    clouds->push_back(std::move(*cloud));
+  }
+  CDR_ASSIGN_OR_RETURN(auto estimator,
+                       MonteCarloPcEstimator::Create(*clouds, draws, encounter.zone, n,
+                                                     {.threshold = options.pc_threshold}));
+  p.pc_ = std::move(estimator);
+  p.clouds_ = std::move(clouds);
+  return p;
+}
+
+SearchProblem PreparedEncounter::problem() const {
+  return SearchProblem{trellis_.get(), &encounter_->ownship.state, dynamics_.get(), pc_.get()};
+}
+
+PlanEvaluation PreparedEncounter::Evaluate(const std::vector<int>& modes) const {
+  PlanEvaluation out;
+  out.modes = modes;
+  const Cost cost = trellis_->PathCost(modes);
+  out.cost = cost >= kInfiniteCost ? std::numeric_limits<double>::infinity() : FromCost(cost);
+  const int b_count = pc_->num_intruders();
+  PcTable& t = out.pc;
+  t.pc.assign(b_count, std::vector<double>(modes.size(), 0.0));
+  t.earliest_conflict_step.assign(b_count, 0);
+  Gaussian g = encounter_->ownship.state;
+  out.track.push_back(g);
+  for (size_t n = 1; n <= modes.size(); ++n) {
+    g = Propagate(g, (*dynamics_)[modes[n - 1]]);
+    out.track.push_back(g);
+    const OwnshipPosition own = OwnshipPositionOf(g);
+    for (int b = 0; b < b_count; ++b) {
+      const PcResult r = pc_->Evaluate(b, static_cast<int>(n), own);
+      t.pc[b][n - 1] = r.pc;
+      t.max_pc = std::max(t.max_pc, r.pc);
+      if (r.conflict) {
+        t.conflict = true;
+        if (t.earliest_conflict_step[b] == 0) t.earliest_conflict_step[b] = static_cast<int>(n);
+        if (t.earliest_conflict_step_any == 0) t.earliest_conflict_step_any = static_cast<int>(n);
+      }
+    }
+  }
+  return out;
+}
+
+}  // namespace cdr

@@ -1,0 +1,67 @@
+// The engine's entry points: conflict detection on the current plan (eq. 14)
+// and conflict resolution (eqs. 15-16) with the chosen search algorithm.
+#ifndef CDR_CORE_RESOLVER_RESOLVER_H_
+#define CDR_CORE_RESOLVER_RESOLVER_H_
+
+#include <optional>
+
+#include "absl/status/statusor.h"
+#include "core/resolver/prepared_encounter.h"
+
+namespace cdr {
+
+struct Timing {
+  double prediction_s = 0.0;  // validation, trellis, intruder sampling, PC set-up
+  double detection_s = 0.0;   // full PC table of the current plan
+  double search_s = 0.0;      // the trellis search
+  double total_s = 0.0;
+};
+
+// Bearing (degrees clockwise from north, [0, 360)) and horizontal distance
+// from the predicted ownship position at step N to the next waypoint
+// ("recalculate guidance", Table III last line).
+struct Guidance {
+  double bearing_deg = 0.0;
+  double distance_m = 0.0;
+  double vertical_offset_m = 0.0;  // waypoint z minus predicted z
+};
+
+struct DetectionResult {
+  PlanEvaluation current_plan;
+  Timing timing;
+};
+
+struct Resolution {
+  Termination termination = Termination::kNoConflict;
+  StopReason stop_reason = StopReason::kNone;
+  Algorithm algorithm = Algorithm::kBestFirst;
+  // The maneuver: for kResolved the answer, for kNoConflict the current plan,
+  // otherwise the least-risk candidate, marked unsafe (safe = false).
+  PlanEvaluation maneuver;
+  bool safe = false;
+  PlanEvaluation current_plan;
+  SearchStats stats;
+  std::optional<Guidance> guidance;
+  Timing timing;
+};
+
+// Detects a conflict on the ownship's current plan.
+// Errors: kInvalidArgument for a malformed encounter or options.
+absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
+                                       const ResolverOptions& options);
+
+// Finds the cheapest ownship mode sequence whose predicted PC stays below
+// `options.pc_threshold` for every intruder and step (paper eqs. 15-16).
+// Same encounter and options => identical Resolution (timing aside).
+// Errors: kInvalidArgument for a malformed encounter. "No conflict", "no
+// safe maneuver" and "limit reached" are outcomes in Resolution::termination,
+// not errors.
+absl::StatusOr<Resolution> Resolve(const Encounter& encounter, const ResolverOptions& options);
+
+// Resolve on an already prepared encounter (prediction_s is then 0).
+absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
+                                   const ResolverOptions& options);
+
+}  // namespace cdr
+
+#endif  // CDR_CORE_RESOLVER_RESOLVER_H_

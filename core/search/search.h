@@ -1,0 +1,95 @@
+// The chance-constrained trellis search (eqs. 15-16): the cheapest ownship
+// path whose PC stays below the threshold for every intruder and step. Four
+// algorithms (SPEC §4) return the same answer — the first feasible path in
+// (cost, lexicographic) order — and differ only in the work they do:
+//  * kBruteForce: sorts every path, full PC checks on each (test oracle);
+//  * kSlva: list Viterbi enumeration, full PC checks from step 1 per path;
+//  * kCslva: Table III on the same enumerator, with the tightened step 2c —
+//    reject without PC when the longest-common-prefix predecessor conflicts
+//    before the split, else check from the split step;
+//  * kBestFirst: A* over prefixes, each popped prefix checked at its newest
+//    step, an infeasible prefix dropped with its subtree. Same PC checks as
+//    kCslva, but never lists the paths behind an infeasible prefix.
+// A "PC check" is one PC^(b)_n evaluation. Intruders are checked in order
+// within a step, steps in order along a path; a check stops at the first
+// conflict.
+#ifndef CDR_CORE_SEARCH_SEARCH_H_
+#define CDR_CORE_SEARCH_SEARCH_H_
+
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+#include "core/motion/mode_dynamics.h"
+#include "core/probability/pc_estimator.h"
+#include "core/trellis/trellis.h"
+
+namespace cdr {
+
+enum class Algorithm { kBruteForce, kSlva, kCslva, kBestFirst };
+
+// How a resolution ended (SPEC §4). kNoConflict is decided before any search.
+enum class Termination { kNoConflict, kResolved, kNoSafeManeuver, kLimitReached };
+
+// Which limit stopped a kLimitReached search.
+enum class StopReason { kNone, kSearchDepth, kPcChecks, kNodes, kDeadline, kCancelled };
+
+struct SearchLimits {
+  // List algorithms (brute, slva, cslva): most paths listed. Not used by
+  // best-first, which lists no paths behind infeasible prefixes.
+  uint64_t max_search_depth = std::numeric_limits<uint64_t>::max();
+  // Most PC checks (all algorithms).
+  uint64_t max_pc_checks = std::numeric_limits<uint64_t>::max();
+  // Most prefix-tree nodes held (bounds memory of every tree-based algorithm).
+  uint64_t max_nodes = 50'000'000;
+  // Stop when this time passes (absl::InfiniteFuture() = never).
+  absl::Time deadline = absl::InfiniteFuture();
+  // Stop when this becomes true (may be null).
+  const std::atomic<bool>* cancelled = nullptr;
+};
+
+struct SearchStats {
+  uint64_t search_depth = 0;               // rank of the answer in the search order
+  uint64_t paths_enumerated = 0;           // complete paths listed (popped, for best-first)
+  uint64_t paths_rejected_without_pc = 0;  // cslva: rejected by a known conflict
+  uint64_t pc_checks = 0;
+  uint64_t nodes = 0;                      // prefix-tree nodes created
+};
+
+struct SearchResult {
+  Termination termination = Termination::kNoSafeManeuver;
+  StopReason stop_reason = StopReason::kNone;
+  // kResolved: the answer. Otherwise the least-risk candidate seen (lowest PC
+  // at its first conflict; ties: later conflict step, then search order),
+  // not safe. Modes m_1..m_N.
+  std::vector<int> path;
+  Cost cost = 0;
+  bool safe = false;
+  SearchStats stats;
+};
+
+// What the search is given: the trellis, the ownship's initial Gaussian and
+// per-mode dynamics (mode i of the trellis = dynamics[i]), and the PC oracle.
+struct SearchProblem {
+  const Trellis* trellis = nullptr;
+  const Gaussian* ownship = nullptr;
+  const std::vector<ModeDynamics>* ownship_dynamics = nullptr;
+  const PcEstimator* pc = nullptr;
+};
+
+// Runs one algorithm. Same problem and limits => same result (unless the
+// deadline or cancellation stops it). Errors: kInvalidArgument for a brute
+// force request over more than 2^26 paths.
+absl::StatusOr<SearchResult> Search(const SearchProblem& problem, Algorithm algorithm,
+                                    const SearchLimits& limits);
+
+const char* AlgorithmName(Algorithm a);     // "brute", "slva", "cslva", "best-first"
+const char* TerminationName(Termination t); // "NO_CONFLICT", "RESOLVED", ...
+const char* StopReasonName(StopReason r);
+
+}  // namespace cdr
+
+#endif  // CDR_CORE_SEARCH_SEARCH_H_

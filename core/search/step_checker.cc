@@ -1,0 +1,83 @@
+#include "core/search/step_checker.h"
+
+#include "core/motion/mode_dynamics.h"
+
+namespace cdr {
+
+StepChecker::StepChecker(const SearchProblem& problem, const SearchLimits& limits)
+    : problem_(problem), limits_(limits) {}
+
+StepChecker::Outcome StepChecker::Check(int step, const OwnshipPosition& own) {
+  Outcome out;
+  const int intruders = problem_.pc->num_intruders();
+  for (int b = 0; b < intruders; ++b) {
+    ++pc_checks_;
+    const PcResult r = problem_.pc->Evaluate(b, step, own);
+    if (r.conflict) {  // eq. 16 violated
+      out.conflict = true;
+      out.intruder = b;
+      out.pc = r.pc;
+      return out;
+    }
+  }
+  return out;
+}
+
+Gaussian StepChecker::Step(const Gaussian& g, int mode) const {
+  return Propagate(g, (*problem_.ownship_dynamics)[mode]);
+}
+
+const OwnshipPosition& StepChecker::PositionAt(PrefixSearch& tree, NodeId id) {
+  if (tree.node(id).slot < 0) {
+    // Collect the uncached chain up to a cached ancestor (or the root).
+    std::vector<NodeId> chain;
+    NodeId n = id;
+    while (n >= 0 && tree.node(n).slot < 0) {
+      chain.push_back(n);
+      n = tree.node(n).parent;
+    }
+    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+      const PrefixNode& node = tree.node(*it);
+      CachedState s;
+      s.state = node.parent < 0 ? *problem_.ownship
+                                : Step(states_[tree.node(node.parent).slot].state, node.mode);
+      s.position = OwnshipPositionOf(s.state);
+      tree.mutable_node(*it).slot = static_cast<int32_t>(states_.size());
+      states_.push_back(std::move(s));
+    }
+  }
+  return states_[tree.node(id).slot].position;
+}
+
+bool StepChecker::LimitReached(std::size_t nodes) {
+  if (stop_reason_ != StopReason::kNone) return true;
+  if (pc_checks_ >= limits_.max_pc_checks) stop_reason_ = StopReason::kPcChecks;
+  else if (nodes > limits_.max_nodes) stop_reason_ = StopReason::kNodes;
+  else if ((++calls_ & 63) == 0) {
+    if (limits_.cancelled != nullptr && limits_.cancelled->load(std::memory_order_relaxed))
+      stop_reason_ = StopReason::kCancelled;
+    else if (limits_.deadline != absl::InfiniteFuture() && absl::Now() >= limits_.deadline)
+      stop_reason_ = StopReason::kDeadline;
+  }
+  return stop_reason_ != StopReason::kNone;
+}
+
+void FinishResolved(const Trellis& trellis, std::vector<int> path, SearchResult* result) {
+  result->termination = Termination::kResolved;
+  result->stop_reason = StopReason::kNone;
+  result->cost = trellis.PathCost(path);
+  result->path = std::move(path);
+  result->safe = true;
+}
+
+void FinishUnsafe(const Trellis& trellis, const StepChecker& checker, StopReason reason,
+                  SearchResult* result) {
+  result->termination =
+      reason == StopReason::kNone ? Termination::kNoSafeManeuver : Termination::kLimitReached;
+  result->stop_reason = reason;
+  result->path = checker.has_candidate() ? checker.candidate() : trellis.BestPath();
+  result->cost = trellis.PathCost(result->path);
+  result->safe = false;
+}
+
+}  // namespace cdr

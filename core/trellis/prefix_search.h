@@ -1,0 +1,74 @@
+// Best-first growth of the trellis' prefix tree — the engine behind the list
+// Viterbi enumerator and the best-first search (SPEC §4). A node is a path
+// prefix (m_1..m_d); it leaves Pop() in (f, lexicographic) order, with
+// f = g (cost so far) + the exact backward cost-to-go, so complete paths leave
+// in (cost, lexicographic) order. Children exist only once Expand() made them;
+// a child that cannot reach the end mode is never created.
+// Bucket queue keyed by f; within a bucket a heap on a 128-bit key whose
+// digits are the modes (step 1 most significant, 0 = "no mode yet"), so a
+// prefix sorts before its extensions.
+#ifndef CDR_CORE_TRELLIS_PREFIX_SEARCH_H_
+#define CDR_CORE_TRELLIS_PREFIX_SEARCH_H_
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "core/trellis/trellis.h"
+
+namespace cdr {
+
+using NodeId = int32_t;
+using OrderKey = unsigned __int128;
+
+struct PrefixNode {
+  Cost g = 0;           // cost of m_1..m_depth from the start mode (eq. 15 partial sum)
+  NodeId parent = -1;   // -1 for the root
+  int32_t slot = -1;    // free for the caller (e.g. an index into cached state)
+  uint8_t mode = 0;     // m_depth (the start mode for the root)
+  uint8_t depth = 0;    // d: the step this node reaches
+  uint8_t flags = 0;    // free for the caller
+};
+
+class PrefixSearch {
+ public:
+  struct Popped {
+    NodeId node;
+    Cost f;
+    OrderKey key;
+  };
+
+  // REQUIRES: `trellis` outlives this object.
+  explicit PrefixSearch(const Trellis& trellis);
+
+  // The next node in (f, key) order; the root comes first. nullopt when the
+  // frontier is empty.
+  std::optional<Popped> Pop();
+  // Pushes the children of a popped node (only those that can still reach the
+  // end mode). No-op for a complete node.
+  void Expand(const Popped& popped);
+
+  bool IsComplete(NodeId id) const { return nodes_[id].depth == trellis_.horizon(); }
+  const PrefixNode& node(NodeId id) const { return nodes_[id]; }
+  PrefixNode& mutable_node(NodeId id) { return nodes_[id]; }
+  std::size_t num_nodes() const { return nodes_.size(); }
+  std::size_t frontier_size() const { return frontier_size_; }
+  const Trellis& trellis() const { return trellis_; }
+  // m_1..m_depth of a node.
+  std::vector<int> ModesOf(NodeId id) const;
+
+ private:
+  struct Entry {
+    OrderKey key;
+    NodeId node;
+  };
+  const Trellis& trellis_;
+  std::vector<PrefixNode> nodes_;
+  std::map<Cost, std::vector<Entry>> buckets_;  // f -> min-heap on key
+  std::size_t frontier_size_ = 0;
+};
+
+}  // namespace cdr
+
+#endif  // CDR_CORE_TRELLIS_PREFIX_SEARCH_H_

@@ -1,0 +1,207 @@
+#include "core/validation/validate.h"
+
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
+
+#include "absl/strings/str_cat.h"
+#include "core/common/status_macros.h"
+
+namespace cdr {
+namespace {
+
+absl::Status Invalid(const std::string& path, const std::string& reason) {
+  return absl::InvalidArgumentError(absl::StrCat(path, ": ", reason));
+}
+
+
+absl::Status ValidateModes(const std::vector<FlightMode>& modes, const std::string& path,
+                           const EncounterCaps& caps) {
+  if (modes.empty()) return Invalid(path, "at least one mode is needed");
+  if (static_cast<int>(modes.size()) > caps.max_modes)
+    return Invalid(path, absl::StrCat(modes.size(), " modes exceed the cap of ", caps.max_modes));
+  for (size_t i = 0; i < modes.size(); ++i) {
+    const std::string p = absl::StrCat(path, "[", i, "]");
+    CDR_RETURN_IF_ERROR(ValidateFinite(modes[i].turn_rate_deg_s, p + ".turn_rate_deg_s"));
+    CDR_RETURN_IF_ERROR(ValidateFinite(modes[i].vertical_rate_mps, p + ".vertical_rate_mps"));
+    if (std::abs(modes[i].turn_rate_deg_s) > 180)
+      return Invalid(p + ".turn_rate_deg_s", "magnitude above 180 deg/s");
+  }
+  return absl::OkStatus();
+}
+
+absl::Status ValidateNoise(const ProcessNoise& q, const std::string& path) {
+  CDR_RETURN_IF_ERROR(ValidateFinite(q.horizontal_mps2, path + ".horizontal_mps2"));
+  CDR_RETURN_IF_ERROR(ValidateFinite(q.vertical_mps2, path + ".vertical_mps2"));
+  if (q.horizontal_mps2 < 0) return Invalid(path + ".horizontal_mps2", "negative");
+  if (q.vertical_mps2 < 0) return Invalid(path + ".vertical_mps2", "negative");
+  return absl::OkStatus();
+}
+
+absl::Status ValidateMode(int mode, int num_modes, const std::string& path) {
+  if (mode < 0 || mode >= num_modes)
+    return Invalid(path, absl::StrCat("mode index ", mode, " is not in 0..", num_modes - 1));
+  return absl::OkStatus();
+}
+
+absl::Status ValidatePosition(const Gaussian& g, const std::string& path,
+                              const EncounterCaps& caps) {
+  for (int k : {kX, kY, kZ})
+    if (std::abs(g.mean[k]) > caps.max_abs_coordinate_m)
+      return Invalid(path + ".mean", absl::StrCat("position beyond ", caps.max_abs_coordinate_m,
+                                                  " m from the origin"));
+  return absl::OkStatus();
+}
+
+absl::Status ValidateOwnship(const Ownship& own, int horizon, const EncounterCaps& caps) {
+  const std::string path = "encounter.ownship";
+  CDR_RETURN_IF_ERROR(ValidateGaussian(own.state, path + ".state"));
+  CDR_RETURN_IF_ERROR(ValidatePosition(own.state, path + ".state", caps));
+  CDR_RETURN_IF_ERROR(ValidateModes(own.modes, path + ".modes", caps));
+  CDR_RETURN_IF_ERROR(ValidateNoise(own.noise, path + ".process_noise"));
+  const int m = static_cast<int>(own.modes.size());
+  const size_t mm = static_cast<size_t>(m) * m;
+  if (own.transition_cost.size() != mm)
+    return Invalid(path + ".transition_cost.matrix",
+                   absl::StrCat(own.transition_cost.size(), " values, want M x M = ", mm));
+  for (size_t k = 0; k < mm; ++k) {
+    const std::string p = absl::StrCat(path, ".transition_cost.matrix[", k, "]");
+    CDR_RETURN_IF_ERROR(ValidateFinite(own.transition_cost[k], p));
+    if (own.transition_cost[k] < 0) return Invalid(p, "negative cost");
+    if (own.transition_cost[k] > 1e9) return Invalid(p, "cost above 1e9");
+  }
+  if (!own.allowed_transitions.empty() && own.allowed_transitions.size() != mm)
+    return Invalid(path + ".allowed_transitions",
+                   absl::StrCat(own.allowed_transitions.size(), " values, want M x M = ", mm));
+  CDR_RETURN_IF_ERROR(ValidateMode(own.start_mode, m, path + ".start_mode"));
+  CDR_RETURN_IF_ERROR(ValidateMode(own.end_mode, m, path + ".end_mode"));
+  if (static_cast<int>(own.plan.size()) != horizon)
+    return Invalid(path + ".plan",
+                   absl::StrCat(own.plan.size(), " modes, want one per step (", horizon, ")"));
+  for (size_t n = 0; n < own.plan.size(); ++n)
+    CDR_RETURN_IF_ERROR(ValidateMode(own.plan[n], m, absl::StrCat(path, ".plan[", n, "]")));
+  return absl::OkStatus();
+}
+
+absl::Status ValidateIntruder(const Intruder& in, int index, int horizon,
+                              const EncounterCaps& caps) {
+  const std::string path = absl::StrCat("encounter.intruders[", index, "]");
+  CDR_RETURN_IF_ERROR(ValidateNoise(in.noise, path + ".process_noise"));
+  if (!in.predicted.empty()) {
+    if (static_cast<int>(in.predicted.size()) < horizon)
+      return Invalid(path + ".predicted.steps",
+                     absl::StrCat(in.predicted.size(), " steps, the horizon needs ", horizon));
+    for (size_t n = 0; n < in.predicted.size(); ++n) {
+      const std::string sp = absl::StrCat(path, ".predicted.steps[", n, "].components");
+      const auto& comps = in.predicted[n];
+      if (comps.empty()) return Invalid(sp, "at least one component is needed");
+      if (static_cast<int>(comps.size()) > caps.max_predicted_components)
+        return Invalid(sp, absl::StrCat(comps.size(), " components exceed the cap of ",
+                                        caps.max_predicted_components));
+      std::vector<double> w;
+      for (size_t k = 0; k < comps.size(); ++k) {
+        const std::string cp = absl::StrCat(sp, "[", k, "]");
+        CDR_RETURN_IF_ERROR(ValidateGaussian(comps[k].state, cp + ".state"));
+        CDR_RETURN_IF_ERROR(ValidatePosition(comps[k].state, cp + ".state", caps));
+        w.push_back(comps[k].weight);
+      }
+      CDR_RETURN_IF_ERROR(ValidateProbabilities(w, sp + "[].weight"));
+    }
+    return absl::OkStatus();
+  }
+  CDR_RETURN_IF_ERROR(ValidateModes(in.modes, path + ".modes", caps));
+  const int m = static_cast<int>(in.modes.size());
+  if (in.transition_probabilities.size() != static_cast<size_t>(m) * m)
+    return Invalid(path + ".transition_probabilities",
+                   absl::StrCat(in.transition_probabilities.size(), " values, want M x M = ", m * m));
+  for (int i = 0; i < m; ++i) {
+    std::vector<double> row(in.transition_probabilities.begin() + i * m,
+                            in.transition_probabilities.begin() + (i + 1) * m);
+    CDR_RETURN_IF_ERROR(ValidateProbabilities(row, absl::StrCat(path, ".transition_probabilities[row ", i, "]")));
+  }
+  const std::string fp = path + ".filter.components";
+  if (in.filter.empty()) return Invalid(fp, "at least one component is needed");
+  if (static_cast<int>(in.filter.size()) > caps.max_filter_components)
+    return Invalid(fp, absl::StrCat(in.filter.size(), " components exceed the cap of ",
+                                    caps.max_filter_components));
+  std::vector<double> w;
+  for (size_t k = 0; k < in.filter.size(); ++k) {
+    const std::string cp = absl::StrCat(fp, "[", k, "]");
+    CDR_RETURN_IF_ERROR(ValidateMode(in.filter[k].mode, m, cp + ".mode"));
+    CDR_RETURN_IF_ERROR(ValidateGaussian(in.filter[k].state, cp + ".state"));
+    CDR_RETURN_IF_ERROR(ValidatePosition(in.filter[k].state, cp + ".state", caps));
+    w.push_back(in.filter[k].weight);
+  }
+  return ValidateProbabilities(w, fp + "[].weight");
+}
+
+}  // namespace
+
+absl::Status ValidateFinite(double v, const std::string& path) {
+  if (!std::isfinite(v)) return Invalid(path, "not a finite number");
+  return absl::OkStatus();
+}
+
+absl::Status ValidateProbabilities(const std::vector<double>& p, const std::string& path) {
+  double sum = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    if (!std::isfinite(p[i])) return Invalid(path, absl::StrCat("entry ", i, " is not finite"));
+    if (p[i] < 0) return Invalid(path, absl::StrCat("entry ", i, " is negative"));
+    sum += p[i];
+  }
+  if (std::abs(sum - 1.0) > 1e-6)
+    return Invalid(path, absl::StrCat("sums to ", sum, ", must sum to 1"));
+  return absl::OkStatus();
+}
+
+absl::Status ValidateGaussian(const Gaussian& g, const std::string& path) {
+  for (int i = 0; i < kStateDim; ++i)
+    if (!std::isfinite(g.mean[i]))
+      return Invalid(absl::StrCat(path, ".mean"), absl::StrCat("entry ", i, " is not finite"));
+  const Matrix5d& p = g.covariance;
+  const std::string cp = absl::StrCat(path, ".covariance");
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = 0; j < kStateDim; ++j)
+      if (!std::isfinite(p(i, j)))
+        return Invalid(cp, absl::StrCat("entry (", i, ",", j, ") is not finite"));
+  const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = i + 1; j < kStateDim; ++j)
+      if (std::abs(p(i, j) - p(j, i)) > 1e-9 * scale)
+        return Invalid(cp, absl::StrCat("not symmetric at (", i, ",", j, ")"));
+  const Eigen::SelfAdjointEigenSolver<Matrix5d> eig(p, Eigen::EigenvaluesOnly);
+  if (eig.eigenvalues().minCoeff() < -1e-9 * scale)
+    return Invalid(cp, absl::StrCat("not positive semi-definite (eigenvalue ",
+                                    eig.eigenvalues().minCoeff(), ")"));
+  return absl::OkStatus();
+}
+
+absl::Status ValidateEncounter(const Encounter& e, const EncounterCaps& caps) {
+  CDR_RETURN_IF_ERROR(ValidateFinite(e.step_s, "encounter.step_s"));
+  if (e.step_s <= 0 || e.step_s > 600)
+    return Invalid("encounter.step_s", "must be in (0, 600] seconds");
+  if (e.horizon_steps < 1) return Invalid("encounter.horizon_steps", "must be at least 1");
+  if (e.horizon_steps > caps.max_horizon_steps)
+    return Invalid("encounter.horizon_steps", absl::StrCat(e.horizon_steps, " exceeds the cap of ",
+                                                          caps.max_horizon_steps));
+  CDR_RETURN_IF_ERROR(ValidateFinite(e.zone.horizontal_m, "encounter.zone.horizontal_m"));
+  CDR_RETURN_IF_ERROR(ValidateFinite(e.zone.vertical_m, "encounter.zone.vertical_m"));
+  if (e.zone.horizontal_m <= 0) return Invalid("encounter.zone.horizontal_m", "must be positive");
+  if (e.zone.vertical_m <= 0) return Invalid("encounter.zone.vertical_m", "must be positive");
+  CDR_RETURN_IF_ERROR(ValidateOwnship(e.ownship, e.horizon_steps, caps));
+  if (static_cast<int>(e.intruders.size()) > caps.max_intruders)
+    return Invalid("encounter.intruders", absl::StrCat(e.intruders.size(), " intruders exceed the cap of ",
+                                                       caps.max_intruders));
+  for (size_t b = 0; b < e.intruders.size(); ++b)
+    CDR_RETURN_IF_ERROR(ValidateIntruder(e.intruders[b], static_cast<int>(b), e.horizon_steps, caps));
+  if (e.next_waypoint) {
+    for (int k = 0; k < 3; ++k) {
+      CDR_RETURN_IF_ERROR(ValidateFinite((*e.next_waypoint)[k], "encounter.next_waypoint"));
+      if (std::abs((*e.next_waypoint)[k]) > caps.max_abs_coordinate_m)
+        return Invalid("encounter.next_waypoint", "beyond the coordinate cap");
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace cdr
