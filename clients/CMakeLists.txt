@@ -1,1 +1,2 @@
-
+# Client programs. cdr-cli: the command-line client (embedded engine).
+add_subdirectory(cli)

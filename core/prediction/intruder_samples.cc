@@ -10,6 +10,8 @@ namespace {
 
 // Index of the category that uniform u in [0, 1) falls into, given
 // cumulative weights (the last entry is the total, which need not be 1).
+// upper_bound picks the first cumulative weight strictly above u * total, so a
+// zero-weight category is never chosen while u < 1 (UniformFloat guarantees it).
 int Choose(const std::vector<double>& cumulative, double u) {
   const double target = u * cumulative.back();
   const auto it = std::upper_bound(cumulative.begin(), cumulative.end(), target);

@@ -31,6 +31,12 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
   e->padded_ = (static_cast<std::size_t>(e->samples_) + 15) / 16 * 16;
   e->scale_ = Vector3d(1.0 / zone.horizontal_m, 1.0 / zone.horizontal_m, 1.0 / zone.vertical_m);
   e->threshold_ = options.threshold;
+  e->threshold_hits_ = static_cast<int>(std::ceil(options.threshold * e->samples_));
+  while (e->threshold_hits_ > 0 &&
+         static_cast<double>(e->threshold_hits_ - 1) / e->samples_ >= options.threshold)
+    --e->threshold_hits_;
+  while (static_cast<double>(e->threshold_hits_) / std::max(e->samples_, 1) < options.threshold)
+    ++e->threshold_hits_;
   const std::size_t total = e->padded_ * clouds.size() * steps;
   for (auto* v : {&e->bx_, &e->by_, &e->bz_, &e->u0_, &e->u1_, &e->u2_}) v->assign(total, 0.0f);
   // Padding samples sit far outside the unit ball with zero ownship noise.
@@ -80,8 +86,8 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
   return e;
 }
 
-int MonteCarloPcEstimator::CountHitsAt(int intruder, int step,
-                                       const OwnshipPosition& own) const {
+int MonteCarloPcEstimator::CountHitsAt(int intruder, int step, const OwnshipPosition& own,
+                                       int stop_at) const {
   const Block& block = BlockAt(intruder, step);
   const Vector3d c = own.mean.cwiseProduct(scale_) - block.reference;
   const Matrix3d l = scale_.asDiagonal() * own.factor;
@@ -100,15 +106,21 @@ int MonteCarloPcEstimator::CountHitsAt(int intruder, int step,
                     static_cast<float>(l(1, 0)), static_cast<float>(l(1, 1)),
                     static_cast<float>(l(2, 0)), static_cast<float>(l(2, 1)),
                     static_cast<float>(l(2, 2))};
-  return CountHits(in, o);
+  return CountHits(in, o, stop_at);
 }
 
-PcResult MonteCarloPcEstimator::Evaluate(int intruder, int step,
-                                         const OwnshipPosition& own) const {
+PcResult MonteCarloPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,
+                                         double stop_above_pc) const {
   PcResult result;
   if (samples_ == 0) return result;
-  result.pc = static_cast<double>(CountHitsAt(intruder, step, own)) / samples_;
-  result.conflict = result.pc >= threshold_;  // eq. 14
+  // Counting may stop at a count that both decides the conflict and exceeds
+  // stop_above_pc; below it every count is exact.
+  const double above = std::floor(std::min(stop_above_pc, 1.0) * samples_ + 1e-7) + 1;
+  const int stop_at = std::max(threshold_hits_, static_cast<int>(above));
+  const int hits = CountHitsAt(intruder, step, own, stop_at);
+  result.pc = static_cast<double>(hits) / samples_;
+  result.conflict = hits >= threshold_hits_;  // eq. 14: pc >= delta
+  result.exact = hits < stop_at || stop_at > samples_;
   return result;
 }
 

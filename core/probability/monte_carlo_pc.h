@@ -7,6 +7,7 @@
 #ifndef CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
 #define CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
 
+#include <climits>
 #include <memory>
 #include <vector>
 
@@ -34,9 +35,13 @@ class MonteCarloPcEstimator final : public PcEstimator {
   int num_intruders() const override { return num_intruders_; }
   int num_steps() const override { return steps_; }
   int samples() const { return samples_; }
-  PcResult Evaluate(int intruder, int step, const OwnshipPosition& own) const override;
-  // Hit count behind Evaluate (the estimate is hits / samples()).
-  int CountHitsAt(int intruder, int step, const OwnshipPosition& own) const;
+  using PcEstimator::Evaluate;
+  PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
+                    double stop_above_pc) const override;
+  // Hit count behind Evaluate (the estimate is hits / samples()), counting
+  // stopped once it reaches `stop_at`.
+  int CountHitsAt(int intruder, int step, const OwnshipPosition& own,
+                  int stop_at = INT_MAX) const;
 
  private:
   MonteCarloPcEstimator() = default;
@@ -55,6 +60,7 @@ class MonteCarloPcEstimator final : public PcEstimator {
   std::size_t padded_ = 0;  // samples rounded up to a multiple of 16
   Vector3d scale_;          // diagonal of Lambda
   double threshold_ = 1e-3;
+  int threshold_hits_ = 1;  // smallest hit count k with k / R >= threshold
   std::vector<Block> blocks_;
   std::vector<float> bx_, by_, bz_, u0_, u1_, u2_;
 };

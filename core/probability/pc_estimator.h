@@ -22,8 +22,9 @@ struct OwnshipPosition {
 OwnshipPosition OwnshipPositionOf(const Gaussian& state);
 
 struct PcResult {
-  double pc = 0.0;        // the estimate
+  double pc = 0.0;        // the estimate (a lower bound of it when !exact)
   bool conflict = false;  // the conflict test of eq. 14/16 (pc >= delta for Monte Carlo)
+  bool exact = true;      // false: evaluation stopped early (see Evaluate)
 };
 
 class PcEstimator {
@@ -32,8 +33,16 @@ class PcEstimator {
   virtual int num_intruders() const = 0;
   virtual int num_steps() const = 0;
   // PC of intruder `intruder` (0-based) at step `step` (1..num_steps()).
-  // Thread-compatible: const calls may run concurrently.
-  virtual PcResult Evaluate(int intruder, int step, const OwnshipPosition& own) const = 0;
+  // The estimator may stop early, returning exact = false and a lower bound
+  // of pc, once it knows both that there is a conflict and that pc exceeds
+  // `stop_above_pc` — the search then needs no more (the default: never stop).
+  // `conflict` is always exact. Thread-compatible: const calls may run
+  // concurrently.
+  virtual PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
+                            double stop_above_pc) const = 0;
+  PcResult Evaluate(int intruder, int step, const OwnshipPosition& own) const {
+    return Evaluate(intruder, step, own, 2.0);
+  }
 };
 
 }  // namespace cdr

@@ -2,7 +2,8 @@
 // Lambda-scaled frame: counts r with ||c + L u_r - b_r|| <= 1, where c is the
 // ownship mean, L the lower factor of its covariance (both scaled by Lambda),
 // u_r fixed standard normals and b_r the intruder samples. Structure of
-// arrays, no allocation, vectorised (AVX2 clone where the CPU has it).
+// arrays, no allocation, vectorised (AVX-512 or AVX2 clone where the CPU has it; no FMA contraction, so
+// every clone gives the same count).
 #ifndef CDR_CORE_PROBABILITY_PC_KERNEL_H_
 #define CDR_CORE_PROBABILITY_PC_KERNEL_H_
 
@@ -27,8 +28,10 @@ struct PcKernelOwnship {
   float l00, l10, l11, l20, l21, l22;  // scaled lower factor
 };
 
-// Number of samples inside the unit ball.
-int CountHits(const PcKernelInput& in, const PcKernelOwnship& own);
+// Number of samples inside the unit ball, counted in a fixed order; the count
+// stops (returns early) once it reaches `stop_at` (checked every 128 samples),
+// so a result >= stop_at means "at least that many".
+int CountHits(const PcKernelInput& in, const PcKernelOwnship& own, int stop_at);
 
 }  // namespace cdr
 

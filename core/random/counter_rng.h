@@ -49,6 +49,10 @@ class CounterRng {
   // Uniform in [0, 1): 53 random bits.
   double Uniform() { return static_cast<double>(NextBits() >> 11) * 0x1.0p-53; }
 
+  // Uniform in [0, 1) with 24 random bits: exactly representable as a float,
+  // so it stays below 1 when stored as one (a rounded double could become 1).
+  float UniformFloat() { return static_cast<float>(NextBits() >> 40) * 0x1.0p-24f; }
+
   // Standard normal by Box-Muller; draws come in pairs, the second is cached.
   double Normal() {
     if (has_spare_) {

@@ -21,14 +21,14 @@ std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
   for (auto& v : d->ownship_normal) v.resize(per_step);
   for (int r = 0; r < samples; ++r) {
     CounterRng rng(seed, RandomStream::kIntruderInitial, intruder, 0, r);
-    d->initial_uniform[r] = static_cast<float>(rng.Uniform());
+    d->initial_uniform[r] = rng.UniformFloat();
     for (auto& v : d->initial_normal) v[r] = static_cast<float>(rng.Normal());
   }
   for (int n = 1; n <= steps; ++n) {
     for (int r = 0; r < samples; ++r) {
       const std::size_t i = d->Index(n, r);
       CounterRng step(seed, RandomStream::kIntruderStep, intruder, n, r);
-      d->step_uniform[i] = static_cast<float>(step.Uniform());
+      d->step_uniform[i] = step.UniformFloat();
       for (auto& v : d->step_normal) v[i] = static_cast<float>(step.Normal());
       CounterRng own(seed, RandomStream::kOwnship, intruder, n, r);
       for (auto& v : d->ownship_normal) v[i] = static_cast<float>(own.Normal());

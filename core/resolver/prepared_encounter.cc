@@ -56,7 +56,13 @@ SearchProblem PreparedEncounter::problem() const {
   return SearchProblem{trellis_.get(), &encounter_->ownship.state, dynamics_.get(), pc_.get()};
 }
 
-PlanEvaluation PreparedEncounter::Evaluate(const std::vector<int>& modes) const {
+absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int>& modes) const {
+  if (static_cast<int>(modes.size()) != pc_->num_steps())
+    return absl::InvalidArgumentError(absl::StrCat("plan: ", modes.size(), " modes, want ",
+                                                   pc_->num_steps()));
+  for (int m : modes)
+    if (m < 0 || m >= static_cast<int>(dynamics_->size()))
+      return absl::InvalidArgumentError(absl::StrCat("plan: mode ", m, " out of range"));
   PlanEvaluation out;
   out.modes = modes;
   const Cost cost = trellis_->PathCost(modes);

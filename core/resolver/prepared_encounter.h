@@ -64,7 +64,8 @@ class PreparedEncounter {
 
   // Full PC table and track for a plan of N modes (eq. 14 with every check
   // made). The checks here are evidence, not counted as search PC checks.
-  PlanEvaluation Evaluate(const std::vector<int>& modes) const;
+  // Errors: kInvalidArgument for a plan of the wrong length or a mode out of range.
+  absl::StatusOr<PlanEvaluation> Evaluate(const std::vector<int>& modes) const;
 
  private:
   PreparedEncounter() = default;

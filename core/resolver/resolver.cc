@@ -31,7 +31,7 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
   DetectionResult out;
   out.timing.prediction_s = SecondsSince(start);
   const absl::Time detect_start = absl::Now();
-  out.current_plan = prepared.Evaluate(encounter.ownship.plan);
+  CDR_ASSIGN_OR_RETURN(out.current_plan, prepared.Evaluate(encounter.ownship.plan));
   out.timing.detection_s = SecondsSince(detect_start);
   out.timing.total_s = SecondsSince(start);
   return out;
@@ -52,7 +52,7 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
   const absl::Time start = absl::Now();
   Resolution out;
   out.algorithm = options.algorithm;
-  out.current_plan = prepared.Evaluate(prepared.encounter().ownship.plan);
+  CDR_ASSIGN_OR_RETURN(out.current_plan, prepared.Evaluate(prepared.encounter().ownship.plan));
   out.timing.detection_s = SecondsSince(start);
   if (!out.current_plan.pc.conflict) {
     out.termination = Termination::kNoConflict;
@@ -67,7 +67,7 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
     out.stop_reason = search.stop_reason;
     out.stats = search.stats;
     out.safe = search.safe;
-    out.maneuver = prepared.Evaluate(search.path);
+    CDR_ASSIGN_OR_RETURN(out.maneuver, prepared.Evaluate(search.path));
   }
   if (prepared.encounter().next_waypoint)
     out.guidance = GuidanceTo(*prepared.encounter().next_waypoint, out.maneuver.track.back());

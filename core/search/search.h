@@ -52,7 +52,9 @@ struct SearchLimits {
 };
 
 struct SearchStats {
-  uint64_t search_depth = 0;               // rank of the answer in the search order
+  // Rank of the answer in the search order; NO_SAFE_MANEUVER: the number of
+  // paths (all rejected); LIMIT_REACHED: paths decided before the stop.
+  uint64_t search_depth = 0;
   uint64_t paths_enumerated = 0;           // complete paths listed (popped, for best-first)
   uint64_t paths_rejected_without_pc = 0;  // cslva: rejected by a known conflict
   uint64_t pc_checks = 0;

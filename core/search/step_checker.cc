@@ -12,7 +12,9 @@ StepChecker::Outcome StepChecker::Check(int step, const OwnshipPosition& own) {
   const int intruders = problem_.pc->num_intruders();
   for (int b = 0; b < intruders; ++b) {
     ++pc_checks_;
-    const PcResult r = problem_.pc->Evaluate(b, step, own);
+    // Once a candidate exists, a conflict whose PC exceeds it cannot replace
+    // it: the estimator may stop counting there.
+    const PcResult r = problem_.pc->Evaluate(b, step, own, has_candidate_ ? candidate_pc_ : 2.0);
     if (r.conflict) {  // eq. 16 violated
       out.conflict = true;
       out.intruder = b;
@@ -42,8 +44,7 @@ const OwnshipPosition& StepChecker::PositionAt(PrefixSearch& tree, NodeId id) {
       s.state = node.parent < 0 ? *problem_.ownship
                                 : Step(states_[tree.node(node.parent).slot].state, node.mode);
       s.position = OwnshipPositionOf(s.state);
-      tree.mutable_node(*it).slot = static_cast<int32_t>(states_.size());
-      states_.push_back(std::move(s));
+      tree.mutable_node(*it).slot = static_cast<int32_t>(states_.push_back(s));
     }
   }
   return states_[tree.node(id).slot].position;

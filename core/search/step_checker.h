@@ -6,6 +6,7 @@
 
 #include <vector>
 
+#include "core/common/chunked_vector.h"
 #include "core/search/search.h"
 #include "core/trellis/prefix_search.h"
 
@@ -61,7 +62,7 @@ class StepChecker {
   };
   const SearchProblem& problem_;
   const SearchLimits& limits_;
-  std::vector<CachedState> states_;
+  ChunkedVector<CachedState> states_;  // growth never moves states
   uint64_t pc_checks_ = 0;
   uint64_t calls_ = 0;
   StopReason stop_reason_ = StopReason::kNone;

@@ -3,72 +3,74 @@
 #include <algorithm>
 
 namespace cdr {
-namespace {
-
-// Min-heap order on keys (std heap algorithms build max-heaps).
-struct KeyGreater {
-  template <typename E>
-  bool operator()(const E& a, const E& b) const { return a.key > b.key; }
-};
-
-}  // namespace
-
 PrefixSearch::PrefixSearch(const Trellis& trellis) : trellis_(trellis) {
   PrefixNode root;
   root.mode = static_cast<uint8_t>(trellis.start_mode());
-  nodes_.push_back(root);
-  buckets_[trellis.CostToGo(0, trellis.start_mode())].push_back({0, 0});
+  buckets_[trellis.CostToGo(0, trellis.start_mode())].entries.push_back(MakeEntry(0, static_cast<NodeId>(nodes_.push_back(root))));
   frontier_size_ = 1;
 }
 
 std::optional<PrefixSearch::Popped> PrefixSearch::Pop() {
-  if (buckets_.empty()) return std::nullopt;
-  auto it = buckets_.begin();
-  std::vector<Entry>& heap = it->second;
-  std::pop_heap(heap.begin(), heap.end(), KeyGreater());
-  const Entry e = heap.back();
-  heap.pop_back();
-  const Cost f = it->first;
-  if (heap.empty()) buckets_.erase(it);
-  --frontier_size_;
-  return Popped{e.node, f, e.key};
+  if (!stack_.empty()) {
+    const Entry e = stack_.back();
+    stack_.pop_back();
+    --frontier_size_;
+    return Popped{e.node, current_f_, e.key()};
+  }
+  while (!buckets_.empty()) {
+    auto it = buckets_.begin();
+    Bucket& b = it->second;
+    if (!b.sorted) {
+      std::sort(b.entries.begin(), b.entries.end());
+      b.sorted = true;
+    }
+    if (b.next < b.entries.size()) {
+      current_f_ = it->first;
+      --frontier_size_;
+      const Entry e = b.entries[b.next++];
+      return Popped{e.node, current_f_, e.key()};
+    }
+    buckets_.erase(it);
+  }
+  return std::nullopt;
 }
 
 void PrefixSearch::Expand(const Popped& popped) {
-  const PrefixNode parent = nodes_[popped.node];
+  const PrefixNode parent = node(popped.node);
   const int depth = parent.depth + 1;
+  const Cost parent_g = popped.f - trellis_.CostToGo(parent.depth, parent.mode);
   if (depth > trellis_.horizon()) return;
-  const int m = trellis_.num_modes();
   const int shift = (trellis_.horizon() - depth) * trellis_.key_bits();
-  // Children in increasing mode order; all of one f share a bucket.
-  std::vector<Entry>* last_bucket = nullptr;
+  // Children in decreasing mode order, so the smallest ends on top of the stack.
+  Bucket* last_bucket = nullptr;
   Cost last_f = -1;
-  for (int j = 0; j < m; ++j) {
+  for (int j = trellis_.num_modes() - 1; j >= 0; --j) {
     const Cost c = trellis_.TransitionCost(parent.mode, j);
     const Cost h = trellis_.CostToGo(depth, j);
     if (c >= kInfiniteCost || h >= kInfiniteCost) continue;
     PrefixNode child;
-    child.g = parent.g + c;
     child.parent = popped.node;
     child.mode = static_cast<uint8_t>(j);
     child.depth = static_cast<uint8_t>(depth);
-    const NodeId id = static_cast<NodeId>(nodes_.size());
-    nodes_.push_back(child);
-    const Cost f = child.g + h;
+    const Entry e = MakeEntry(popped.key | (static_cast<OrderKey>(j + 1) << shift), static_cast<NodeId>(nodes_.push_back(child)));
+    const Cost f = parent_g + c + h;
+    ++frontier_size_;
+    if (f == popped.f) {  // next in lexicographic order within the current f
+      stack_.push_back(e);
+      continue;
+    }
     if (last_bucket == nullptr || f != last_f) {
       last_bucket = &buckets_[f];
       last_f = f;
     }
-    last_bucket->push_back({popped.key | (static_cast<OrderKey>(j + 1) << shift), id});
-    std::push_heap(last_bucket->begin(), last_bucket->end(), KeyGreater());
-    ++frontier_size_;
+    last_bucket->entries.push_back(e);
   }
 }
 
 std::vector<int> PrefixSearch::ModesOf(NodeId id) const {
-  std::vector<int> modes(nodes_[id].depth);
-  for (NodeId n = id; nodes_[n].parent >= 0; n = nodes_[n].parent)
-    modes[nodes_[n].depth - 1] = nodes_[n].mode;
+  std::vector<int> modes(node(id).depth);
+  for (NodeId n = id; node(n).parent >= 0; n = node(n).parent)
+    modes[node(n).depth - 1] = node(n).mode;
   return modes;
 }
 

@@ -15,19 +15,19 @@ double FromCost(Cost cost) { return static_cast<double>(cost) / kCostScale; }
 absl::StatusOr<Trellis> Trellis::Create(int num_modes, int horizon, int start_mode,
                                         int end_mode, const std::vector<double>& cost,
                                         const std::vector<bool>& allowed) {
-  if (num_modes < 1) return absl::InvalidArgumentError("ownship.modes: at least one mode");
-  if (horizon < 1) return absl::InvalidArgumentError("horizon_steps: at least 1");
+  if (num_modes < 1) return absl::InvalidArgumentError("encounter.ownship.modes: at least one mode");
+  if (horizon < 1) return absl::InvalidArgumentError("encounter.horizon_steps: at least 1");
   const size_t mm = static_cast<size_t>(num_modes) * num_modes;
   if (cost.size() != mm)
     return absl::InvalidArgumentError(
-        absl::StrCat("ownship.transition_cost: ", cost.size(), " values, want M x M = ", mm));
+        absl::StrCat("encounter.ownship.transition_cost.matrix: ", cost.size(), " values, want M x M = ", mm));
   if (!allowed.empty() && allowed.size() != mm)
     return absl::InvalidArgumentError(absl::StrCat(
-        "ownship.allowed_transitions: ", allowed.size(), " values, want M x M = ", mm));
+        "encounter.ownship.allowed_transitions: ", allowed.size(), " values, want M x M = ", mm));
   if (start_mode < 0 || start_mode >= num_modes)
-    return absl::InvalidArgumentError("ownship.start_mode: out of range");
+    return absl::InvalidArgumentError("encounter.ownship.start_mode: out of range");
   if (end_mode < 0 || end_mode >= num_modes)
-    return absl::InvalidArgumentError("ownship.end_mode: out of range");
+    return absl::InvalidArgumentError("encounter.ownship.end_mode: out of range");
   Trellis t;
   t.num_modes_ = num_modes;
   t.horizon_ = horizon;
@@ -37,13 +37,13 @@ absl::StatusOr<Trellis> Trellis::Create(int num_modes, int horizon, int start_mo
   while ((1 << t.key_bits_) < num_modes + 1) ++t.key_bits_;
   if (t.key_bits_ * horizon > 128)
     return absl::InvalidArgumentError(absl::StrCat(
-        "horizon_steps: ", horizon, " steps of ", num_modes,
+        "encounter.horizon_steps: ", horizon, " steps of ", num_modes,
         " modes exceed the 128-bit path order key"));
   t.cost_.resize(mm);
   for (size_t k = 0; k < mm; ++k) {
     if (!std::isfinite(cost[k]) || cost[k] < 0 || cost[k] * kCostScale > 1e15)
       return absl::InvalidArgumentError(absl::StrCat(
-          "ownship.transition_cost[", k, "]: must be finite, >= 0 and <= 1e9"));
+          "encounter.ownship.transition_cost.matrix[", k, "]: must be finite, >= 0 and <= 1e9"));
     t.cost_[k] = (!allowed.empty() && !allowed[k]) ? kInfiniteCost : ToCost(cost[k]);
   }
   // Backward Viterbi (Table II run from the end): h_N(end) = 0,
@@ -62,7 +62,7 @@ absl::StatusOr<Trellis> Trellis::Create(int num_modes, int horizon, int start_mo
   }
   if (t.CostToGo(0, start_mode) >= kInfiniteCost)
     return absl::InvalidArgumentError(absl::StrCat(
-        "ownship.end_mode: mode ", end_mode, " cannot be reached from start mode ",
+        "encounter.ownship.end_mode: mode ", end_mode, " cannot be reached from start mode ",
         start_mode, " in ", horizon, " steps with the allowed transitions"));
   return t;
 }
@@ -84,7 +84,12 @@ Cost Trellis::PathCost(std::span<const int> modes) const {
 
 std::vector<int> Trellis::CheapestCompletion(std::span<const int> prefix) const {
   std::vector<int> path(prefix.begin(), prefix.end());
-  int prev = path.empty() ? start_mode_ : path.back();
+  if (static_cast<int>(path.size()) > horizon_) return {};
+  int prev = start_mode_;
+  for (int m : path) {  // the prefix itself must be a trellis prefix
+    if (m < 0 || m >= num_modes_ || TransitionCost(prev, m) >= kInfiniteCost) return {};
+    prev = m;
+  }
   if (CostToGo(static_cast<int>(path.size()), prev) >= kInfiniteCost) return {};
   for (int n = static_cast<int>(path.size()) + 1; n <= horizon_; ++n) {
     const Cost want = CostToGo(n - 1, prev);

@@ -49,7 +49,8 @@ class Trellis {
   // The cheapest path; among equal costs the lexicographically smallest.
   std::vector<int> BestPath() const;
   // The cheapest, then lexicographically smallest, completion of a prefix
-  // m_1..m_d (d < N) to a full path; empty if none exists.
+  // m_1..m_d (d <= N) to a full path; empty if none exists (including a
+  // prefix with a forbidden transition or a mode out of range).
   std::vector<int> CheapestCompletion(std::span<const int> prefix) const;
 
   // Bits per mode digit in the lexicographic order key (prefix_search.h).

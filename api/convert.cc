@@ -1,0 +1,411 @@
+#include "api/convert.h"
+
+#include <algorithm>
+#include <array>
+#include <climits>
+#include <cmath>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
+#include "api/defaults.h"
+#include "core/common/status_macros.h"
+#include "core/search/search.h"
+#include "core/validation/validate.h"
+
+namespace cdr::api {
+namespace {
+
+absl::Status Invalid(const std::string& path, const std::string& reason) {
+  return absl::InvalidArgumentError(absl::StrCat(path, ": ", reason));
+}
+
+// Wire mode indices are uint32; core's are int. Values beyond int's range are
+// clamped so that core validation reports them as out of range.
+int ModeIndex(uint32_t v) {
+  return v > static_cast<uint32_t>(INT_MAX) ? INT_MAX : static_cast<int>(v);
+}
+
+// ---------------------------------------------------------------- wire -> core
+
+constexpr std::array<const char*, kStateDim> kKinematicsFields = {"x_m", "vx_mps", "y_m",
+                                                                  "vy_mps", "z_m"};
+
+Vector5d VectorFromKinematics(const v1::Kinematics& k) {
+  Vector5d v;
+  v << k.x_m(), k.vx_mps(), k.y_m(), k.vy_mps(), k.z_m();
+  return v;
+}
+
+absl::StatusOr<Gaussian> GaussianFromProto(const v1::StateEstimate& s, const std::string& path) {
+  Gaussian g;
+  g.mean = VectorFromKinematics(s.mean());
+  switch (s.uncertainty_case()) {
+    case v1::StateEstimate::kStdDev: {
+      const Vector5d sd = VectorFromKinematics(s.std_dev());
+      for (int i = 0; i < kStateDim; ++i) {
+        const std::string p = absl::StrCat(path, ".std_dev.", kKinematicsFields[i]);
+        CDR_RETURN_IF_ERROR(ValidateFinite(sd[i], p));
+        if (sd[i] < 0) return Invalid(p, "negative standard deviation");
+      }
+      g.covariance = sd.array().square().matrix().asDiagonal();
+      break;
+    }
+    case v1::StateEstimate::kCovariance: {
+      const auto& values = s.covariance().row_major();
+      if (values.size() != kStateDim * kStateDim)
+        return Invalid(path + ".covariance.row_major",
+                       absl::StrCat(values.size(), " values, want 25 (5 x 5 row-major over "
+                                                   "[x, vx, y, vy, z])"));
+      for (int r = 0; r < kStateDim; ++r)
+        for (int c = 0; c < kStateDim; ++c) g.covariance(r, c) = values[r * kStateDim + c];
+      break;
+    }
+    case v1::StateEstimate::UNCERTAINTY_NOT_SET:
+      break;  // exact state: zero covariance
+  }
+  return g;
+}
+
+absl::StatusOr<std::vector<FlightMode>> ModesFromProto(
+    const google::protobuf::RepeatedPtrField<v1::FlightMode>& modes, v1::ModePreset preset,
+    v1::ModePreset unspecified, const std::string& path) {
+  if (modes.empty()) return PresetModes(preset, unspecified, path + ".mode_preset");
+  std::vector<FlightMode> out;
+  out.reserve(modes.size());
+  for (const v1::FlightMode& m : modes) {
+    FlightMode f{m.name(), m.turn_rate_deg_s(), m.vertical_rate_mps()};
+    if (f.name.empty()) f.name = DerivedModeName(f);
+    out.push_back(std::move(f));
+  }
+  return out;
+}
+
+ProcessNoise NoiseFromProto(const v1::ProcessNoise& q) {
+  ProcessNoise out;
+  out.horizontal_mps2 = q.has_horizontal_mps2() ? q.horizontal_mps2() : kDefaultHorizontalNoiseMps2;
+  out.vertical_mps2 = q.has_vertical_mps2() ? q.vertical_mps2() : kDefaultVerticalNoiseMps2;
+  return out;
+}
+
+absl::StatusOr<std::vector<double>> TransitionCostFromProto(const v1::TransitionCost& c,
+                                                            const std::vector<FlightMode>& modes,
+                                                            const std::string& path) {
+  if (!c.matrix().empty()) return std::vector<double>(c.matrix().begin(), c.matrix().end());
+  const double turn_weight = c.has_turn_weight() ? c.turn_weight() : kDefaultTurnWeight;
+  const double vertical_weight =
+      c.has_vertical_weight() ? c.vertical_weight() : kDefaultVerticalWeight;
+  for (const auto& [w, name] : {std::pair{turn_weight, ".turn_weight"},
+                                std::pair{vertical_weight, ".vertical_weight"}}) {
+    CDR_RETURN_IF_ERROR(ValidateFinite(w, path + name));
+    if (w < 0) return Invalid(path + name, "negative weight");
+  }
+  return WeightedTransitionCost(modes, turn_weight, vertical_weight);
+}
+
+absl::StatusOr<Ownship> OwnshipFromProto(const v1::Ownship& p, int horizon) {
+  const std::string path = "encounter.ownship";
+  Ownship own;
+  CDR_ASSIGN_OR_RETURN(own.state, GaussianFromProto(p.state(), path + ".state"));
+  CDR_ASSIGN_OR_RETURN(own.modes, ModesFromProto(p.modes(), p.mode_preset(), v1::PAPER_HORIZONTAL,
+                                                 path));
+  own.noise = NoiseFromProto(p.process_noise());
+  CDR_ASSIGN_OR_RETURN(own.transition_cost,
+                       TransitionCostFromProto(p.transition_cost(), own.modes,
+                                               path + ".transition_cost"));
+  own.allowed_transitions.assign(p.allowed_transitions().begin(), p.allowed_transitions().end());
+  own.start_mode = ModeIndex(p.start_mode());
+  own.end_mode = p.has_end_mode() ? ModeIndex(p.end_mode()) : own.start_mode;
+  if (p.plan().empty()) {
+    own.plan.assign(horizon, own.start_mode);
+  } else {
+    own.plan.reserve(p.plan().size());
+    for (uint32_t m : p.plan()) own.plan.push_back(ModeIndex(m));
+  }
+  return own;
+}
+
+// Modes and transition probabilities of an intruder that is predicted here
+// (a `state` or `filter` estimate).
+absl::Status IntruderModelFromProto(const v1::Intruder& p, const std::string& path,
+                                    Intruder& out) {
+  CDR_ASSIGN_OR_RETURN(out.modes, ModesFromProto(p.modes(), p.mode_preset(),
+                                                 v1::INTRUDER_HORIZONTAL,
+                                                 path));
+  const size_t m = out.modes.size();
+  if (!p.transition_probabilities().empty()) {
+    out.transition_probabilities.assign(p.transition_probabilities().begin(),
+                                        p.transition_probabilities().end());
+  } else if (m == 3) {
+    out.transition_probabilities = DefaultTransitionProbabilities3();
+  } else {
+    return Invalid(path + ".transition_probabilities",
+                   absl::StrCat("required for M != 3 (the intruder has ", m, " modes)"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Intruder> IntruderFromProto(const v1::Intruder& p, int index) {
+  const std::string path = absl::StrCat("encounter.intruders[", index, "]");
+  Intruder in;
+  in.id = p.id();
+  in.noise = NoiseFromProto(p.process_noise());
+  switch (p.estimate_case()) {
+    case v1::Intruder::kState: {
+      CDR_RETURN_IF_ERROR(IntruderModelFromProto(p, path, in));
+      const int m = static_cast<int>(in.modes.size());
+      const std::string mu_path = path + ".initial_mode_probabilities";
+      std::vector<double> mu0;
+      if (p.initial_mode_probabilities().empty()) {
+        mu0 = DefaultInitialModeProbabilities(std::max(m, 1));
+      } else {
+        mu0.assign(p.initial_mode_probabilities().begin(), p.initial_mode_probabilities().end());
+        if (static_cast<int>(mu0.size()) != m)
+          return Invalid(mu_path, absl::StrCat(mu0.size(), " values, want one per mode (", m, ")"));
+      }
+      CDR_RETURN_IF_ERROR(ValidateProbabilities(mu0, mu_path));
+      CDR_ASSIGN_OR_RETURN(Gaussian g, GaussianFromProto(p.state(), path + ".state"));
+      CDR_RETURN_IF_ERROR(ValidateGaussian(g, path + ".state"));
+      for (int i = 0; i < m; ++i) in.filter.push_back(FilterComponent{i, mu0[i], g});
+      break;
+    }
+    case v1::Intruder::kFilter: {
+      CDR_RETURN_IF_ERROR(IntruderModelFromProto(p, path, in));
+      const auto& comps = p.filter().components();
+      in.filter.reserve(comps.size());
+      for (int k = 0; k < comps.size(); ++k) {
+        FilterComponent c;
+        c.mode = ModeIndex(comps[k].mode());
+        c.weight = comps[k].weight();
+        CDR_ASSIGN_OR_RETURN(c.state,
+                             GaussianFromProto(comps[k].state(),
+                                               absl::StrCat(path, ".filter.components[", k,
+                                                            "].state")));
+        in.filter.push_back(std::move(c));
+      }
+      break;
+    }
+    case v1::Intruder::kPredicted: {
+      const auto& steps = p.predicted().steps();
+      in.predicted.reserve(steps.size());
+      for (int n = 0; n < steps.size(); ++n) {
+        std::vector<PredictedComponent> mixture;
+        const auto& comps = steps[n].components();
+        mixture.reserve(comps.size());
+        for (int k = 0; k < comps.size(); ++k) {
+          PredictedComponent c;
+          c.weight = comps[k].weight();
+          CDR_ASSIGN_OR_RETURN(c.state,
+                               GaussianFromProto(comps[k].state(),
+                                                 absl::StrCat(path, ".predicted.steps[", n,
+                                                              "].components[", k, "].state")));
+          mixture.push_back(std::move(c));
+        }
+        in.predicted.push_back(std::move(mixture));
+      }
+      if (in.predicted.empty())
+        return Invalid(path + ".predicted.steps",
+                       "at least one step is needed (one per horizon step)");
+      break;
+    }
+    case v1::Intruder::ESTIMATE_NOT_SET:
+      return Invalid(path, "one of state, filter or predicted is required");
+  }
+  return in;
+}
+
+// ---------------------------------------------------------------- core -> wire
+
+void KinematicsToProto(const Vector5d& v, v1::Kinematics* k) {
+  k->set_x_m(v[kX]);
+  k->set_vx_mps(v[kVx]);
+  k->set_y_m(v[kY]);
+  k->set_vy_mps(v[kVy]);
+  k->set_z_m(v[kZ]);
+}
+
+const std::string& ModeName(const Encounter& e, int mode) {
+  static const std::string kUnknown = "?";
+  const auto& modes = e.ownship.modes;
+  return mode >= 0 && mode < static_cast<int>(modes.size()) ? modes[mode].name : kUnknown;
+}
+
+std::string IntruderId(const Encounter& e, size_t b) {
+  if (b < e.intruders.size() && !e.intruders[b].id.empty()) return e.intruders[b].id;
+  return absl::StrCat("B", b + 1);
+}
+
+v1::Termination TerminationToProto(Termination t) {
+  switch (t) {
+    case Termination::kNoConflict: return v1::NO_CONFLICT;
+    case Termination::kResolved: return v1::RESOLVED;
+    case Termination::kNoSafeManeuver: return v1::NO_SAFE_MANEUVER;
+    case Termination::kLimitReached: return v1::LIMIT_REACHED;
+  }
+  return v1::TERMINATION_UNSPECIFIED;
+}
+
+void TimingToProto(const Timing& t, v1::Timing* out) {
+  out->set_prediction_s(t.prediction_s);
+  out->set_detection_s(t.detection_s);
+  out->set_search_s(t.search_s);
+  out->set_total_s(t.total_s);
+}
+
+void EchoOptions(const ResolverOptions& options, v1::Diagnostics* d) {
+  d->set_samples(static_cast<uint32_t>(options.samples));
+  d->set_pc_threshold(options.pc_threshold);
+  d->set_seed(options.seed);
+}
+
+}  // namespace
+
+absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
+                                             const EncounterCaps& caps) {
+  Encounter e;
+  const v1::ProtectedZone& zone = proto.zone();
+  e.zone.horizontal_m = zone.has_horizontal_m() ? zone.horizontal_m() : kDefaultZoneHorizontalM;
+  e.zone.vertical_m = zone.has_vertical_m() ? zone.vertical_m() : kDefaultZoneVerticalM;
+  e.step_s = proto.has_step_s() ? proto.step_s() : kDefaultStepS;
+  if (proto.has_horizon_steps()) {
+    // Checked here because the default plan is allocated per step.
+    if (proto.horizon_steps() > static_cast<uint32_t>(std::max(caps.max_horizon_steps, 0)))
+      return Invalid("encounter.horizon_steps", absl::StrCat(proto.horizon_steps(),
+                                                             " exceeds the cap of ",
+                                                             caps.max_horizon_steps));
+    e.horizon_steps = static_cast<int>(proto.horizon_steps());
+  } else {
+    e.horizon_steps = kDefaultHorizonSteps;
+  }
+  CDR_ASSIGN_OR_RETURN(e.ownship, OwnshipFromProto(proto.ownship(), e.horizon_steps));
+  if (proto.intruders_size() > caps.max_intruders)
+    return Invalid("encounter.intruders", absl::StrCat(proto.intruders_size(),
+                                                       " intruders exceed the cap of ",
+                                                       caps.max_intruders));
+  e.intruders.reserve(proto.intruders_size());
+  for (int b = 0; b < proto.intruders_size(); ++b) {
+    CDR_ASSIGN_OR_RETURN(Intruder in, IntruderFromProto(proto.intruders(b), b));
+    e.intruders.push_back(std::move(in));
+  }
+  if (proto.has_next_waypoint()) {
+    const v1::Position& w = proto.next_waypoint();
+    e.next_waypoint = Vector3d(w.x_m(), w.y_m(), w.z_m());
+  }
+  return e;
+}
+
+absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
+                                                 const ResolverOptions& base) {
+  ResolverOptions o = base;
+  switch (proto.algorithm()) {
+    case v1::ALGORITHM_UNSPECIFIED:
+    case v1::BEST_FIRST: o.algorithm = Algorithm::kBestFirst; break;
+    case v1::CSLVA: o.algorithm = Algorithm::kCslva; break;
+    case v1::SLVA: o.algorithm = Algorithm::kSlva; break;
+    case v1::BRUTE: o.algorithm = Algorithm::kBruteForce; break;
+    default:
+      return Invalid("options.algorithm",
+                     absl::StrCat("unknown algorithm ", static_cast<int>(proto.algorithm())));
+  }
+  if (proto.has_samples()) {
+    if (proto.samples() > static_cast<uint32_t>(std::max(base.max_samples, 0)))
+      return Invalid("options.samples", absl::StrCat(proto.samples(), " is not in 1..",
+                                                     base.max_samples, " (the cap)"));
+    o.samples = static_cast<int>(proto.samples());
+  }
+  if (proto.has_pc_threshold()) o.pc_threshold = proto.pc_threshold();
+  o.seed = proto.seed();
+  // A request may tighten base's limits, never loosen them.
+  if (proto.has_max_search_depth())
+    o.limits.max_search_depth = std::min(proto.max_search_depth(), base.limits.max_search_depth);
+  if (proto.has_max_pc_checks())
+    o.limits.max_pc_checks = std::min(proto.max_pc_checks(), base.limits.max_pc_checks);
+  if (proto.has_max_nodes())
+    o.limits.max_nodes = std::min(proto.max_nodes(), base.limits.max_nodes);
+  if (proto.has_timeout_s()) {
+    const double t = proto.timeout_s();
+    if (!std::isfinite(t)) return Invalid("options.timeout_s", "not a finite number");
+    if (t < 0) return Invalid("options.timeout_s", "negative timeout");
+    o.limits.deadline = std::min(base.limits.deadline, absl::Now() + absl::Seconds(t));
+  }
+  CDR_RETURN_IF_ERROR(ValidateOptions(o));
+  return o;
+}
+
+v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& encounter) {
+  v1::PlanAssessment out;
+  for (int m : plan.modes) {
+    out.add_mode_indices(static_cast<uint32_t>(m));
+    out.add_mode_names(ModeName(encounter, m));
+  }
+  out.set_cost(plan.cost);
+  out.set_conflict(plan.pc.conflict);
+  out.set_max_pc(plan.pc.max_pc);
+  out.set_earliest_conflict_step(static_cast<uint32_t>(plan.pc.earliest_conflict_step_any));
+  for (size_t b = 0; b < plan.pc.pc.size(); ++b) {
+    v1::IntruderPc* in = out.add_intruders();
+    in->set_intruder_id(IntruderId(encounter, b));
+    double max_pc = 0.0;
+    for (double pc : plan.pc.pc[b]) {
+      in->add_pc(pc);
+      max_pc = std::max(max_pc, pc);
+    }
+    in->set_max_pc(max_pc);
+    if (b < plan.pc.earliest_conflict_step.size())
+      in->set_earliest_conflict_step(static_cast<uint32_t>(plan.pc.earliest_conflict_step[b]));
+  }
+  for (size_t n = 0; n < plan.track.size(); ++n) {
+    v1::TrackPoint* p = out.add_track();
+    p->set_step(static_cast<uint32_t>(n));
+    p->set_time_s(static_cast<double>(n) * encounter.step_s);
+    KinematicsToProto(plan.track[n].mean, p->mutable_mean());
+    KinematicsToProto(plan.track[n].covariance.diagonal().cwiseMax(0.0).cwiseSqrt(),
+                      p->mutable_std_dev());
+  }
+  return out;
+}
+
+v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& encounter,
+                                      const ResolverOptions& options) {
+  v1::ResolveResponse out;
+  out.set_termination(TerminationToProto(r.termination));
+  v1::Maneuver* m = out.mutable_maneuver();
+  for (int mode : r.maneuver.modes) {
+    m->add_mode_indices(static_cast<uint32_t>(mode));
+    m->add_mode_names(ModeName(encounter, mode));
+  }
+  m->set_cost(r.maneuver.cost);
+  m->set_safe(r.safe);
+  *out.mutable_current_plan() = PlanToProto(r.current_plan, encounter);
+  *out.mutable_maneuver_plan() = PlanToProto(r.maneuver, encounter);
+  if (r.guidance) {
+    v1::Guidance* g = out.mutable_guidance();
+    g->set_bearing_deg(r.guidance->bearing_deg);
+    g->set_distance_m(r.guidance->distance_m);
+    g->set_vertical_offset_m(r.guidance->vertical_offset_m);
+  }
+  v1::Diagnostics* d = out.mutable_diagnostics();
+  d->set_algorithm(AlgorithmName(r.algorithm));
+  d->set_search_depth(r.stats.search_depth);
+  d->set_paths_enumerated(r.stats.paths_enumerated);
+  d->set_paths_rejected_without_pc(r.stats.paths_rejected_without_pc);
+  d->set_pc_checks(r.stats.pc_checks);
+  d->set_nodes(r.stats.nodes);
+  if (r.termination == Termination::kLimitReached)
+    d->set_stop_reason(StopReasonName(r.stop_reason));
+  EchoOptions(options, d);
+  TimingToProto(r.timing, d->mutable_timing());
+  return out;
+}
+
+v1::DetectResponse DetectionToProto(const DetectionResult& detection, const Encounter& encounter,
+                                    const ResolverOptions& options) {
+  v1::DetectResponse out;
+  *out.mutable_current_plan() = PlanToProto(detection.current_plan, encounter);
+  v1::Diagnostics* d = out.mutable_diagnostics();
+  EchoOptions(options, d);
+  TimingToProto(detection.timing, d->mutable_timing());
+  return out;
+}
+
+}  // namespace cdr::api

@@ -1,0 +1,59 @@
+// Conversion between the wire schema (cdr::v1, proto/cdr/v1/cdr.proto) and the
+// core model, applying the documented defaults (api/defaults.h). Error
+// messages are "<field path>: <reason>" with the proto's snake_case field
+// names, as in core/validation (e.g.
+// "encounter.ownship.state.covariance.row_major: 24 values, want 25").
+// Conversion checks what it must to expand a field (sizes, enum values, the
+// caps that bound allocation); everything else is left to core validation,
+// which runs when the encounter is prepared.
+#ifndef CDR_API_CONVERT_H_
+#define CDR_API_CONVERT_H_
+
+#include "absl/status/statusor.h"
+#include "cdr/v1/cdr.pb.h"
+#include "core/model/encounter.h"
+#include "core/resolver/prepared_encounter.h"
+#include "core/resolver/resolver.h"
+
+namespace cdr::api {
+
+// The fully specified core encounter for a wire encounter: presets expanded,
+// defaults filled (zone 5000/1000 m, T = 5 s, N = 10, q = 5 / 1 m/s^2, eq. 20/22
+// costs, end mode = start mode, plan = start mode at every step, paper mu_0
+// and pi for 3-mode intruders), an intruder `state` expanded to one filter
+// component per mode weighted by mu_0. `caps` bounds what the conversion
+// allocates (horizon, intruder count) before core validation sees the rest.
+// Errors: kInvalidArgument naming the field.
+absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
+                                             const EncounterCaps& caps = {});
+
+// `base` with every option the request sets applied: algorithm (UNSPECIFIED =
+// best-first), samples, pc_threshold, seed, max_search_depth, max_pc_checks,
+// max_nodes, and timeout_s (deadline = now + timeout_s). The limits and the
+// deadline can only be tightened: each becomes the smaller of base's and the
+// request's. Caps and cancellation come from `base` only. The result passes
+// cdr::ValidateOptions.
+// Errors: kInvalidArgument naming the option (unknown algorithm, samples over
+// base.max_samples, negative or non-finite timeout_s).
+absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
+                                                 const ResolverOptions& base);
+
+// The wire response for a resolution of `encounter` under `options` (the
+// encounter and options it was computed from: mode names, intruder ids,
+// step length, diagnostics echo). Wall times go only to diagnostics.timing;
+// everything else is a pure function of the inputs.
+v1::ResolveResponse ResolutionToProto(const Resolution& resolution, const Encounter& encounter,
+                                      const ResolverOptions& options);
+
+// The wire response for a detection: the current plan's assessment and
+// diagnostics (no search runs, so algorithm and search counters stay empty).
+v1::DetectResponse DetectionToProto(const DetectionResult& detection, const Encounter& encounter,
+                                    const ResolverOptions& options);
+
+// The assessment of one plan: modes, cost (inf when not a trellis path),
+// conflict, PC per intruder and step, and the ownship track at steps 0..N.
+v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& encounter);
+
+}  // namespace cdr::api
+
+#endif  // CDR_API_CONVERT_H_

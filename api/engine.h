@@ -1,0 +1,30 @@
+// The request entry points: wire request in, wire response out, the engine
+// run in-process in between. The single code path shared by the CLI's
+// embedded mode and the gRPC/REST server.
+#ifndef CDR_API_ENGINE_H_
+#define CDR_API_ENGINE_H_
+
+#include "absl/status/statusor.h"
+#include "cdr/v1/cdr.pb.h"
+#include "core/resolver/prepared_encounter.h"
+
+namespace cdr::api {
+
+// Converts the request (defaults applied, `base` supplying the caps, limits,
+// cancellation and any option the request leaves out), runs cdr::Resolve and
+// converts the resolution back. Same request and base => same response apart
+// from diagnostics.timing.
+// Errors: kInvalidArgument naming the field for a malformed request (no
+// encounter, bad values, over a cap, unreachable end mode); other core errors
+// are passed through.
+absl::StatusOr<v1::ResolveResponse> ResolveRequestProto(const v1::ResolveRequest& request,
+                                                        const ResolverOptions& base = {});
+
+// As ResolveRequestProto, for conflict detection on the current plan
+// (cdr::Detect). The algorithm and search limits are accepted but unused.
+absl::StatusOr<v1::DetectResponse> DetectRequestProto(const v1::DetectRequest& request,
+                                                      const ResolverOptions& base = {});
+
+}  // namespace cdr::api
+
+#endif  // CDR_API_ENGINE_H_

@@ -1,0 +1,46 @@
+// Shared pieces of cdr-bench: timing helpers and the two reports.
+#ifndef CDR_BENCH_BENCH_H_
+#define CDR_BENCH_BENCH_H_
+
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace cdr::bench {
+
+inline double NowSeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+inline double Median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+struct TableOptions {
+  std::string scenario_dir;
+  int repeats = 15;              // timed runs per (scenario, algorithm), interleaved
+  double max_seconds_per_cell = 3.0;  // fewer repeats for slow cells (at least 3)
+  bool include_brute = false;
+  bool json = false;
+};
+
+// Runs every paper scenario with every algorithm; prints the markdown table
+// (or JSON). Returns a process exit code.
+int RunTable(const TableOptions& options);
+
+struct MicroOptions {
+  int samples = 1000;
+  bool json = false;
+};
+
+// PC-check kernel and estimator timings, and list-enumeration time per path
+// on the full 5-mode, N = 10 trellis. Returns a process exit code.
+int RunMicro(const MicroOptions& options);
+
+}  // namespace cdr::bench
+
+#endif  // CDR_BENCH_BENCH_H_

@@ -1,0 +1,30 @@
+// cdr-bench: `cdr-bench table` (default) reproduces the paper's Table IV for
+// our scenario files and algorithms; `cdr-bench micro` times the hot paths.
+#include <CLI/CLI.hpp>
+
+#include "bench/bench.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"cdr-bench: search and PC timings (medians of interleaved repeats)"};
+  app.require_subcommand(0, 1);
+  cdr::bench::TableOptions table;
+  table.scenario_dir = CDR_DEFAULT_SCENARIO_DIR;
+  cdr::bench::MicroOptions micro;
+  CLI::App* table_cmd = app.add_subcommand("table", "Table IV: every scenario x algorithm");
+  table_cmd->add_option("--scenarios", table.scenario_dir, "folder with the paper scenario files");
+  table_cmd->add_option("--repeats", table.repeats, "timed runs per cell")->check(CLI::PositiveNumber);
+  table_cmd->add_option("--max-seconds", table.max_seconds_per_cell,
+                        "time budget per cell (at least 3 runs)");
+  table_cmd->add_flag("--brute", table.include_brute, "also time brute force");
+  table_cmd->add_flag("--json", table.json, "JSON instead of markdown");
+  CLI::App* micro_cmd = app.add_subcommand("micro", "PC check and enumeration timings");
+  micro_cmd->add_option("--samples", micro.samples, "Monte Carlo samples R")->check(CLI::PositiveNumber);
+  micro_cmd->add_flag("--json", micro.json, "JSON instead of markdown");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  if (micro_cmd->parsed()) return cdr::bench::RunMicro(micro);
+  return cdr::bench::RunTable(table);
+}

@@ -1,0 +1,156 @@
+// cdr-cli: conflict detection and resolution of a request file.
+//
+//   cdr-cli detect  FILE.json [--seed N] [--samples R] [--json]
+//   cdr-cli resolve FILE.json [--algorithm best-first|cslva|slva|brute]
+//                             [--seed N] [--samples R] [--json]
+//
+// FILE is a ResolveRequest (or DetectRequest: same fields) in protobuf's JSON
+// mapping. Flags override the file's options. Without --server the engine
+// runs in-process. Output: a human report, or with --json only the response's
+// JSON mapping on stdout. Exit codes: 0 success; 2 bad usage or bad input
+// (unreadable file, bad JSON, invalid request; the message on stderr names
+// the field); 1 any other error.
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "api/engine.h"
+#include "api/json.h"
+#include "clients/cli/report.h"
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitBadInput = 2;
+
+struct Flags {
+  std::string file;
+  bool json = false;
+  std::string server;
+  std::string algorithm;
+  std::optional<uint64_t> seed;
+  std::optional<uint32_t> samples;
+};
+
+const std::map<std::string, cdr::v1::Algorithm>& Algorithms() {
+  static const auto* m = new std::map<std::string, cdr::v1::Algorithm>{
+      {"best-first", cdr::v1::BEST_FIRST},
+      {"cslva", cdr::v1::CSLVA},
+      {"slva", cdr::v1::SLVA},
+      {"brute", cdr::v1::BRUTE}};
+  return *m;
+}
+
+int Fail(int code, const std::string& message) {
+  std::cerr << "cdr-cli: " << message << "\n";
+  return code;
+}
+
+// Bad input (kInvalidArgument) exits 2, anything else 1.
+int FailStatus(const absl::Status& s) {
+  return Fail(s.code() == absl::StatusCode::kInvalidArgument ? kExitBadInput : kExitError,
+              std::string(s.message()));
+}
+
+absl::Status InFile(const std::string& file, const absl::Status& s) {
+  return absl::Status(s.code(), file + ": " + std::string(s.message()));
+}
+
+absl::StatusOr<std::string> ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    return absl::InvalidArgumentError(path + ": cannot read (" + std::strerror(errno) + ")");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return absl::InvalidArgumentError(path + ": read error");
+  return text.str();
+}
+
+void ApplyFlags(const Flags& f, cdr::v1::Options* options) {
+  if (!f.algorithm.empty()) options->set_algorithm(Algorithms().at(f.algorithm));
+  if (f.seed) options->set_seed(*f.seed);
+  if (f.samples) options->set_samples(*f.samples);
+}
+
+template <typename Request>
+absl::StatusOr<Request> LoadRequest(const Flags& f) {
+  const absl::StatusOr<std::string> text = ReadFile(f.file);
+  if (!text.ok()) return text.status();
+  Request request;
+  if (absl::Status s = cdr::api::JsonToMessage(*text, &request); !s.ok()) return InFile(f.file, s);
+  ApplyFlags(f, request.mutable_options());
+  return request;
+}
+
+int RunResolve(const Flags& f) {
+  const auto request = LoadRequest<cdr::v1::ResolveRequest>(f);
+  if (!request.ok()) return FailStatus(request.status());
+  const auto response = cdr::api::ResolveRequestProto(*request);
+  if (!response.ok()) return FailStatus(InFile(f.file, response.status()));
+  std::cout << (f.json ? cdr::api::MessageToJson(*response, true) + "\n"
+                       : cdr::cli::ResolveReport(*response));
+  return kExitOk;
+}
+
+int RunDetect(const Flags& f) {
+  const auto request = LoadRequest<cdr::v1::DetectRequest>(f);
+  if (!request.ok()) return FailStatus(request.status());
+  const auto response = cdr::api::DetectRequestProto(*request);
+  if (!response.ok()) return FailStatus(InFile(f.file, response.status()));
+  std::cout << (f.json ? cdr::api::MessageToJson(*response, true) + "\n"
+                       : cdr::cli::DetectReport(*response));
+  return kExitOk;
+}
+
+void AddCommonFlags(CLI::App* cmd, Flags& f) {
+  cmd->add_option("FILE", f.file, "request file (ResolveRequest JSON)")->required();
+  cmd->add_flag("--json", f.json, "print only the response as JSON (protobuf JSON mapping)");
+  cmd->add_option("--seed", f.seed, "seed of all random draws (overrides the file)");
+  cmd->add_option("--samples", f.samples, "Monte Carlo samples R per PC (overrides the file)");
+  cmd->add_option("--server", f.server, "HOST:PORT of a cdr-server (not available yet)");
+}
+
+int Main(int argc, char** argv) {
+  CLI::App app{"cdr-cli: probabilistic conflict detection and resolution"};
+  app.require_subcommand(1);
+  Flags f;
+  CLI::App* detect = app.add_subcommand("detect", "conflict detection on the current plan");
+  AddCommonFlags(detect, f);
+  CLI::App* resolve = app.add_subcommand("resolve", "detection, then resolution on conflict");
+  AddCommonFlags(resolve, f);
+  std::vector<std::string> names;
+  for (const auto& [name, value] : Algorithms()) names.push_back(name);
+  resolve->add_option("--algorithm", f.algorithm, "search algorithm (default best-first)")
+      ->check(CLI::IsMember(names));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help or the usage error
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (!f.server.empty())
+    return Fail(kExitBadInput,
+                "--server needs cdr-server (not built yet); omit it to run the embedded engine");
+  return resolve->parsed() ? RunResolve(f) : RunDetect(f);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return Main(argc, argv);
+  } catch (const std::exception& e) {
+    return Fail(kExitError, std::string("internal error: ") + e.what());
+  }
+}

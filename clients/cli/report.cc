@@ -1,0 +1,205 @@
+#include "clients/cli/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "clients/cli/table.h"
+
+namespace cdr::cli {
+namespace {
+
+using Align = TextTable::Align;
+
+std::string FormatCost(double cost) {
+  if (!std::isfinite(cost)) return "inf (not a trellis path)";
+  return absl::StrFormat("%g", cost);
+}
+
+std::string Ms(double seconds) { return absl::StrFormat("%.3f", seconds * 1e3); }
+
+// "CT+2 steps 1-3, CV steps 4-10": the plan as runs of equal modes.
+std::string ModeRuns(const v1::PlanAssessment& plan) {
+  std::vector<std::string> runs;
+  const int n = plan.mode_names_size();
+  for (int begin = 0; begin < n;) {
+    int end = begin;
+    while (end + 1 < n && plan.mode_indices(end + 1) == plan.mode_indices(begin)) ++end;
+    runs.push_back(begin == end ? absl::StrCat(plan.mode_names(begin), " step ", begin + 1)
+                                : absl::StrCat(plan.mode_names(begin), " steps ", begin + 1, "-",
+                                               end + 1));
+    begin = end + 1;
+  }
+  return runs.empty() ? "(empty)" : absl::StrJoin(runs, ", ");
+}
+
+// "cost 4, max PC 0.043, conflict from step 8".
+std::string PlanSummary(const v1::PlanAssessment& plan) {
+  std::string out = absl::StrCat("cost ", FormatCost(plan.cost()), ", max PC ",
+                                 FormatPc(plan.max_pc(), false), ", ");
+  if (plan.conflict())
+    absl::StrAppend(&out, "CONFLICT from step ", plan.earliest_conflict_step());
+  else
+    absl::StrAppend(&out, "no conflict");
+  return out;
+}
+
+// Step x (mode, ownship position, PC of each intruder), steps 0..N.
+std::string PlanTable(const v1::PlanAssessment& plan, double threshold) {
+  TextTable t;
+  t.AddColumn("step", Align::kRight);
+  t.AddColumn("t (s)", Align::kRight);
+  t.AddColumn("mode", Align::kLeft);
+  t.AddColumn("x (m)", Align::kRight);
+  t.AddColumn("y (m)", Align::kRight);
+  t.AddColumn("z (m)", Align::kRight);
+  for (const v1::IntruderPc& in : plan.intruders()) t.AddColumn(in.intruder_id(), Align::kRight);
+  const int steps = std::max(plan.mode_indices_size(), plan.track_size() - 1);
+  for (int n = 0; n <= steps; ++n) {
+    std::vector<std::string> row{absl::StrCat(n)};
+    if (n < plan.track_size()) {
+      const v1::TrackPoint& p = plan.track(n);
+      row.push_back(absl::StrFormat("%g", p.time_s()));
+      row.push_back(n == 0 ? "start" : n <= plan.mode_names_size() ? plan.mode_names(n - 1) : "");
+      row.push_back(absl::StrFormat("%.0f", p.mean().x_m()));
+      row.push_back(absl::StrFormat("%.0f", p.mean().y_m()));
+      row.push_back(absl::StrFormat("%.0f", p.mean().z_m()));
+    } else {
+      row.insert(row.end(), {"", n <= plan.mode_names_size() ? plan.mode_names(n - 1) : "", "",
+                             "", ""});
+    }
+    for (const v1::IntruderPc& in : plan.intruders()) {
+      if (n == 0 || n > in.pc_size()) {
+        row.push_back("");
+      } else {
+        const double pc = in.pc(n - 1);
+        const bool conflict = pc >= threshold;
+        row.push_back(FormatPc(pc, conflict) + (conflict ? "" : " "));  // digits aligned
+      }
+    }
+    t.AddRow(std::move(row));
+  }
+  return t.Render("  ");
+}
+
+std::string TerminationLine(const v1::ResolveResponse& r) {
+  const std::string name = v1::Termination_Name(r.termination());
+  switch (r.termination()) {
+    case v1::NO_CONFLICT:
+      return name + " - the current plan is conflict-free; keep it";
+    case v1::RESOLVED:
+      return name + " - the cheapest conflict-free maneuver was found";
+    case v1::NO_SAFE_MANEUVER:
+      return name + " - every maneuver conflicts; the least-risk candidate is shown, UNSAFE";
+    case v1::LIMIT_REACHED:
+      return absl::StrCat(name, " (", r.diagnostics().stop_reason(),
+                          ") - the search stopped early; the least-risk candidate is shown, "
+                          "UNSAFE");
+    default:
+      return name;
+  }
+}
+
+// "  key ........ value" lines under a title.
+class KeyValues {
+ public:
+  explicit KeyValues(std::string title) : out_(std::move(title) + "\n") {}
+  void Add(const std::string& key, const std::string& value) {
+    absl::StrAppend(&out_, absl::StrFormat("  %-27s %s\n", key, value));
+  }
+  const std::string& str() const { return out_; }
+
+ private:
+  std::string out_;
+};
+
+std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
+  KeyValues kv("Diagnostics");
+  if (searched) {
+    kv.Add("algorithm", d.algorithm());
+    kv.Add("search depth", absl::StrCat(d.search_depth()));
+    kv.Add("paths enumerated", absl::StrCat(d.paths_enumerated()));
+    kv.Add("paths rejected without PC", absl::StrCat(d.paths_rejected_without_pc()));
+    kv.Add("PC checks", absl::StrCat(d.pc_checks()));
+    kv.Add("nodes", absl::StrCat(d.nodes()));
+    if (!d.stop_reason().empty()) kv.Add("stop reason", d.stop_reason());
+  }
+  kv.Add("samples R", absl::StrCat(d.samples()));
+  kv.Add("PC threshold", absl::StrFormat("%g", d.pc_threshold()));
+  kv.Add("seed", absl::StrCat(d.seed()));
+  const v1::Timing& t = d.timing();
+  std::string timing = absl::StrCat("prediction ", Ms(t.prediction_s()), ", detection ",
+                                    Ms(t.detection_s()));
+  if (searched) absl::StrAppend(&timing, ", search ", Ms(t.search_s()));
+  absl::StrAppend(&timing, ", total ", Ms(t.total_s()));
+  kv.Add("wall time (ms)", timing);
+  return kv.str();
+}
+
+std::string Legend(double threshold) {
+  return absl::StrFormat("  (* = PC >= %g)\n", threshold);
+}
+
+}  // namespace
+
+std::string FormatPc(double pc, bool conflict) {
+  return absl::StrFormat("%.3f", pc) + (conflict ? "*" : "");
+}
+
+std::string ResolveReport(const v1::ResolveResponse& r) {
+  const double threshold = r.diagnostics().pc_threshold();
+  const bool searched = r.termination() != v1::NO_CONFLICT;
+  std::string out = absl::StrCat("Termination: ", TerminationLine(r), "\n\n");
+
+  const v1::Maneuver& m = r.maneuver();
+  absl::StrAppend(&out, "Maneuver: ",
+                  searched ? ModeRuns(r.maneuver_plan()) : "keep the current plan",
+                  "\n  cost ", FormatCost(m.cost()), ", max PC ",
+                  FormatPc(r.maneuver_plan().max_pc(), false), ", ",
+                  m.safe() ? "safe" : "NOT SAFE", "\n\n");
+
+  absl::StrAppend(&out, "Current plan: ", ModeRuns(r.current_plan()), "\n  ",
+                  PlanSummary(r.current_plan()), "\n", Legend(threshold),
+                  PlanTable(r.current_plan(), threshold), "\n");
+  const bool same_plan = r.maneuver_plan().mode_indices().size() ==
+                             r.current_plan().mode_indices().size() &&
+                         std::equal(r.maneuver_plan().mode_indices().begin(),
+                                    r.maneuver_plan().mode_indices().end(),
+                                    r.current_plan().mode_indices().begin());
+  if (searched && same_plan) {
+    absl::StrAppend(&out, "New plan: the current plan\n\n");
+  } else if (searched) {
+    absl::StrAppend(&out, "New plan: ", ModeRuns(r.maneuver_plan()), "\n  ",
+                    PlanSummary(r.maneuver_plan()), "\n", Legend(threshold),
+                    PlanTable(r.maneuver_plan(), threshold), "\n");
+  }
+  absl::StrAppend(&out, DiagnosticsBlock(r.diagnostics(), searched));
+  if (r.has_guidance()) {
+    const v1::Guidance& g = r.guidance();
+    absl::StrAppend(&out, "\nGuidance to the next waypoint (from the step-N position): bearing ",
+                    absl::StrFormat("%.1f", g.bearing_deg()), " deg, distance ",
+                    absl::StrFormat("%.0f", g.distance_m()), " m, vertical offset ",
+                    absl::StrFormat("%+.0f", g.vertical_offset_m()), " m\n");
+  }
+  return out;
+}
+
+std::string DetectReport(const v1::DetectResponse& r) {
+  const double threshold = r.diagnostics().pc_threshold();
+  const v1::PlanAssessment& plan = r.current_plan();
+  std::string out = absl::StrCat(
+      "Detection: ",
+      plan.conflict() ? absl::StrCat("CONFLICT from step ", plan.earliest_conflict_step())
+                      : "no conflict on the current plan",
+      "\n\n");
+  absl::StrAppend(&out, "Current plan: ", ModeRuns(plan), "\n  ", PlanSummary(plan), "\n",
+                  Legend(threshold), PlanTable(plan, threshold), "\n",
+                  DiagnosticsBlock(r.diagnostics(), /*searched=*/false));
+  return out;
+}
+
+}  // namespace cdr::cli

@@ -1,0 +1,24 @@
+// The human-readable report of a response, as cdr-cli prints it: outcome,
+// maneuver, per-step PC tables of the current and the new plan, diagnostics
+// and guidance. Pure formatting of the wire messages.
+#ifndef CDR_CLIENTS_CLI_REPORT_H_
+#define CDR_CLIENTS_CLI_REPORT_H_
+
+#include <string>
+
+#include "cdr/v1/cdr.pb.h"
+
+namespace cdr::cli {
+
+// PC with three decimals, "0.000" / "0.012"; `conflict` appends a '*'.
+std::string FormatPc(double pc, bool conflict);
+
+// The report of a resolution (ends with '\n').
+std::string ResolveReport(const v1::ResolveResponse& response);
+
+// The report of a detection on the current plan (ends with '\n').
+std::string DetectReport(const v1::DetectResponse& response);
+
+}  // namespace cdr::cli
+
+#endif  // CDR_CLIENTS_CLI_REPORT_H_

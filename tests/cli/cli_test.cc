@@ -1,0 +1,158 @@
+// Runs the built cdr-cli on request files written by the test.
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "api/json.h"
+#include "tests/api/test_requests.h"
+#include "tests/testing/status_matchers.h"
+
+namespace {
+
+using ::cdr::testing::IsOk;
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+using ::testing::Not;
+
+struct CliRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class CliEndToEnd : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    char tmpl[] = "/tmp/cdr_cli_test_XXXXXX";
+    ASSERT_NE(::mkdtemp(tmpl), nullptr);
+    dir_ = tmpl;
+  }
+  void TearDown() override { std::system(("rm -rf '" + dir_ + "'").c_str()); }
+
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = dir_ + "/" + name;
+    std::ofstream(path) << text;
+    return path;
+  }
+
+  // Runs `cdr-cli <args>`, capturing stdout, stderr and the exit code.
+  CliRun Cli(const std::string& args) {
+    const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
+    const std::string cmd =
+        std::string("'") + CDR_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
+    const int status = std::system(cmd.c_str());
+    CliRun r;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadAll(out);
+    r.err = ReadAll(err);
+    return r;
+  }
+
+  std::string GoodRequestFile() {
+    return Write("good.json", cdr::api::MessageToJson(cdr::testing::SmallHeadOnRequest(), true));
+  }
+
+  std::string dir_;
+};
+
+TEST_F(CliEndToEnd, InvalidFieldExitsTwoAndStderrNamesTheField) {
+  const std::string file = Write(
+      "bad.json",
+      R"({"encounter": {"ownship": {"state": {"covariance": {"rowMajor": [1, 2, 3]}}}}})");
+  const CliRun r = Cli("resolve " + file);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("encounter.ownship.state.covariance.row_major"));
+  EXPECT_THAT(r.out, IsEmpty());
+}
+
+TEST_F(CliEndToEnd, ValidationErrorExitsTwoAndNamesThePath) {
+  const std::string file = Write(
+      "nan.json", R"({"encounter": {"ownship": {"state": {"mean": {"xM": "NaN"}}}}})");
+  const CliRun r = Cli("detect " + file + " --json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("encounter.ownship.state.mean"));
+  EXPECT_THAT(r.out, IsEmpty());
+}
+
+TEST_F(CliEndToEnd, MalformedJsonUnknownFieldAndMissingFileExitTwo) {
+  CliRun r = Cli("resolve " + Write("broken.json", "{\"encounter\": "));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("broken.json"));
+  r = Cli("resolve " + Write("unknown.json", R"({"encounter": {"ownshp": {}}})"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("ownshp"));
+  r = Cli("resolve " + dir_ + "/missing.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("missing.json"));
+}
+
+TEST_F(CliEndToEnd, ResolveJsonPrintsOnlyTheResponse) {
+  const CliRun r = Cli("resolve " + GoodRequestFile() + " --json --algorithm cslva --seed 0");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("\"termination\""));
+  cdr::v1::ResolveResponse response;
+  ASSERT_THAT(cdr::api::JsonToMessage(r.out, &response), IsOk());
+  EXPECT_EQ(response.termination(), cdr::v1::RESOLVED);
+  EXPECT_EQ(response.diagnostics().algorithm(), "cslva");
+}
+
+TEST_F(CliEndToEnd, FlagsOverrideTheFileOptions) {
+  const CliRun r = Cli("resolve " + GoodRequestFile() + " --json --samples 200 --seed 7");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  cdr::v1::ResolveResponse response;
+  ASSERT_THAT(cdr::api::JsonToMessage(r.out, &response), IsOk());
+  EXPECT_EQ(response.diagnostics().samples(), 200u);
+  EXPECT_EQ(response.diagnostics().seed(), 7u);
+}
+
+TEST_F(CliEndToEnd, DetectJsonParsesAsADetectResponse) {
+  const CliRun r = Cli("detect " + GoodRequestFile() + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  cdr::v1::DetectResponse response;
+  ASSERT_THAT(cdr::api::JsonToMessage(r.out, &response), IsOk());
+  EXPECT_TRUE(response.current_plan().conflict());
+}
+
+TEST_F(CliEndToEnd, HumanReportShowsOutcomeTablesAndDiagnostics) {
+  const CliRun r = Cli("resolve " + GoodRequestFile());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("Termination: RESOLVED"));
+  EXPECT_THAT(r.out, HasSubstr("Current plan"));
+  EXPECT_THAT(r.out, HasSubstr("New plan"));
+  EXPECT_THAT(r.out, HasSubstr("HEAD-ON"));
+  EXPECT_THAT(r.out, HasSubstr("*"));  // the current plan's conflict
+  EXPECT_THAT(r.out, HasSubstr("PC checks"));
+  EXPECT_THAT(r.out, HasSubstr("paths rejected without PC"));
+  EXPECT_THAT(r.err, IsEmpty());
+}
+
+TEST_F(CliEndToEnd, ServerFlagIsNotAvailableYet) {
+  const CliRun r = Cli("resolve " + GoodRequestFile() + " --server localhost:50051");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_THAT(r.err, HasSubstr("--server needs cdr-server (not built yet)"));
+  EXPECT_THAT(r.out, IsEmpty());
+}
+
+TEST_F(CliEndToEnd, UsageErrorsExitTwo) {
+  EXPECT_EQ(Cli("").exit_code, 2);
+  EXPECT_EQ(Cli("resolve " + GoodRequestFile() + " --algorithm fastest").exit_code, 2);
+  EXPECT_EQ(Cli("frobnicate").exit_code, 2);
+  const CliRun help = Cli("--help");
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, Not(IsEmpty()));
+}
+
+}  // namespace

@@ -1,0 +1,5 @@
+cdr_cc_test(NAME scenario_test SRCS paper_scenarios_test.cc DEPS cdr::api cdr::testing)
+target_compile_definitions(scenario_test PRIVATE
+  CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>"
+  CDR_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/clients/scenarios/paper")
+add_dependencies(scenario_test cdr-cli)
