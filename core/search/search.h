@@ -64,9 +64,12 @@ struct SearchStats {
 struct SearchResult {
   Termination termination = Termination::kNoSafeManeuver;
   StopReason stop_reason = StopReason::kNone;
-  // kResolved: the answer. Otherwise the least-risk candidate seen (lowest PC
-  // at its first conflict; ties: later conflict step, then search order),
-  // not safe. Modes m_1..m_N.
+  // kResolved: the answer. Otherwise the least-risk candidate seen, not safe:
+  // of the 8 conflicting paths seen with the lowest PC at their first conflict
+  // (ties: later conflict step, then search order), the one with the lowest
+  // max PC over all intruders and steps (ties: the earlier of the 8). Every
+  // algorithm sees the same first-conflict prefixes in the same order, so for
+  // NO_SAFE_MANEUVER all return the same candidate. Modes m_1..m_N.
   std::vector<int> path;
   Cost cost = 0;
   bool safe = false;

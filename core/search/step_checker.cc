@@ -1,5 +1,7 @@
 #include "core/search/step_checker.h"
 
+#include <algorithm>
+
 #include "core/motion/mode_dynamics.h"
 
 namespace cdr {
@@ -12,9 +14,10 @@ StepChecker::Outcome StepChecker::Check(int step, const OwnshipPosition& own) {
   const int intruders = problem_.pc->num_intruders();
   for (int b = 0; b < intruders; ++b) {
     ++pc_checks_;
-    // Once a candidate exists, a conflict whose PC exceeds it cannot replace
-    // it: the estimator may stop counting there.
-    const PcResult r = problem_.pc->Evaluate(b, step, own, has_candidate_ ? candidate_pc_ : 2.0);
+    // Once the candidate list is full, a conflict whose PC exceeds its worst
+    // entry cannot enter it: the estimator may stop counting there.
+    const double stop_above = candidates_.size() == kCandidates ? candidates_.back().pc : 2.0;
+    const PcResult r = problem_.pc->Evaluate(b, step, own, stop_above);
     if (r.conflict) {  // eq. 16 violated
       out.conflict = true;
       out.intruder = b;
@@ -63,6 +66,26 @@ bool StepChecker::LimitReached(std::size_t nodes) {
   return stop_reason_ != StopReason::kNone;
 }
 
+std::vector<int> StepChecker::LeastRiskCandidate() const {
+  const std::vector<int>* best = nullptr;
+  double best_max_pc = 2.0;
+  for (const Candidate& c : candidates_) {
+    double max_pc = 0.0;
+    Gaussian g = *problem_.ownship;
+    for (std::size_t n = 1; n <= c.path.size(); ++n) {
+      g = Step(g, c.path[n - 1]);
+      const OwnshipPosition own = OwnshipPositionOf(g);
+      for (int b = 0; b < problem_.pc->num_intruders(); ++b)
+        max_pc = std::max(max_pc, problem_.pc->Evaluate(b, static_cast<int>(n), own).pc);
+    }
+    if (max_pc < best_max_pc) {
+      best_max_pc = max_pc;
+      best = &c.path;
+    }
+  }
+  return best != nullptr ? *best : std::vector<int>{};
+}
+
 void FinishResolved(const Trellis& trellis, std::vector<int> path, SearchResult* result) {
   result->termination = Termination::kResolved;
   result->stop_reason = StopReason::kNone;
@@ -76,7 +99,8 @@ void FinishUnsafe(const Trellis& trellis, const StepChecker& checker, StopReason
   result->termination =
       reason == StopReason::kNone ? Termination::kNoSafeManeuver : Termination::kLimitReached;
   result->stop_reason = reason;
-  result->path = checker.has_candidate() ? checker.candidate() : trellis.BestPath();
+  result->path = checker.LeastRiskCandidate();
+  if (result->path.empty()) result->path = trellis.BestPath();
   result->cost = trellis.PathCost(result->path);
   result->safe = false;
 }

@@ -4,6 +4,7 @@
 #ifndef CDR_CORE_SEARCH_STEP_CHECKER_H_
 #define CDR_CORE_SEARCH_STEP_CHECKER_H_
 
+#include <algorithm>
 #include <vector>
 
 #include "core/common/chunked_vector.h"
@@ -37,20 +38,29 @@ class StepChecker {
   bool LimitReached(std::size_t nodes);
   StopReason stop_reason() const { return stop_reason_; }
 
-  // Records a conflicting path candidate. `path` is called only when the
-  // candidate is better than the best so far.
+  // Records a conflicting path: the search keeps the kCandidates best by
+  // (PC at the first conflict ascending, conflict step descending, order
+  // seen), one per first-conflict prefix (slva and brute force meet the same
+  // prefix again on later paths). `path` is called only when the path may
+  // enter the list.
   template <typename PathFn>
   void NoteConflict(const Outcome& outcome, int step, PathFn path) {
-    if (!has_candidate_ || outcome.pc < candidate_pc_ ||
-        (outcome.pc == candidate_pc_ && step > candidate_step_)) {
-      has_candidate_ = true;
-      candidate_pc_ = outcome.pc;
-      candidate_step_ = step;
-      candidate_ = path();
-    }
+    std::size_t i = 0;
+    while (i < candidates_.size() && !Better(outcome.pc, step, candidates_[i])) ++i;
+    if (i >= kCandidates) return;
+    std::vector<int> modes = path();
+    for (std::size_t k = 0; k < i; ++k)
+      if (SamePrefix(candidates_[k], step, modes)) return;
+    candidates_.insert(candidates_.begin() + i, Candidate{outcome.pc, step, std::move(modes)});
+    if (candidates_.size() > kCandidates) candidates_.pop_back();
   }
-  bool has_candidate() const { return has_candidate_; }
-  const std::vector<int>& candidate() const { return candidate_; }
+  // The least-risk candidate: of the kept conflicting paths, the one with the
+  // lowest max PC over all intruders and steps (ties: the better-ranked kept
+  // path). Empty when no conflict was seen. The full PC evaluations made here
+  // are evidence, not counted as PC checks.
+  std::vector<int> LeastRiskCandidate() const;
+
+  static constexpr std::size_t kCandidates = 8;
 
   uint64_t pc_checks() const { return pc_checks_; }
   const SearchProblem& problem() const { return problem_; }
@@ -66,10 +76,18 @@ class StepChecker {
   uint64_t pc_checks_ = 0;
   uint64_t calls_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
-  bool has_candidate_ = false;
-  double candidate_pc_ = 0.0;
-  int candidate_step_ = 0;
-  std::vector<int> candidate_;
+  struct Candidate {
+    double pc;  // at the first conflict
+    int step;   // the first conflict step
+    std::vector<int> path;
+  };
+  static bool Better(double pc, int step, const Candidate& c) {
+    return pc < c.pc || (pc == c.pc && step > c.step);
+  }
+  static bool SamePrefix(const Candidate& c, int step, const std::vector<int>& modes) {
+    return c.step == step && std::equal(modes.begin(), modes.begin() + step, c.path.begin());
+  }
+  std::vector<Candidate> candidates_;  // best first, at most kCandidates
 };
 
 // Shared ending of a search: fills termination, path and cost.

@@ -6,6 +6,7 @@
 #ifndef CDR_TESTS_CORE_SEARCH_SEARCH_ORACLE_H_
 #define CDR_TESTS_CORE_SEARCH_SEARCH_ORACLE_H_
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
 #include <functional>
@@ -45,9 +46,15 @@ inline OracleAnswer RunOracle(const std::vector<RankedPath>& order, int intruder
   OracleAnswer out;
   // Prefix (as a mode vector) -> feasible? for prefixes already checked.
   std::map<std::vector<int>, bool> known;
-  bool have_candidate = false;
-  double cand_pc = 0;
-  int cand_step = 0;
+  // The 8 best conflicting paths by (PC at the first conflict asc, step desc,
+  // rank), then the lowest full max PC among them (search.h).
+  struct Cand {
+    double pc;
+    int step;
+    size_t k;
+    double max_pc;
+  };
+  std::vector<Cand> cands;
   for (size_t k = 0; k < order.size(); ++k) {
     const std::vector<int>& p = order[k].modes;
     const int n_steps = static_cast<int>(p.size());
@@ -90,13 +97,28 @@ inline OracleAnswer RunOracle(const std::vector<RankedPath>& order, int intruder
     if (rejected) ++out.rejected_without_pc;
     out.conflicting_ranks.push_back(k + 1);
     const double pc = t.pc[fc_b][fc_step - 1];
-    if (!have_candidate || pc < cand_pc || (pc == cand_pc && fc_step > cand_step)) {
-      have_candidate = true;
-      cand_pc = pc;
-      cand_step = fc_step;
-      out.path = p;
-      out.cost = order[k].cost;
+    double max_pc = 0;
+    for (const auto& row : t.pc)
+      for (double v : row) max_pc = std::max(max_pc, v);
+    size_t i = 0;
+    while (i < cands.size() &&
+           !(pc < cands[i].pc || (pc == cands[i].pc && fc_step > cands[i].step)))
+      ++i;
+    bool seen_prefix = false;  // one candidate per first-conflict prefix
+    for (size_t j = 0; j < i; ++j)
+      seen_prefix |= cands[j].step == fc_step &&
+                     std::equal(p.begin(), p.begin() + fc_step, order[cands[j].k].modes.begin());
+    if (i < 8 && !seen_prefix) {
+      cands.insert(cands.begin() + i, Cand{pc, fc_step, k, max_pc});
+      if (cands.size() > 8) cands.pop_back();
     }
+  }
+  const Cand* best = nullptr;
+  for (const Cand& c : cands)
+    if (best == nullptr || c.max_pc < best->max_pc) best = &c;
+  if (best != nullptr) {
+    out.path = order[best->k].modes;
+    out.cost = order[best->k].cost;
   }
   out.depth = order.size();
   return out;
