@@ -8,6 +8,7 @@
 #ifndef CDR_CORE_COMMON_LINALG_H_
 #define CDR_CORE_COMMON_LINALG_H_
 
+#include <algorithm>
 #include <cmath>
 
 #include <Eigen/Core>
@@ -63,6 +64,27 @@ Eigen::Matrix<double, N, N> LowerFactorPsd(const Eigen::Matrix<double, N, N>& p)
       l(i, j) = s / ljj;
     }
   }
+  return l;
+}
+
+// LowerFactorPsd for 3 x 3, written out (it runs once per checked prefix).
+template <>
+inline Eigen::Matrix<double, 3, 3> LowerFactorPsd<3>(const Eigen::Matrix<double, 3, 3>& p) {
+  Eigen::Matrix<double, 3, 3> l = Eigen::Matrix<double, 3, 3>::Zero();
+  const double scale = std::max({std::abs(p(0, 0)), std::abs(p(1, 1)), std::abs(p(2, 2))});
+  const double tiny = 1e-13 * (scale > 0 ? scale : 1.0);
+  if (p(0, 0) > tiny) {
+    l(0, 0) = std::sqrt(p(0, 0));
+    l(1, 0) = p(1, 0) / l(0, 0);
+    l(2, 0) = p(2, 0) / l(0, 0);
+  }
+  const double d1 = p(1, 1) - l(1, 0) * l(1, 0);
+  if (d1 > tiny) {
+    l(1, 1) = std::sqrt(d1);
+    l(2, 1) = (p(2, 1) - l(2, 0) * l(1, 0)) / l(1, 1);
+  }
+  const double d2 = p(2, 2) - l(2, 0) * l(2, 0) - l(2, 1) * l(2, 1);
+  if (d2 > tiny) l(2, 2) = std::sqrt(d2);
   return l;
 }
 

@@ -57,23 +57,44 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
       block.box_min = Vector3d::Constant(std::numeric_limits<double>::infinity());
       block.box_max = -block.box_min;
       block.max_normal_norm = 0.0;
+      // Scaled samples with their ownship normals, sorted along the widest axis.
+      struct Sample {
+        Vector3d p;
+        float u[3];
+      };
+      std::vector<Sample> samples(e->samples_);
+      Vector3d lo = Vector3d::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
       for (int r = 0; r < e->samples_; ++r) {
-        const Vector3d p = cloud.At(n, r).cwiseProduct(e->scale_) - block.reference;
+        samples[r].p = cloud.At(n, r).cwiseProduct(e->scale_) - block.reference;
+        const std::size_t d = draws.Index(n, r);
+        for (int k = 0; k < 3; ++k) samples[r].u[k] = draws.ownship_normal[k][d];
+        lo = lo.cwiseMin(samples[r].p);
+        hi = hi.cwiseMax(samples[r].p);
+      }
+      int axis = 0;
+      if (e->samples_ > 0) (hi - lo).maxCoeff(&axis);
+      block.sort_axis = axis;
+      std::stable_sort(samples.begin(), samples.end(), [axis](const Sample& a, const Sample& b) {
+        return a.p[axis] < b.p[axis];
+      });
+      for (double& m : block.max_abs_normal) m = 0.0;
+      for (int r = 0; r < e->samples_; ++r) {
         const std::size_t i = block.offset + r;
-        e->bx_[i] = static_cast<float>(p[0]);
-        e->by_[i] = static_cast<float>(p[1]);
-        e->bz_[i] = static_cast<float>(p[2]);
+        e->bx_[i] = static_cast<float>(samples[r].p[0]);
+        e->by_[i] = static_cast<float>(samples[r].p[1]);
+        e->bz_[i] = static_cast<float>(samples[r].p[2]);
         const Vector3d pf(e->bx_[i], e->by_[i], e->bz_[i]);
         block.box_min = block.box_min.cwiseMin(pf);
         block.box_max = block.box_max.cwiseMax(pf);
-        const std::size_t d = draws.Index(n, r);
-        e->u0_[i] = draws.ownship_normal[0][d];
-        e->u1_[i] = draws.ownship_normal[1][d];
-        e->u2_[i] = draws.ownship_normal[2][d];
+        e->u0_[i] = samples[r].u[0];
+        e->u1_[i] = samples[r].u[1];
+        e->u2_[i] = samples[r].u[2];
         const double norm = std::sqrt(double(e->u0_[i]) * e->u0_[i] +
                                       double(e->u1_[i]) * e->u1_[i] +
                                       double(e->u2_[i]) * e->u2_[i]);
         block.max_normal_norm = std::max(block.max_normal_norm, norm);
+        for (int k = 0; k < 3; ++k)
+          block.max_abs_normal[k] = std::max(block.max_abs_normal[k], std::abs(double(samples[r].u[k])));
       }
       for (std::size_t r = e->samples_; r < e->padded_; ++r) {
         e->bx_[block.offset + r] = kFar;
@@ -89,23 +110,51 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
 int MonteCarloPcEstimator::CountHitsAt(int intruder, int step, const OwnshipPosition& own,
                                        int stop_at) const {
   const Block& block = BlockAt(intruder, step);
-  const Vector3d c = own.mean.cwiseProduct(scale_) - block.reference;
-  const Matrix3d l = scale_.asDiagonal() * own.factor;
+  // Scaled ownship mean (relative to the block's reference) and factor,
+  // written out: this runs once per PC check.
+  const double c0 = own.mean[0] * scale_[0] - block.reference[0];
+  const double c1 = own.mean[1] * scale_[1] - block.reference[1];
+  const double c2 = own.mean[2] * scale_[2] - block.reference[2];
+  const Matrix3d& f = own.factor;
+  const double l00 = scale_[0] * f(0, 0);
+  const double l10 = scale_[1] * f(1, 0), l11 = scale_[1] * f(1, 1);
+  const double l20 = scale_[2] * f(2, 0), l21 = scale_[2] * f(2, 1), l22 = scale_[2] * f(2, 2);
   // No hit is possible when the ball of radius 1 + ||L||_F max||u|| around c
   // misses the samples' bounding box (||L u|| <= ||L||_F ||u||). The margin
   // covers float rounding in the kernel.
-  const Vector3d gap = (block.box_min - c).cwiseMax(c - block.box_max).cwiseMax(0.0);
-  const double reach = 1.0 + l.norm() * block.max_normal_norm + 1e-3;
-  if (gap.squaredNorm() > reach * reach) return 0;
+  const double norm_l = std::sqrt(l00 * l00 + l10 * l10 + l11 * l11 + l20 * l20 + l21 * l21 + l22 * l22);
+  const double reach = 1.0 + norm_l * block.max_normal_norm + 1e-3;
+  const double g0 = std::max({block.box_min[0] - c0, c0 - block.box_max[0], 0.0});
+  const double g1 = std::max({block.box_min[1] - c1, c1 - block.box_max[1], 0.0});
+  const double g2 = std::max({block.box_min[2] - c2, c2 - block.box_max[2], 0.0});
+  if (g0 * g0 + g1 * g1 + g2 * g2 > reach * reach) return 0;
 
-  PcKernelInput in{bx_.data() + block.offset, by_.data() + block.offset,
-                   bz_.data() + block.offset, u0_.data() + block.offset,
-                   u1_.data() + block.offset, u2_.data() + block.offset, padded_};
-  PcKernelOwnship o{static_cast<float>(c[0]),  static_cast<float>(c[1]),
-                    static_cast<float>(c[2]),  static_cast<float>(l(0, 0)),
-                    static_cast<float>(l(1, 0)), static_cast<float>(l(1, 1)),
-                    static_cast<float>(l(2, 0)), static_cast<float>(l(2, 1)),
-                    static_cast<float>(l(2, 2))};
+  // Only the slab |c_a - b_a| <= 1 + sum_k |L_ak| max|u_k| along the sort
+  // axis a can hit; the samples are sorted along a, so it is one index range
+  // (widened to whole 16-sample groups; extra samples are counted exactly).
+  const int a = block.sort_axis;
+  const double ca = a == 0 ? c0 : a == 1 ? c1 : c2;
+  const double* mu = block.max_abs_normal;
+  const double slab = 1.0 + 1e-3 +
+                      (a == 0   ? std::abs(l00) * mu[0]
+                       : a == 1 ? std::abs(l10) * mu[0] + std::abs(l11) * mu[1]
+                                : std::abs(l20) * mu[0] + std::abs(l21) * mu[1] + std::abs(l22) * mu[2]);
+  const float* axis_values = (a == 0 ? bx_.data() : a == 1 ? by_.data() : bz_.data()) + block.offset;
+  const float* first = std::lower_bound(axis_values, axis_values + samples_,
+                                        static_cast<float>(ca - slab));
+  const float* last = std::upper_bound(first, axis_values + samples_,
+                                       static_cast<float>(ca + slab));
+  const std::size_t begin = static_cast<std::size_t>(first - axis_values) / 16 * 16;
+  const std::size_t end = std::min(padded_, (static_cast<std::size_t>(last - axis_values) + 15) / 16 * 16);
+  if (begin >= end) return 0;
+  const std::size_t at = block.offset + begin;
+  PcKernelInput in{bx_.data() + at, by_.data() + at, bz_.data() + at,
+                   u0_.data() + at, u1_.data() + at, u2_.data() + at, end - begin};
+  const PcKernelOwnship o{static_cast<float>(c0),  static_cast<float>(c1),
+                          static_cast<float>(c2),  static_cast<float>(l00),
+                          static_cast<float>(l10), static_cast<float>(l11),
+                          static_cast<float>(l20), static_cast<float>(l21),
+                          static_cast<float>(l22)};
   return CountHits(in, o, stop_at);
 }
 

@@ -2,8 +2,10 @@
 // per step (prediction/intruder_samples.h) against the ownship Gaussian drawn
 // from fixed standard normals keyed by (intruder, step, sample). The estimate
 // is hits / R; conflict when it reaches the threshold delta (eq. 14).
-// Cost per Evaluate: one pass over R samples, or O(1) when a bounding-box test
-// proves no sample can hit (the result is the same either way).
+// Cost per Evaluate: one pass over the samples that can hit — the samples of an
+// (intruder, step) are sorted along their widest axis, so the pass covers only
+// the slab within reach of the ownship — or O(1) when a bounding-box test
+// proves no sample can hit. The count is the same either way.
 #ifndef CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
 #define CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
 
@@ -51,6 +53,8 @@ class MonteCarloPcEstimator final : public PcEstimator {
     Vector3d reference;         // scaled-frame origin of the float samples
     Vector3d box_min, box_max;  // scaled bounding box of the samples (relative)
     double max_normal_norm;     // max ||u_r|| over the ownship normals
+    int sort_axis;              // samples are sorted along this axis (widest spread)
+    double max_abs_normal[3];   // max |u_k| per ownship normal component
   };
   const Block& BlockAt(int intruder, int step) const {
     return blocks_[static_cast<std::size_t>(intruder) * steps_ + (step - 1)];
