@@ -1,6 +1,7 @@
 // Table IV of our own: each paper scenario x algorithm, medians of repeated
 // runs interleaved across algorithms (so machine noise hits all alike), with
 // the paper's figures beside ours.
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -151,21 +152,24 @@ int RunTable(const TableOptions& options) {
                   Median(c.search_s) * 1e3, Median(c.total_s) * 1e3);
     }
   }
-  std::printf("\n| scenario | slva/cslva (ours) | SLVA/CSLVA (paper) | cslva ms | paper CSLVA ms | "
-              "paper/ours | best-first ms | cslva/best-first |\n");
-  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf("\n| scenario | slva/cslva time (ours) | SLVA/CSLVA time (paper) | slva/cslva PC checks | "
+              "cslva ms | paper CSLVA ms | paper/ours | best-first ms | cslva/best-first |\n");
+  std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (Scenario& s : scenarios) {
     const double slva = Median(s.cells[Algorithm::kSlva].search_s);
     const double cslva = Median(s.cells[Algorithm::kCslva].search_s);
     const double best = Median(s.cells[Algorithm::kBestFirst].search_s);
     const double paper_ms = s.paper->cslva_s * 1e3;
+    const double check_ratio =
+        static_cast<double>(s.cells[Algorithm::kSlva].first.stats.pc_checks) /
+        static_cast<double>(std::max<uint64_t>(1, s.cells[Algorithm::kCslva].first.stats.pc_checks));
     if (paper_ms > 0) {
-      std::printf("| %s | %.2f | %.2f | %.3f | %.0f | %.0f | %.3f | %.2f |\n", s.paper->id,
-                  slva / cslva, s.paper->speedup, cslva * 1e3, paper_ms, paper_ms / (cslva * 1e3),
-                  best * 1e3, cslva / best);
+      std::printf("| %s | %.2f | %.2f | %.1f | %.3f | %.0f | %.0f | %.3f | %.2f |\n", s.paper->id,
+                  slva / cslva, s.paper->speedup, check_ratio, cslva * 1e3, paper_ms,
+                  paper_ms / (cslva * 1e3), best * 1e3, cslva / best);
     } else {
-      std::printf("| %s | %.2f | – | %.3f | – | – | %.3f | %.0f |\n", s.paper->id, slva / cslva,
-                  cslva * 1e3, best * 1e3, cslva / best);
+      std::printf("| %s | %.2f | – | %.0f | %.3f | – | – | %.3f | %.0f |\n", s.paper->id,
+                  slva / cslva, check_ratio, cslva * 1e3, best * 1e3, cslva / best);
     }
   }
   std::printf("\nTimes are search wall time (total adds validation, prediction with warm draw "

@@ -73,10 +73,24 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
       }
       int axis = 0;
       if (e->samples_ > 0) (hi - lo).maxCoeff(&axis);
-      block.sort_axis = axis;
-      std::stable_sort(samples.begin(), samples.end(), [axis](const Sample& a, const Sample& b) {
-        return a.p[axis] < b.p[axis];
-      });
+      block.axis = axis;
+      block.bin_origin = e->samples_ > 0 ? lo[axis] : 0.0;
+      block.bin_width = std::max((e->samples_ > 0 ? hi[axis] - lo[axis] : 0.0) / kBins, 1e-12);
+      // Counting sort into slabs (stable: within a slab, sample order is kept).
+      std::vector<int> bin_of(e->samples_);
+      block.bin_start.fill(0);
+      for (int r = 0; r < e->samples_; ++r) {
+        const int k = std::clamp(
+            static_cast<int>((samples[r].p[axis] - block.bin_origin) / block.bin_width), 0, kBins - 1);
+        bin_of[r] = k;
+        ++block.bin_start[k + 1];
+      }
+      for (int k = 0; k < kBins; ++k) block.bin_start[k + 1] += block.bin_start[k];
+      std::array<int, kBins> next;
+      std::copy(block.bin_start.begin(), block.bin_start.end() - 1, next.begin());
+      std::vector<Sample> sorted(e->samples_);
+      for (int r = 0; r < e->samples_; ++r) sorted[next[bin_of[r]]++] = samples[r];
+      samples = std::move(sorted);
       for (double& m : block.max_abs_normal) m = 0.0;
       for (int r = 0; r < e->samples_; ++r) {
         const std::size_t i = block.offset + r;
@@ -129,23 +143,23 @@ int MonteCarloPcEstimator::CountHitsAt(int intruder, int step, const OwnshipPosi
   const double g2 = std::max({block.box_min[2] - c2, c2 - block.box_max[2], 0.0});
   if (g0 * g0 + g1 * g1 + g2 * g2 > reach * reach) return 0;
 
-  // Only the slab |c_a - b_a| <= 1 + sum_k |L_ak| max|u_k| along the sort
-  // axis a can hit; the samples are sorted along a, so it is one index range
-  // (widened to whole 16-sample groups; extra samples are counted exactly).
-  const int a = block.sort_axis;
+  // Only the slab |c_a - b_a| <= 1 + sum_k |L_ak| max|u_k| along the
+  // grouping axis a can hit: a run of whole bins, widened to 16-sample
+  // groups (the extra samples are counted exactly).
+  const int a = block.axis;
   const double ca = a == 0 ? c0 : a == 1 ? c1 : c2;
   const double* mu = block.max_abs_normal;
   const double slab = 1.0 + 1e-3 +
                       (a == 0   ? std::abs(l00) * mu[0]
                        : a == 1 ? std::abs(l10) * mu[0] + std::abs(l11) * mu[1]
                                 : std::abs(l20) * mu[0] + std::abs(l21) * mu[1] + std::abs(l22) * mu[2]);
-  const float* axis_values = (a == 0 ? bx_.data() : a == 1 ? by_.data() : bz_.data()) + block.offset;
-  const float* first = std::lower_bound(axis_values, axis_values + samples_,
-                                        static_cast<float>(ca - slab));
-  const float* last = std::upper_bound(first, axis_values + samples_,
-                                       static_cast<float>(ca + slab));
-  const std::size_t begin = static_cast<std::size_t>(first - axis_values) / 16 * 16;
-  const std::size_t end = std::min(padded_, (static_cast<std::size_t>(last - axis_values) + 15) / 16 * 16);
+  const auto bin_at = [&](double v) {
+    return static_cast<int>(std::clamp(std::floor((v - block.bin_origin) / block.bin_width), 0.0,
+                                       double{kBins - 1}));
+  };
+  const std::size_t begin = static_cast<std::size_t>(block.bin_start[bin_at(ca - slab)]) / 16 * 16;
+  const std::size_t end = std::min(
+      padded_, (static_cast<std::size_t>(block.bin_start[bin_at(ca + slab) + 1]) + 15) / 16 * 16);
   if (begin >= end) return 0;
   const std::size_t at = block.offset + begin;
   PcKernelInput in{bx_.data() + at, by_.data() + at, bz_.data() + at,

@@ -3,12 +3,13 @@
 // from fixed standard normals keyed by (intruder, step, sample). The estimate
 // is hits / R; conflict when it reaches the threshold delta (eq. 14).
 // Cost per Evaluate: one pass over the samples that can hit — the samples of an
-// (intruder, step) are sorted along their widest axis, so the pass covers only
-// the slab within reach of the ownship — or O(1) when a bounding-box test
-// proves no sample can hit. The count is the same either way.
+// (intruder, step) are grouped in slabs along their widest axis, so the pass
+// covers only the slabs within reach of the ownship — or O(1) when a
+// bounding-box test proves no sample can hit. The count is the same either way.
 #ifndef CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
 #define CDR_CORE_PROBABILITY_MONTE_CARLO_PC_H_
 
+#include <array>
 #include <climits>
 #include <memory>
 #include <vector>
@@ -48,12 +49,17 @@ class MonteCarloPcEstimator final : public PcEstimator {
  private:
   MonteCarloPcEstimator() = default;
 
+  static constexpr int kBins = 32;
   struct Block {  // one (intruder, step)
     std::size_t offset;         // into the sample arrays
     Vector3d reference;         // scaled-frame origin of the float samples
     Vector3d box_min, box_max;  // scaled bounding box of the samples (relative)
     double max_normal_norm;     // max ||u_r|| over the ownship normals
-    int sort_axis;              // samples are sorted along this axis (widest spread)
+    // Samples are grouped into kBins slabs of equal width along the axis of
+    // widest spread (a counting sort: O(R) at set-up).
+    int axis;
+    double bin_origin, bin_width;
+    std::array<int, kBins + 1> bin_start;  // samples of bin k: [bin_start[k], bin_start[k+1])
     double max_abs_normal[3];   // max |u_k| per ownship normal component
   };
   const Block& BlockAt(int intruder, int step) const {
