@@ -8,8 +8,12 @@
 #include <map>
 #include <string>
 
+#include <fstream>
+#include <sstream>
+
 #include "api/json.h"
 #include "google/protobuf/util/json_util.h"
+#include "google/protobuf/util/message_differencer.h"
 #include "cdr/v1/cdr.pb.h"
 
 namespace cdr {
@@ -78,6 +82,28 @@ TEST_P(PaperScenario, AllAlgorithmsAgreeAndAnswerAsTheFileIsTuned) {
     EXPECT_FALSE(best.maneuver().safe());
     EXPECT_TRUE(best.maneuver_plan().conflict());
   }
+}
+
+// Golden responses (tests/scenarios/golden, written by scripts/update_goldens.sh):
+// the whole best-first answer — maneuver, PC tables, tracks, diagnostics
+// apart from wall times — must not change unless we mean it to.
+TEST_P(PaperScenario, BestFirstResponseMatchesTheGoldenFile) {
+  const ScenarioCase& c = GetParam();
+  v1::ResolveResponse got = Resolve(c.file, "best-first");
+  got.mutable_diagnostics()->clear_timing();
+  std::ifstream in(std::string(CDR_GOLDEN_DIR) + "/" + c.file);
+  ASSERT_TRUE(in) << "missing golden file for " << c.file;
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::ResolveResponse want;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(text.str(), &want).ok());
+  std::string diff;
+  google::protobuf::util::MessageDifferencer differ;
+  differ.set_float_comparison(google::protobuf::util::MessageDifferencer::APPROXIMATE);
+  differ.ReportDifferencesToString(&diff);
+  EXPECT_TRUE(differ.Compare(want, got))
+      << c.file << " differs from its golden file (scripts/update_goldens.sh regenerates it):\n"
+      << diff;
 }
 
 INSTANTIATE_TEST_SUITE_P(
