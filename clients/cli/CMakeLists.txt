@@ -1,9 +1,15 @@
-# cdr-cli: detect / resolve a request file with the embedded engine, print a
-# human report or the response's JSON mapping.
+# cdr-cli: detect / resolve a request file with the embedded engine (or a
+# cdr-server over gRPC with --server), print a human report or the
+# response's JSON mapping.
 cdr_cc_library(NAME cli_report
   SRCS report.cc table.cc
   HDRS report.h table.h
   DEPS cdr::proto absl::strings)
 
+cdr_cc_library(NAME cli_remote
+  SRCS remote.cc
+  HDRS remote.h
+  DEPS cdr::proto gRPC::grpc++ absl::statusor absl::time)
+
 add_executable(cdr-cli main.cc)
-target_link_libraries(cdr-cli PRIVATE cdr::cli_report cdr::api CLI11::CLI11)
+target_link_libraries(cdr-cli PRIVATE cdr::cli_report cdr::cli_remote cdr::api CLI11::CLI11)

@@ -6,7 +6,8 @@
 //
 // FILE is a ResolveRequest (or DetectRequest: same fields) in protobuf's JSON
 // mapping. Flags override the file's options. Without --server the engine
-// runs in-process. Output: a human report, or with --json only the response's
+// runs in-process; with --server HOST:PORT the request goes to a cdr-server
+// over gRPC and the output is the same. Output: a human report, or with --json only the response's
 // JSON mapping on stdout. Exit codes: 0 success; 2 bad usage or bad input
 // (unreadable file, bad JSON, invalid request; the message on stderr names
 // the field); 1 any other error.
@@ -26,6 +27,7 @@
 #include "absl/status/statusor.h"
 #include "api/engine.h"
 #include "api/json.h"
+#include "clients/cli/remote.h"
 #include "clients/cli/report.h"
 
 namespace {
@@ -41,6 +43,7 @@ struct Flags {
   std::string algorithm;
   std::optional<uint64_t> seed;
   std::optional<uint32_t> samples;
+  double timeout_s = 120;  // --server: the call's deadline
 };
 
 const std::map<std::string, cdr::v1::Algorithm>& Algorithms() {
@@ -96,7 +99,9 @@ absl::StatusOr<Request> LoadRequest(const Flags& f) {
 int RunResolve(const Flags& f) {
   const auto request = LoadRequest<cdr::v1::ResolveRequest>(f);
   if (!request.ok()) return FailStatus(request.status());
-  const auto response = cdr::api::ResolveRequestProto(*request);
+  const auto response =
+      f.server.empty() ? cdr::api::ResolveRequestProto(*request)
+                       : cdr::cli::RemoteResolve(f.server, *request, absl::Seconds(f.timeout_s));
   if (!response.ok()) return FailStatus(InFile(f.file, response.status()));
   std::cout << (f.json ? cdr::api::MessageToJson(*response, true) + "\n"
                        : cdr::cli::ResolveReport(*response));
@@ -106,7 +111,9 @@ int RunResolve(const Flags& f) {
 int RunDetect(const Flags& f) {
   const auto request = LoadRequest<cdr::v1::DetectRequest>(f);
   if (!request.ok()) return FailStatus(request.status());
-  const auto response = cdr::api::DetectRequestProto(*request);
+  const auto response =
+      f.server.empty() ? cdr::api::DetectRequestProto(*request)
+                       : cdr::cli::RemoteDetect(f.server, *request, absl::Seconds(f.timeout_s));
   if (!response.ok()) return FailStatus(InFile(f.file, response.status()));
   std::cout << (f.json ? cdr::api::MessageToJson(*response, true) + "\n"
                        : cdr::cli::DetectReport(*response));
@@ -118,7 +125,11 @@ void AddCommonFlags(CLI::App* cmd, Flags& f) {
   cmd->add_flag("--json", f.json, "print only the response as JSON (protobuf JSON mapping)");
   cmd->add_option("--seed", f.seed, "seed of all random draws (overrides the file)");
   cmd->add_option("--samples", f.samples, "Monte Carlo samples R per PC (overrides the file)");
-  cmd->add_option("--server", f.server, "HOST:PORT of a cdr-server (not available yet)");
+  cmd->add_option("--server", f.server,
+                  "HOST:PORT of a cdr-server: send the request over gRPC instead of running "
+                  "the embedded engine (same output)");
+  cmd->add_option("--timeout", f.timeout_s, "with --server: the call's deadline in seconds")
+      ->check(CLI::PositiveNumber);
 }
 
 int Main(int argc, char** argv) {
@@ -139,9 +150,6 @@ int Main(int argc, char** argv) {
     const int code = app.exit(e);  // prints help or the usage error
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (!f.server.empty())
-    return Fail(kExitBadInput,
-                "--server needs cdr-server (not built yet); omit it to run the embedded engine");
   return resolve->parsed() ? RunResolve(f) : RunDetect(f);
 }
 

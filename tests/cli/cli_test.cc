@@ -139,10 +139,11 @@ TEST_F(CliEndToEnd, HumanReportShowsOutcomeTablesAndDiagnostics) {
   EXPECT_THAT(r.err, IsEmpty());
 }
 
-TEST_F(CliEndToEnd, ServerFlagIsNotAvailableYet) {
-  const CliRun r = Cli("resolve " + GoodRequestFile() + " --server localhost:50051");
-  EXPECT_EQ(r.exit_code, 2);
-  EXPECT_THAT(r.err, HasSubstr("--server needs cdr-server (not built yet)"));
+// (With a live server: tests/server/cli_server_test.cc.)
+TEST_F(CliEndToEnd, ServerFlagWithNoServerListeningExitsOne) {
+  const CliRun r = Cli("resolve " + GoodRequestFile() + " --server 127.0.0.1:1 --timeout 5");
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_THAT(r.err, HasSubstr("server 127.0.0.1:1"));
   EXPECT_THAT(r.out, IsEmpty());
 }
 

@@ -1,0 +1,42 @@
+# cdr-server: gRPC + REST + Prometheus metrics over a bounded worker pool.
+# One small library per job; the pool knows no gRPC (unit-tested alone).
+cdr_cc_library(NAME server_pool
+  SRCS worker_pool.cc
+  HDRS worker_pool.h
+  DEPS absl::status absl::time Threads::Threads)
+
+cdr_cc_library(NAME server_options
+  SRCS options.cc
+  HDRS options.h
+  DEPS cdr::server_pool cdr::resolver absl::statusor absl::strings absl::time)
+
+cdr_cc_library(NAME server_metrics
+  SRCS metrics.cc
+  HDRS metrics.h
+  DEPS prometheus-cpp::core prometheus-cpp::pull absl::statusor absl::time)
+
+cdr_cc_library(NAME server_dispatcher
+  SRCS dispatcher.cc
+  HDRS dispatcher.h
+  DEPS cdr::api cdr::server_pool cdr::server_options cdr::server_metrics absl::str_format)
+
+cdr_cc_library(NAME server_grpc
+  SRCS grpc_service.cc
+  HDRS grpc_service.h
+  DEPS cdr::server_dispatcher cdr::proto gRPC::grpc++)
+
+cdr_cc_library(NAME server_rest
+  SRCS rest_gateway.cc
+  HDRS rest_gateway.h
+  DEPS cdr::server_dispatcher cdr::api PkgConfig::HTTPLIB absl::strings)
+
+add_executable(cdr-server main.cc)
+target_compile_definitions(cdr-server PRIVATE CDR_VERSION="${PROJECT_VERSION}")
+target_link_libraries(cdr-server PRIVATE
+  cdr::server_grpc cdr::server_rest cdr::server_metrics cdr::server_dispatcher
+  gRPC::grpc++_reflection
+  # Whole archive: reflection must see every descriptor of the schema.
+  # ($<LINK_LIBRARY:WHOLE_ARCHIVE,...> clashes with the plain cdr_proto the
+  # libraries above bring, so the flags are spelled out.)
+  -Wl,--whole-archive $<TARGET_FILE:cdr_proto> -Wl,--no-whole-archive)
+add_dependencies(cdr-server cdr_proto)

@@ -1,0 +1,117 @@
+#include "server/metrics.h"
+
+#include <exception>
+
+#include <prometheus/counter.h>
+#include <prometheus/exposer.h>
+#include <prometheus/gauge.h>
+#include <prometheus/histogram.h>
+#include <prometheus/registry.h>
+
+namespace cdr::server {
+namespace {
+
+using prometheus::Histogram;
+
+Histogram::BucketBoundaries SecondsBuckets() {
+  return {0.0005, 0.001, 0.0025, 0.005, 0.01, 0.025, 0.05, 0.1, 0.25, 0.5, 1, 2.5, 5, 10, 30};
+}
+
+Histogram::BucketBoundaries CountBuckets() {
+  return {1, 2, 5, 10, 20, 50, 100, 200, 500, 1e3, 1e4, 1e5, 1e6, 1e7};
+}
+
+}  // namespace
+
+Metrics::Metrics(const std::string& version) : registry_(std::make_shared<prometheus::Registry>()) {
+  auto& r = *registry_;
+  requests_ = &prometheus::BuildCounter()
+                   .Name("cdr_requests_total")
+                   .Help("Requests answered, by method and status code")
+                   .Register(r);
+  duration_ = &prometheus::BuildHistogram()
+                   .Name("cdr_request_duration_seconds")
+                   .Help("Request latency from receipt to answer, seconds")
+                   .Register(r);
+  resolutions_ = &prometheus::BuildCounter()
+                      .Name("cdr_resolutions_total")
+                      .Help("Resolutions answered, by termination")
+                      .Register(r);
+  queue_wait_ = &prometheus::BuildHistogram()
+                     .Name("cdr_queue_wait_seconds")
+                     .Help("Time a request waited for a worker, seconds")
+                     .Register(r)
+                     .Add({}, SecondsBuckets());
+  search_depth_ = &prometheus::BuildHistogram()
+                       .Name("cdr_search_depth")
+                       .Help("Search depth of answered resolutions (rank of the answer)")
+                       .Register(r)
+                       .Add({}, CountBuckets());
+  pc_checks_ = &prometheus::BuildHistogram()
+                    .Name("cdr_pc_checks")
+                    .Help("PC checks made by the search per resolution")
+                    .Register(r)
+                    .Add({}, CountBuckets());
+  conflicts_ = &prometheus::BuildCounter()
+                    .Name("cdr_conflicts_detected_total")
+                    .Help("Requests whose current plan conflicts")
+                    .Register(r)
+                    .Add({});
+  queue_depth_ = &prometheus::BuildGauge()
+                      .Name("cdr_queue_depth")
+                      .Help("Requests waiting for a worker")
+                      .Register(r)
+                      .Add({});
+  inflight_ = &prometheus::BuildGauge()
+                   .Name("cdr_inflight_requests")
+                   .Help("Requests accepted and not yet answered")
+                   .Register(r)
+                   .Add({});
+  workers_ = &prometheus::BuildGauge()
+                  .Name("cdr_workers")
+                  .Help("Worker threads running the numerics")
+                  .Register(r)
+                  .Add({});
+  prometheus::BuildGauge()
+      .Name("cdr_build_info")
+      .Help("Build information; the value is always 1")
+      .Register(r)
+      .Add({{"version", version}})
+      .Set(1);
+}
+
+Metrics::~Metrics() = default;
+
+void Metrics::Record(const RequestRecord& rec) {
+  requests_->Add({{"method", rec.method}, {"code", rec.code}}).Increment();
+  duration_->Add({{"method", rec.method}}, SecondsBuckets())
+      .Observe(absl::ToDoubleSeconds(rec.latency));
+  if (!rec.ran) return;
+  queue_wait_->Observe(absl::ToDoubleSeconds(rec.queue_wait));
+  if (rec.conflict) conflicts_->Increment();
+  if (!rec.termination.empty()) {
+    resolutions_->Add({{"termination", rec.termination}}).Increment();
+    search_depth_->Observe(static_cast<double>(rec.search_depth));
+    pc_checks_->Observe(static_cast<double>(rec.pc_checks));
+  }
+}
+
+void Metrics::SetQueueDepth(double n) { queue_depth_->Set(n); }
+void Metrics::SetInflight(double n) { inflight_->Set(n); }
+void Metrics::SetWorkers(double n) { workers_->Set(n); }
+
+absl::StatusOr<int> Metrics::Serve(const std::string& host, int port) {
+  try {
+    exposer_ = std::make_unique<prometheus::Exposer>(host + ":" + std::to_string(port));
+    exposer_->RegisterCollectable(registry_);
+    const std::vector<int> ports = exposer_->GetListeningPorts();
+    if (ports.empty()) return absl::UnavailableError("metrics: no listening port");
+    return ports.front();
+  } catch (const std::exception& e) {
+    exposer_.reset();
+    return absl::UnavailableError(std::string("metrics: cannot listen on ") + host + ":" +
+                                  std::to_string(port) + ": " + e.what());
+  }
+}
+
+}  // namespace cdr::server

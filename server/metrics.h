@@ -1,0 +1,70 @@
+// The server's Prometheus metrics (names in base units) and, optionally, the
+// pull endpoint serving them at /metrics. Every method is thread-safe.
+#ifndef CDR_SERVER_METRICS_H_
+#define CDR_SERVER_METRICS_H_
+
+#include <memory>
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+
+namespace prometheus {
+class Registry;
+class Exposer;
+class Gauge;
+class Histogram;
+template <typename T> class Family;
+class Counter;
+}  // namespace prometheus
+
+namespace cdr::server {
+
+// What one finished request contributes.
+struct RequestRecord {
+  std::string method;          // "Detect", "Resolve", "ResolveStream" (per message)
+  std::string code;            // absl/gRPC code name, e.g. "OK", "RESOURCE_EXHAUSTED"
+  absl::Duration latency;      // receipt to answer
+  bool ran = false;            // the engine ran and answered (fields below are set)
+  absl::Duration queue_wait;   // submission to the start on a worker
+  std::string termination;     // Resolve: "RESOLVED", ...; empty for Detect
+  uint64_t search_depth = 0;
+  uint64_t pc_checks = 0;
+  bool conflict = false;       // the current plan conflicts
+};
+
+class Metrics {
+ public:
+  // Registers every family; `version` labels cdr_build_info.
+  explicit Metrics(const std::string& version);
+  ~Metrics();
+
+  void Record(const RequestRecord& r);
+  void SetQueueDepth(double n);
+  void SetInflight(double n);
+  void SetWorkers(double n);
+
+  // Serves /metrics on host:port (0 = ephemeral) until destruction (which may
+  // block ~2 s: civetweb's poll interval). Returns the bound port.
+  // Errors: kUnavailable when the port cannot be bound.
+  absl::StatusOr<int> Serve(const std::string& host, int port);
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  std::unique_ptr<prometheus::Exposer> exposer_;
+  prometheus::Family<prometheus::Counter>* requests_;
+  prometheus::Family<prometheus::Histogram>* duration_;
+  prometheus::Family<prometheus::Counter>* resolutions_;
+  prometheus::Histogram* queue_wait_;
+  prometheus::Histogram* search_depth_;
+  prometheus::Histogram* pc_checks_;
+  prometheus::Counter* conflicts_;
+  prometheus::Gauge* queue_depth_;
+  prometheus::Gauge* inflight_;
+  prometheus::Gauge* workers_;
+};
+
+}  // namespace cdr::server
+
+#endif  // CDR_SERVER_METRICS_H_

@@ -1,0 +1,191 @@
+#include "server/options.h"
+
+#include <cstdlib>
+#include <functional>
+#include <limits>
+#include <sstream>
+
+#include "absl/strings/numbers.h"
+
+namespace cdr::server {
+namespace {
+
+struct Flag {
+  const char* name;  // without "--"
+  const char* env;
+  std::string default_value;
+  const char* help;
+  std::function<bool(const std::string&, ServerOptions&)> set;  // false = malformed
+};
+
+bool SetInt(const std::string& v, int& out, int min) {
+  int x = 0;
+  if (!absl::SimpleAtoi(v, &x) || x < min) return false;
+  out = x;
+  return true;
+}
+
+bool SetU64(const std::string& v, uint64_t& out) {
+  uint64_t x = 0;
+  if (!absl::SimpleAtoi(v, &x) || x == 0) return false;
+  out = x;
+  return true;
+}
+
+bool SetSeconds(const std::string& v, absl::Duration& out) {
+  double s = 0;
+  if (!absl::SimpleAtod(v, &s) || !(s >= 0) || s > 1e9) return false;
+  out = absl::Seconds(s);
+  return true;
+}
+
+std::string Str(int x) { return std::to_string(x); }
+std::string Str(uint64_t x) { return std::to_string(x); }
+std::string Str(absl::Duration d) {
+  std::ostringstream s;
+  s << absl::ToDoubleSeconds(d);
+  return s.str();
+}
+
+const std::vector<Flag>& Flags() {
+  static const ServerOptions d;
+  static const auto* flags = new std::vector<Flag>{
+      {"host", "CDR_HOST", d.grpc.host, "bind address of every port (container: 0.0.0.0)",
+       [](const std::string& v, ServerOptions& o) {
+         if (v.empty()) return false;
+         o.grpc.host = o.rest.host = o.metrics.host = v;
+         return true;
+       }},
+      {"grpc-port", "CDR_GRPC_PORT", Str(d.grpc.port), "gRPC port (0 = ephemeral)",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.grpc.port, 0); }},
+      {"rest-port", "CDR_REST_PORT", Str(d.rest.port), "REST/JSON port (0 = ephemeral, -1 = off)",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.port, -1); }},
+      {"rest-threads", "CDR_REST_THREADS", Str(d.rest.threads), "HTTP I/O threads",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.threads, 1); }},
+      {"metrics-port", "CDR_METRICS_PORT", Str(d.metrics.port),
+       "Prometheus /metrics port (0 = ephemeral, -1 = off)",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.metrics.port, -1); }},
+      {"workers", "CDR_WORKERS", Str(d.pool.workers),
+       "worker threads for the numerics (0 = hardware threads)",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.pool.workers, 0); }},
+      {"queue-capacity", "CDR_QUEUE_CAPACITY", Str(d.pool.queue_capacity),
+       "requests that may wait for a worker; beyond: RESOURCE_EXHAUSTED / 503",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.pool.queue_capacity, 0);
+       }},
+      {"grace-period-s", "CDR_GRACE_PERIOD_S", Str(d.grace_period),
+       "SIGTERM/SIGINT: seconds in-flight work may take to finish",
+       [](const std::string& v, ServerOptions& o) { return SetSeconds(v, o.grace_period); }},
+      {"default-timeout-s", "CDR_DEFAULT_TIMEOUT_S", Str(d.limits.default_timeout),
+       "deadline of a request that sets none (0 = none)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetSeconds(v, o.limits.default_timeout);
+       }},
+      {"max-intruders", "CDR_MAX_INTRUDERS", Str(d.limits.caps.max_intruders),
+       "cap on encounter.intruders",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.limits.caps.max_intruders, 1);
+       }},
+      {"max-horizon-steps", "CDR_MAX_HORIZON_STEPS", Str(d.limits.caps.max_horizon_steps),
+       "cap on encounter.horizon_steps (N)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.limits.caps.max_horizon_steps, 1);
+       }},
+      {"max-modes", "CDR_MAX_MODES", Str(d.limits.caps.max_modes),
+       "cap on the modes of the ownship and of each intruder",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.limits.caps.max_modes, 1);
+       }},
+      {"max-samples", "CDR_MAX_SAMPLES", Str(d.limits.max_samples),
+       "cap on options.samples (Monte Carlo runs R)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.limits.max_samples, 1);
+       }},
+      {"max-search-depth", "CDR_MAX_SEARCH_DEPTH", Str(d.limits.max_search_depth),
+       "cap on options.max_search_depth, and the default depth limit",
+       [](const std::string& v, ServerOptions& o) {
+         return SetU64(v, o.limits.max_search_depth);
+       }},
+      {"max-message-bytes", "CDR_MAX_MESSAGE_BYTES", Str(d.limits.max_message_bytes),
+       "cap on one request message (gRPC message, REST body)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.limits.max_message_bytes, 1024);
+       }},
+      {"port-file", "CDR_PORT_FILE", d.port_file,
+       "write \"grpc=P rest=P metrics=P\" lines here once listening",
+       [](const std::string& v, ServerOptions& o) {
+         o.port_file = v;
+         return true;
+       }},
+  };
+  return *flags;
+}
+
+const Flag* Find(const std::string& name) {
+  for (const Flag& f : Flags())
+    if (name == f.name) return &f;
+  return nullptr;
+}
+
+}  // namespace
+
+ResolverOptions BaseResolverOptions(const LimitOptions& limits) {
+  ResolverOptions base;
+  base.caps = limits.caps;
+  base.max_samples = limits.max_samples;
+  base.limits.max_search_depth = limits.max_search_depth;
+  return base;
+}
+
+absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {
+  ParsedFlags parsed;
+  std::vector<std::pair<const Flag*, std::string>> given;
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg == "--help" || arg == "-h") {
+      parsed.help = true;
+      return parsed;
+    }
+    if (arg.rfind("--", 0) != 0) return absl::InvalidArgumentError("unexpected argument " + arg);
+    std::string name = arg.substr(2), value;
+    const size_t eq = name.find('=');
+    const bool has_value = eq != std::string::npos;
+    if (has_value) {
+      value = name.substr(eq + 1);
+      name = name.substr(0, eq);
+    }
+    const Flag* f = Find(name);
+    if (f == nullptr) return absl::InvalidArgumentError("unknown flag --" + name + " (see --help)");
+    if (!has_value) {
+      if (i + 1 >= argc) return absl::InvalidArgumentError("--" + name + ": missing value");
+      value = argv[++i];
+    }
+    given.emplace_back(f, value);
+  }
+  for (const Flag& f : Flags()) {
+    const char* env = std::getenv(f.env);
+    if (env != nullptr && !f.set(env, parsed.options))
+      return absl::InvalidArgumentError(std::string(f.env) + ": malformed value '" + env + "'");
+  }
+  for (const auto& [f, value] : given)
+    if (!f->set(value, parsed.options))
+      return absl::InvalidArgumentError(std::string("--") + f->name + ": malformed value '" +
+                                        value + "'");
+  return parsed;
+}
+
+std::string HelpText() {
+  std::ostringstream s;
+  s << "cdr-server: probabilistic conflict detection and resolution over gRPC, REST and\n"
+       "Prometheus metrics. Flags take --name=value or --name value; each falls back to\n"
+       "its environment variable, then to the default.\n\n";
+  for (const Flag& f : Flags()) {
+    std::string head = std::string("  --") + f.name + " (" + f.env + ")";
+    s << head << "\n      " << f.help << "; default: "
+      << (f.default_value.empty() ? "\"\"" : f.default_value) << "\n";
+  }
+  s << "  --help\n      print this text\n";
+  return s.str();
+}
+
+}  // namespace cdr::server
