@@ -8,7 +8,8 @@ packages=(cmake ninja-build g++ pkg-config
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libcpp-httplib-dev prometheus-cpp-dev
-  prometheus)  # promtool: the server's metrics test checks the scrape with it
+  prometheus  # promtool: the server's metrics test and tests/deploy use it
+  python3-yaml)  # tests/deploy: YAML well-formedness of deploy/ (/usr/bin/python3)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,0 +1,40 @@
+# Checks of deploy/ that run here (no Docker engine, no cluster): promtool on
+# the Prometheus config and alert rules (and their unit tests), YAML of every
+# manifest, the Dockerfile's runtime libraries against the built binaries'
+# NEEDED entries, and the dashboard / alert metric names against a real
+# cdr-server /metrics scrape (which also runs the image's HEALTHCHECK).
+set(_deploy ${PROJECT_SOURCE_DIR}/deploy)
+
+find_program(CDR_DEPLOY_PROMTOOL promtool)
+if(CDR_DEPLOY_PROMTOOL)
+  add_test(NAME Deploy.PromtoolCheckConfig
+    COMMAND ${CDR_DEPLOY_PROMTOOL} check config ${_deploy}/prometheus/prometheus.yml)
+  add_test(NAME Deploy.PromtoolCheckRules
+    COMMAND ${CDR_DEPLOY_PROMTOOL} check rules ${_deploy}/prometheus/alerts.yml)
+  add_test(NAME Deploy.PromtoolTestRules
+    COMMAND ${CDR_DEPLOY_PROMTOOL} test rules ${_deploy}/prometheus/alerts_test.yml)
+  set_tests_properties(Deploy.PromtoolCheckConfig Deploy.PromtoolCheckRules
+    Deploy.PromtoolTestRules PROPERTIES TIMEOUT 30)
+else()
+  message(WARNING "promtool not found (Debian package prometheus): Deploy.Promtool* tests not added")
+endif()
+
+# Debian's python3 (python3-yaml); a python3 earlier on PATH may not see it.
+find_program(CDR_DEPLOY_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT CDR_DEPLOY_PYTHON)
+  find_program(CDR_DEPLOY_PYTHON python3)
+endif()
+if(CDR_DEPLOY_PYTHON)
+  set(_check ${CMAKE_CURRENT_SOURCE_DIR}/deploy_check.py)
+  add_test(NAME Deploy.YamlWellFormed
+    COMMAND ${CDR_DEPLOY_PYTHON} ${_check} yaml ${PROJECT_SOURCE_DIR})
+  add_test(NAME Deploy.DockerfileRuntimeLibraries
+    COMMAND ${CDR_DEPLOY_PYTHON} ${_check} dockerfile ${PROJECT_SOURCE_DIR}
+            $<TARGET_FILE:cdr-server> $<TARGET_FILE:cdr-cli>)
+  add_test(NAME Deploy.DashboardMetricsInScrape
+    COMMAND ${CDR_DEPLOY_PYTHON} ${_check} scrape ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cdr-server>)
+  set_tests_properties(Deploy.YamlWellFormed Deploy.DockerfileRuntimeLibraries
+    Deploy.DashboardMetricsInScrape PROPERTIES TIMEOUT 60)
+else()
+  message(WARNING "python3 not found: Deploy.Yaml/Dockerfile/Dashboard tests not added")
+endif()

@@ -1,0 +1,11 @@
+# cdr-load tests: the real cdr-load binary (--json) against real cdr-server
+# processes on 127.0.0.1 with ephemeral ports (tests/server/server_harness.h),
+# plus the latency histogram alone.
+cdr_cc_test(NAME load_test
+  SRCS load_test.cc histogram_test.cc
+  DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing)
+target_compile_definitions(load_test PRIVATE
+  CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
+  CDR_LOAD_PATH="$<TARGET_FILE:cdr-load>"
+  CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+add_dependencies(load_test cdr-server cdr-load)

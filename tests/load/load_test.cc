@@ -1,0 +1,142 @@
+// cdr-load, the real binary run with --json, against real cdr-server
+// processes: closed loop on one server, round-robin scale-out over two (each
+// server's own cdr_requests_total shows its share), open loop at a fixed rate.
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+#include <string>
+#include <sys/wait.h>
+
+#include <gmock/gmock.h>
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
+#include <gtest/gtest.h>
+
+#include "tests/server/server_harness.h"
+
+namespace cdr::server_test {
+namespace {
+
+struct LoadResult {
+  int exit_code = -1;
+  std::string out;
+  google::protobuf::Struct json;
+  bool parsed = false;
+
+  double Number(const std::string& key) const {
+    auto it = json.fields().find(key);
+    return it == json.fields().end() ? -1 : it->second.number_value();
+  }
+  const google::protobuf::Struct& Object(const std::string& key) const {
+    return json.fields().at(key).struct_value();
+  }
+};
+
+// Runs cdr-load with `args` and --json (killed after 30 s), parses stdout.
+LoadResult RunLoad(const std::string& args) {
+  LoadResult r;
+  const std::string cmd = std::string("timeout -s KILL 30 ") + CDR_LOAD_PATH + " " + args + " --json";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  if (p == nullptr) return r;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
+  const int status = ::pclose(p);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.parsed = google::protobuf::util::JsonStringToMessage(r.out, &r.json).ok();
+  return r;
+}
+
+// Sum of a server's cdr_requests_total{method="Resolve",...} over codes, from
+// its /metrics; -1 when the scrape fails.
+double ResolveRequestsTotal(const ServerProcess& server) {
+  httplib::Client c("127.0.0.1", server.metrics_port());
+  c.set_connection_timeout(5);
+  c.set_read_timeout(5);
+  auto res = c.Get("/metrics");
+  if (!res || res->status != 200) return -1;
+  double total = 0;
+  std::istringstream in(res->body);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("cdr_requests_total{", 0) != 0) continue;
+    if (line.find("method=\"Resolve\"") == std::string::npos) continue;
+    total += std::atof(line.c_str() + line.rfind(' ') + 1);
+  }
+  return total;
+}
+
+void ExpectAllOk(const LoadResult& r) {
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  ASSERT_TRUE(r.parsed) << r.out;
+  EXPECT_EQ(r.Number("errors"), 0) << r.out;
+  EXPECT_GT(r.Number("answered"), 0) << r.out;
+  EXPECT_EQ(r.Number("ok"), r.Number("answered")) << r.out;
+  EXPECT_EQ(r.Number("sent"), r.Number("answered")) << r.out;
+  const auto& status = r.Object("status");
+  EXPECT_EQ(status.fields_size(), 1) << r.out;
+  ASSERT_TRUE(status.fields().count("OK")) << r.out;
+  EXPECT_EQ(status.fields().at("OK").number_value(), r.Number("answered"));
+  // Every paper scenario of the default mix resolves.
+  const auto& terms = r.Object("terminations");
+  ASSERT_TRUE(terms.fields().count("RESOLVED")) << r.out;
+  EXPECT_EQ(terms.fields().at("RESOLVED").number_value(), r.Number("ok")) << r.out;
+}
+
+TEST(LoadClosedLoop, OneServerForTwoSecondsAnswersEveryCallOk) {
+  ServerProcess server;
+  ASSERT_TRUE(server.started()) << server.Log();
+  const LoadResult r =
+      RunLoad("--target " + server.grpc_address() + " --concurrency 4 --duration-s 2");
+  ExpectAllOk(r);
+  EXPECT_EQ(r.json.fields().at("mode").string_value(), "closed");
+  EXPECT_GT(r.Number("throughput_rps"), 0);
+  EXPECT_GE(r.Number("elapsed_s"), 1.9);
+  EXPECT_LT(r.Number("elapsed_s"), 4.0);
+  const auto& lat = r.Object("latency_ms");
+  EXPECT_GT(lat.fields().at("p50").number_value(), 0);
+  EXPECT_LE(lat.fields().at("p50").number_value(), lat.fields().at("p99").number_value());
+  EXPECT_LE(lat.fields().at("p99").number_value(), lat.fields().at("max").number_value());
+}
+
+TEST(LoadScaleOut, RoundRobinOverTwoServersGivesEachAtLeastThirtyPercent) {
+  ServerProcess a({"--metrics-port=0"});
+  ServerProcess b({"--metrics-port=0"});
+  ASSERT_TRUE(a.started()) << a.Log();
+  ASSERT_TRUE(b.started()) << b.Log();
+  const double before_a = ResolveRequestsTotal(a), before_b = ResolveRequestsTotal(b);
+  ASSERT_GE(before_a, 0);
+  ASSERT_GE(before_b, 0);
+  const LoadResult r = RunLoad("--target ipv4:127.0.0.1:" + std::to_string(a.grpc_port()) +
+                               ",127.0.0.1:" + std::to_string(b.grpc_port()) +
+                               " --concurrency 8 --requests 600 --duration-s 10");
+  ExpectAllOk(r);
+  EXPECT_EQ(r.Number("answered"), 600) << r.out;
+  const double got_a = ResolveRequestsTotal(a) - before_a;
+  const double got_b = ResolveRequestsTotal(b) - before_b;
+  EXPECT_EQ(got_a + got_b, 600) << "a " << got_a << ", b " << got_b;
+  EXPECT_GE(got_a, 0.3 * 600) << "a " << got_a << ", b " << got_b;
+  EXPECT_GE(got_b, 0.3 * 600) << "a " << got_a << ", b " << got_b;
+}
+
+TEST(LoadOpenLoop, TwoHundredPerSecondForOneAndAHalfSecondsSendsAboutThreeHundred) {
+  ServerProcess server;
+  ASSERT_TRUE(server.started()) << server.Log();
+  const LoadResult r = RunLoad("--target " + server.grpc_address() +
+                               " --rate 200 --duration-s 1.5 --scenarios " +
+                               ScenarioPath("h1-1") + "," + ScenarioPath("v-2"));
+  ExpectAllOk(r);
+  EXPECT_EQ(r.json.fields().at("mode").string_value(), "open");
+  EXPECT_NEAR(r.Number("sent"), 300, 0.15 * 300) << r.out;
+  EXPECT_EQ(r.Number("scenarios"), 2);
+  EXPECT_LT(r.Number("elapsed_s"), 3.0) << r.out;
+}
+
+TEST(LoadUsage, UnreadableScenarioFileExitsTwoBeforeConnecting) {
+  const LoadResult r = RunLoad("--target 127.0.0.1:1 --scenarios /nonexistent/x.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
+}  // namespace
+}  // namespace cdr::server_test
