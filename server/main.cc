@@ -5,6 +5,7 @@
 // Startup prints one line per port; SIGTERM/SIGINT drains: readiness and
 // health go false, new calls get UNAVAILABLE, in-flight calls finish within
 // --grace-period-s, then exit 0. Exit 1 when a port cannot be bound, 2 on bad flags.
+#include <malloc.h>
 #include <signal.h>
 
 #include <algorithm>
@@ -154,6 +155,11 @@ int Run(int argc, char** argv) {
 }  // namespace cdr::server
 
 int main(int argc, char** argv) {
+  // Each request allocates ~1 MB of sample and PC arrays. With glibc's
+  // defaults those blocks are mmapped (or trimmed) and page-faulted afresh on
+  // every request; fixed, generous thresholds keep them on the heap for reuse.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   try {
     return cdr::server::Run(argc, argv);
   } catch (const std::exception& e) {
