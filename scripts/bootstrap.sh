@@ -9,7 +9,9 @@ packages=(cmake ninja-build g++ pkg-config
   libabsl-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libcpp-httplib-dev prometheus-cpp-dev
   prometheus  # promtool: the server's metrics test and tests/deploy use it
-  python3-yaml)  # tests/deploy: YAML well-formedness of deploy/ (/usr/bin/python3)
+  python3-yaml  # tests/deploy: YAML well-formedness of deploy/ (/usr/bin/python3)
+  python3-grpcio python3-protobuf  # clients/python (/usr/bin/python3)
+  openssl)  # throwaway certificates for the TLS tests
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
