@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <climits>
+#include <limits>
 #include <cmath>
 #include <string>
 
@@ -250,12 +251,48 @@ void TimingToProto(const Timing& t, v1::Timing* out) {
   out->set_detection_s(t.detection_s);
   out->set_search_s(t.search_s);
   out->set_total_s(t.total_s);
+  out->set_options_s(t.options_s);
+}
+
+// Each threshold the request sets replaces base's (core defaults otherwise);
+// the order is checked by core's ValidateAlertOptions.
+void AlertsFromProto(const v1::AlertThresholds& p, AlertOptions* out) {
+  for (const auto& [wire, core] :
+       {std::pair{&p.preventive(), &out->preventive}, std::pair{&p.corrective(), &out->corrective},
+        std::pair{&p.warning(), &out->warning}}) {
+    if (wire->has_min_pc()) core->min_pc = wire->min_pc();
+    if (wire->has_max_time_s()) core->max_time_s = wire->max_time_s();
+  }
+}
+
+v1::AlertLevel AlertLevelToProto(AlertLevel level) {
+  switch (level) {
+    case AlertLevel::kNone: return v1::ALERT_LEVEL_NONE;
+    case AlertLevel::kPreventive: return v1::ALERT_LEVEL_PREVENTIVE;
+    case AlertLevel::kCorrective: return v1::ALERT_LEVEL_CORRECTIVE;
+    case AlertLevel::kWarning: return v1::ALERT_LEVEL_WARNING;
+  }
+  return v1::ALERT_LEVEL_UNSPECIFIED;
+}
+
+v1::PcMethod PcMethodToProto(PcMethod m) {
+  switch (m) {
+    case PcMethod::kMonteCarlo: return v1::MONTE_CARLO;
+    case PcMethod::kMonteCarloConfidence: return v1::MONTE_CARLO_CONFIDENCE;
+    case PcMethod::kExact: return v1::EXACT;
+  }
+  return v1::PC_METHOD_UNSPECIFIED;
 }
 
 void EchoOptions(const ResolverOptions& options, v1::Diagnostics* d) {
   d->set_samples(static_cast<uint32_t>(options.samples));
   d->set_pc_threshold(options.pc_threshold);
   d->set_seed(options.seed);
+  // The default (MONTE_CARLO) stays unset: default responses are unchanged.
+  if (options.pc_method != PcMethod::kMonteCarlo)
+    d->set_pc_method(PcMethodToProto(options.pc_method));
+  if (options.pc_method == PcMethod::kMonteCarloConfidence)
+    d->set_confidence_level(options.confidence_level);
 }
 
 }  // namespace
@@ -264,8 +301,19 @@ absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
                                              const EncounterCaps& caps) {
   Encounter e;
   const v1::ProtectedZone& zone = proto.zone();
-  e.zone.horizontal_m = zone.has_horizontal_m() ? zone.horizontal_m() : kDefaultZoneHorizontalM;
-  e.zone.vertical_m = zone.has_vertical_m() ? zone.vertical_m() : kDefaultZoneVerticalM;
+  if (zone.preset() != v1::SEPARATION_PRESET_UNSPECIFIED) {
+    for (const auto& [set, name] : {std::pair{zone.has_horizontal_m(), "horizontal_m"},
+                                    std::pair{zone.has_vertical_m(), "vertical_m"}})
+      if (set)
+        return Invalid(absl::StrCat("encounter.zone.", name),
+                       absl::StrCat("set together with preset ",
+                                    v1::SeparationPreset_Name(zone.preset()),
+                                    "; give either the preset or the radii"));
+    CDR_ASSIGN_OR_RETURN(e.zone, SeparationPresetZone(zone.preset(), "encounter.zone.preset"));
+  } else {
+    e.zone.horizontal_m = zone.has_horizontal_m() ? zone.horizontal_m() : kDefaultZoneHorizontalM;
+    e.zone.vertical_m = zone.has_vertical_m() ? zone.vertical_m() : kDefaultZoneVerticalM;
+  }
   e.step_s = proto.has_step_s() ? proto.step_s() : kDefaultStepS;
   if (proto.has_horizon_steps()) {
     // Checked here because the default plan is allocated per step.
@@ -314,6 +362,25 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
     o.samples = static_cast<int>(proto.samples());
   }
   if (proto.has_pc_threshold()) o.pc_threshold = proto.pc_threshold();
+  switch (proto.pc_method()) {
+    case v1::PC_METHOD_UNSPECIFIED:
+    case v1::MONTE_CARLO: o.pc_method = PcMethod::kMonteCarlo; break;
+    case v1::MONTE_CARLO_CONFIDENCE:
+      o.pc_method = PcMethod::kMonteCarloConfidence;
+      // R = 1000 cannot pass even zero hits at 95 %: a larger default.
+      if (!proto.has_samples()) o.samples = std::min(kConfidenceDefaultSamples, base.max_samples);
+      break;
+    case v1::EXACT: o.pc_method = PcMethod::kExact; break;
+    default:
+      return Invalid("options.pc_method",
+                     absl::StrCat("unknown PC method ", static_cast<int>(proto.pc_method())));
+  }
+  if (proto.has_confidence_level()) {
+    if (!(proto.confidence_level() > 0 && proto.confidence_level() < 1))
+      return Invalid("options.confidence_level",
+                     absl::StrCat(proto.confidence_level(), " is not in (0, 1)"));
+    o.confidence_level = proto.confidence_level();
+  }
   o.seed = proto.seed();
   // A request may tighten base's limits, never loosen them.
   if (proto.has_max_search_depth())
@@ -328,6 +395,11 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
     if (t < 0) return Invalid("options.timeout_s", "negative timeout");
     o.limits.deadline = std::min(base.limits.deadline, absl::Now() + absl::Seconds(t));
   }
+  o.maneuver_options = proto.maneuver_options();
+  if (proto.has_maneuver_options_max_pc_checks())
+    o.maneuver_options_max_pc_checks = std::min(proto.maneuver_options_max_pc_checks(),
+                                                base.limits.max_pc_checks);
+  AlertsFromProto(proto.alerts(), &o.alerts);
   CDR_RETURN_IF_ERROR(ValidateOptions(o));
   return o;
 }
@@ -351,8 +423,21 @@ v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& enco
       max_pc = std::max(max_pc, pc);
     }
     in->set_max_pc(max_pc);
+    if (b < plan.pc.pc_upper_bound.size())
+      for (double u : plan.pc.pc_upper_bound[b]) in->add_pc_upper_bound(u);
+    if (b < plan.pc.pc_error_bound.size())
+      for (double e : plan.pc.pc_error_bound[b]) in->add_pc_error_bound(e);
     if (b < plan.pc.earliest_conflict_step.size())
       in->set_earliest_conflict_step(static_cast<uint32_t>(plan.pc.earliest_conflict_step[b]));
+    if (b < plan.alerts.intruders.size()) {
+      const Alert& a = plan.alerts.intruders[b];
+      in->set_alert_level(AlertLevelToProto(a.level));
+      in->set_alert_time_s(a.step * encounter.step_s);
+    }
+  }
+  if (plan.alerts.intruders.size() == plan.pc.pc.size()) {
+    out.set_alert_level(AlertLevelToProto(plan.alerts.overall.level));
+    out.set_alert_time_s(plan.alerts.overall.step * encounter.step_s);
   }
   for (size_t n = 0; n < plan.track.size(); ++n) {
     v1::TrackPoint* p = out.add_track();
@@ -395,6 +480,19 @@ v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& enco
     d->set_stop_reason(StopReasonName(r.stop_reason));
   EchoOptions(options, d);
   TimingToProto(r.timing, d->mutable_timing());
+  d->set_options_pc_checks(r.maneuver_options_stats.pc_checks);
+  d->set_options_nodes(r.maneuver_options_stats.nodes);
+  for (const ManeuverOption& o : r.maneuver_options) {
+    v1::ManeuverOption* p = out.add_maneuver_options();
+    p->set_first_mode(static_cast<uint32_t>(o.first_mode));
+    p->set_first_mode_name(ModeName(encounter, o.first_mode));
+    p->set_termination(TerminationToProto(o.termination));
+    const bool safe = o.termination == Termination::kResolved;
+    p->set_safe(safe);
+    p->set_cost(safe ? o.plan.cost : std::numeric_limits<double>::infinity());
+    if (safe) *p->mutable_plan() = PlanToProto(o.plan, encounter);
+    if (o.termination == Termination::kLimitReached) p->set_unsafe_below_cost(o.unsafe_below_cost);
+  }
   return out;
 }
 

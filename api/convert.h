@@ -21,15 +21,18 @@ namespace cdr::api {
 // defaults filled (zone 5000/1000 m, T = 5 s, N = 10, q = 5 / 1 m/s^2, eq. 20/22
 // costs, end mode = start mode, plan = start mode at every step, paper mu_0
 // and pi for 3-mode intruders), an intruder `state` expanded to one filter
-// component per mode weighted by mu_0. `caps` bounds what the conversion
+// component per mode weighted by mu_0; a zone `preset` expands to its radii
+// (api/defaults.h), and is an error together with explicit radii. `caps` bounds what the conversion
 // allocates (horizon, intruder count) before core validation sees the rest.
 // Errors: kInvalidArgument naming the field.
 absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
                                              const EncounterCaps& caps = {});
 
 // `base` with every option the request sets applied: algorithm (UNSPECIFIED =
-// best-first), samples, pc_threshold, seed, max_search_depth, max_pc_checks,
-// max_nodes, and timeout_s (deadline = now + timeout_s). The limits and the
+// best-first), samples, pc_threshold, pc_method (MONTE_CARLO_CONFIDENCE without
+// samples: R = kConfidenceDefaultSamples, capped), confidence_level, seed, max_search_depth, max_pc_checks,
+// max_nodes, timeout_s (deadline = now + timeout_s), maneuver_options and
+// the alert thresholds each set (the others keep base's). The limits and the
 // deadline can only be tightened: each becomes the smaller of base's and the
 // request's. Caps and cancellation come from `base` only. The result passes
 // cdr::ValidateOptions.

@@ -28,9 +28,34 @@ absl::StatusOr<std::vector<FlightMode>> PresetModes(v1::ModePreset preset,
       return std::vector<FlightMode>{Turn("CV", 0), Turn("CT+1", 1), Turn("CT-1", -1)};
     case v1::INTRUDER_VERTICAL:
       return std::vector<FlightMode>{Climb("CH", 0), Climb("CC+10", 10), Climb("CD-10", -10)};
+    case v1::COMBINED_3D: {
+      std::vector<FlightMode> modes;
+      for (double turn : {0.0, 1.0, -1.0, 2.0, -2.0})
+        for (double climb : {0.0, 10.0, -10.0}) {
+          FlightMode m{"", turn, climb};
+          m.name = DerivedModeName(m);
+          modes.push_back(std::move(m));
+        }
+      return modes;
+    }
     default:
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": unknown mode preset ", static_cast<int>(preset)));
+  }
+}
+
+absl::StatusOr<ProtectedZone> SeparationPresetZone(v1::SeparationPreset preset,
+                                                   const std::string& path) {
+  switch (preset) {
+    case v1::SEPARATION_PAPER: return ProtectedZone{5000.0, 1000.0};
+    case v1::SEPARATION_EN_ROUTE:
+      return ProtectedZone{5 * kMetresPerNauticalMile, 1000 * kMetresPerFoot};
+    case v1::SEPARATION_DO365_WELL_CLEAR:
+      return ProtectedZone{4000 * kMetresPerFoot, 450 * kMetresPerFoot};
+    case v1::SEPARATION_NMAC: return ProtectedZone{500 * kMetresPerFoot, 100 * kMetresPerFoot};
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat(path, ": unknown separation preset ", static_cast<int>(preset)));
   }
 }
 
@@ -39,8 +64,9 @@ std::string DerivedModeName(const FlightMode& mode) {
   if (mode.turn_rate_deg_s != 0) name = absl::StrFormat("CT%+g", mode.turn_rate_deg_s);
   if (mode.vertical_rate_mps != 0) {
     if (!name.empty()) name += "/";
-    name += absl::StrFormat(mode.vertical_rate_mps > 0 ? "CC%+g" : "CD%+g",
-                            mode.vertical_rate_mps);
+    // Two literal formats: clang checks StrFormat's format at compile time.
+    name += mode.vertical_rate_mps > 0 ? absl::StrFormat("CC%+g", mode.vertical_rate_mps)
+                                       : absl::StrFormat("CD%+g", mode.vertical_rate_mps);
   }
   return name.empty() ? "CV" : name;
 }

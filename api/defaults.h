@@ -28,12 +28,26 @@ inline constexpr double kDefaultVerticalWeight = 1.0;       // cost per m/s (eq.
 //  PAPER_VERTICAL      CH, CC+10, CD-10, CC+20, CD-20 (vertical rates in m/s)
 //  INTRUDER_HORIZONTAL CV, CT+1, CT-1
 //  INTRUDER_VERTICAL   CH, CC+10, CD-10
+//  COMBINED_3D         each PAPER_HORIZONTAL turn rate t (0, +1, -1, +2, -2) with
+//                      each vertical rate v (0, +10, -10), index 3 t + v: CV,
+//                      CC+10, CD-10, CT+1, CT+1/CC+10, CT+1/CD-10, CT-1, ...
 // MODE_PRESET_UNSPECIFIED resolves to `unspecified` (the caller's role default:
 // PAPER_HORIZONTAL for the ownship, INTRUDER_HORIZONTAL for intruders).
 // Errors: kInvalidArgument naming `path` for a value outside the enum.
 absl::StatusOr<std::vector<FlightMode>> PresetModes(v1::ModePreset preset,
                                                     v1::ModePreset unspecified,
                                                     const std::string& path);
+
+// Exact unit conversions (international nautical mile and foot).
+inline constexpr double kMetresPerNauticalMile = 1852.0;
+inline constexpr double kMetresPerFoot = 0.3048;
+
+// The protected zone of a named separation preset: SEPARATION_PAPER 5000 m /
+// 1000 m, SEPARATION_EN_ROUTE 5 NM / 1000 ft, SEPARATION_DO365_WELL_CLEAR
+// 4000 ft / 450 ft, SEPARATION_NMAC 500 ft / 100 ft, converted exactly.
+// Errors: kInvalidArgument naming `path` for UNSPECIFIED or a value outside the enum.
+absl::StatusOr<ProtectedZone> SeparationPresetZone(v1::SeparationPreset preset,
+                                                   const std::string& path);
 
 // A display name derived from the rates, for modes given without one:
 // "CV" when both rates are 0, else "CT+1.5", "CC+10", "CD-10", or both

@@ -32,6 +32,10 @@ struct TableOptions {
 // (or JSON). Returns a process exit code.
 int RunTable(const TableOptions& options);
 
+// Every paper scenario resolved (best-first) with each PC method: MC as in
+// the file, MC with the 95 % confidence bound at R = 10000, and EXACT.
+int RunPcMethods(const TableOptions& options);
+
 struct MicroOptions {
   int samples = 1000;
   bool json = false;

@@ -20,11 +20,22 @@ int main(int argc, char** argv) {
   CLI::App* micro_cmd = app.add_subcommand("micro", "PC check and enumeration timings");
   micro_cmd->add_option("--samples", micro.samples, "Monte Carlo samples R")->check(CLI::PositiveNumber);
   micro_cmd->add_flag("--json", micro.json, "JSON instead of markdown");
+  cdr::bench::TableOptions methods;
+  methods.scenario_dir = CDR_DEFAULT_SCENARIO_DIR;
+  methods.repeats = 5;
+  CLI::App* methods_cmd =
+      app.add_subcommand("pc-methods", "every scenario x PC method (MC, MC bound, EXACT)");
+  methods_cmd->add_option("--scenarios", methods.scenario_dir, "folder with the paper scenario files");
+  methods_cmd->add_option("--repeats", methods.repeats, "timed runs per cell")
+      ->check(CLI::PositiveNumber);
+  methods_cmd->add_option("--max-seconds", methods.max_seconds_per_cell,
+                          "time budget per cell (at least 3 runs)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   }
   if (micro_cmd->parsed()) return cdr::bench::RunMicro(micro);
+  if (methods_cmd->parsed()) return cdr::bench::RunPcMethods(methods);
   return cdr::bench::RunTable(table);
 }

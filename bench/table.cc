@@ -21,12 +21,15 @@ struct PaperRow {
   const char* file;
   double cslva_s;  // paper Table IV, CSLVA computation time
   double speedup;  // paper Table IV, SLVA / CSLVA
+  // Only best-first: the list algorithms would enumerate millions of paths.
+  bool best_first_only = false;
 };
 constexpr PaperRow kScenarios[] = {
     {"H1:1", "h1-1.json", 2.50, 4.83}, {"H1:2", "h1-2.json", 8.38, 4.61},
     {"H2:1", "h2-1.json", 1.29, 4.41}, {"H2:2", "h2-2.json", 1.80, 3.11},
     {"V:1", "v-1.json", 1.59, 1.12},   {"V:2", "v-2.json", 3.51, 1.57},
     {"unavoidable", "unavoidable.json", 0, 0},
+    {"combined-3d", "../combined-3d.json", 0, 0, true},  // issue #7: 15 combined modes
 };
 
 struct Cell {
@@ -45,7 +48,8 @@ std::optional<std::string> ReadFile(const std::string& path) {
 
 std::string PathString(const std::vector<int>& modes) {
   std::string s;
-  for (int m : modes) s += std::to_string(m);
+  // One character per step: 0-9, then a-z for modes 10-35 (combined sets).
+  for (int m : modes) s += static_cast<char>(m < 10 ? '0' + m : 'a' + (m - 10));
   return s;
 }
 
@@ -90,6 +94,7 @@ int RunTable(const TableOptions& options) {
   for (int round = 0; round < options.repeats; ++round) {
     for (Scenario& s : scenarios) {
       for (Algorithm a : algorithms) {
+        if (s.paper->best_first_only && a != Algorithm::kBestFirst) continue;
         Cell& cell = s.cells[a];
         if (round >= 3 && cell.spent_s > options.max_seconds_per_cell) continue;
         ResolverOptions o = s.base;
@@ -114,6 +119,7 @@ int RunTable(const TableOptions& options) {
     bool first_row = true;
     for (Scenario& s : scenarios) {
       for (Algorithm a : algorithms) {
+        if (s.paper->best_first_only && a != Algorithm::kBestFirst) continue;
         const Cell& c = s.cells[a];
         const Resolution& r = c.first;
         std::printf("%s\n  {\"scenario\": \"%s\", \"algorithm\": \"%s\", \"termination\": \"%s\", "
@@ -140,6 +146,7 @@ int RunTable(const TableOptions& options) {
   std::printf("|---|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
   for (Scenario& s : scenarios) {
     for (Algorithm a : algorithms) {
+      if (s.paper->best_first_only && a != Algorithm::kBestFirst) continue;
       const Cell& c = s.cells[a];
       const Resolution& r = c.first;
       std::printf("| %s | %s | %s | %g | %s | %lu | %lu | %lu | %lu | %zu | %.3f | %.3f |\n",
@@ -156,6 +163,7 @@ int RunTable(const TableOptions& options) {
               "cslva ms | paper CSLVA ms | paper/ours | best-first ms | cslva/best-first |\n");
   std::printf("|---|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (Scenario& s : scenarios) {
+    if (s.paper->best_first_only) continue;
     const double slva = Median(s.cells[Algorithm::kSlva].search_s);
     const double cslva = Median(s.cells[Algorithm::kCslva].search_s);
     const double best = Median(s.cells[Algorithm::kBestFirst].search_s);

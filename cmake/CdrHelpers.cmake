@@ -16,12 +16,25 @@ function(cdr_cc_library)
   add_library(cdr::${ARG_NAME} ALIAS ${target})
 endfunction()
 
-# cdr_cc_test(NAME <name> SRCS ... DEPS ...) — one GoogleTest binary, one ctest entry
-# per test case (gtest_discover_tests), so failures name the behaviour.
+# cdr_cc_test(NAME <name> SRCS ... DEPS ... [LABELS ...]) — one GoogleTest binary, one
+# ctest entry per test case (gtest_discover_tests), so failures name the behaviour.
+# LABELS go on every case: `tsan-safe` marks tests free of gRPC and protobuf that
+# the TSan build runs (`ctest -L tsan-safe`, cmake/CdrSanitizers.cmake); the
+# target `tsan_safe_tests` builds every binary so labelled.
 function(cdr_cc_test)
-  cmake_parse_arguments(ARG "" "NAME" "SRCS;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "NAME" "SRCS;DEPS;LABELS" ${ARGN})
   add_executable(${ARG_NAME} ${ARG_SRCS})
   target_link_libraries(${ARG_NAME} PRIVATE ${ARG_DEPS} GTest::gmock GTest::gtest_main)
+  set(_labels "")
+  if(ARG_LABELS)
+    set(_labels LABELS "${ARG_LABELS}")
+  endif()
+  if("tsan-safe" IN_LIST ARG_LABELS)
+    set_property(GLOBAL APPEND PROPERTY CDR_TSAN_SAFE_TESTS ${ARG_NAME})
+  endif()
+  # LABELS first: gtest_discover_tests splits the ENVIRONMENT list, so nothing
+  # after it keeps its meaning.
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR}")
+    PROPERTIES ${_labels}
+               ENVIRONMENT "CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()

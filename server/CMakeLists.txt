@@ -25,6 +25,15 @@ cdr_cc_library(NAME server_grpc
   HDRS grpc_service.h
   DEPS cdr::server_dispatcher cdr::proto gRPC::grpc++)
 
+find_package(OpenSSL REQUIRED)
+cdr_cc_library(NAME server_tls
+  SRCS tls.cc
+  HDRS tls.h
+  DEPS cdr::server_options gRPC::grpc++ OpenSSL::SSL OpenSSL::Crypto absl::statusor)
+
+# cpp-httplib's pkg-config flags carry CPPHTTPLIB_OPENSSL_SUPPORT (Debian builds
+# the library with it): PkgConfig::HTTPLIB gives this target the same
+# definitions as the .so, so SSLServer's layout matches.
 cdr_cc_library(NAME server_rest
   SRCS rest_gateway.cc
   HDRS rest_gateway.h
@@ -33,7 +42,7 @@ cdr_cc_library(NAME server_rest
 add_executable(cdr-server main.cc)
 target_compile_definitions(cdr-server PRIVATE CDR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cdr-server PRIVATE
-  cdr::server_grpc cdr::server_rest cdr::server_metrics cdr::server_dispatcher
+  cdr::server_grpc cdr::server_rest cdr::server_tls cdr::server_metrics cdr::server_dispatcher
   gRPC::grpc++_reflection
   # Whole archive: reflection must see every descriptor of the schema.
   # ($<LINK_LIBRARY:WHOLE_ARCHIVE,...> clashes with the plain cdr_proto the

@@ -4,7 +4,8 @@
 //
 // Startup prints one line per port; SIGTERM/SIGINT drains: readiness and
 // health go false, new calls get UNAVAILABLE, in-flight calls finish within
-// --grace-period-s, then exit 0. Exit 1 when a port cannot be bound, 2 on bad flags.
+// --grace-period-s, then exit 0. Exit 1 when a port cannot be bound, 2 on bad
+// flags or unreadable / invalid TLS files (--tls-cert, --tls-key, --tls-client-ca).
 #include <malloc.h>
 #include <signal.h>
 
@@ -24,6 +25,7 @@
 #include "server/metrics.h"
 #include "server/options.h"
 #include "server/rest_gateway.h"
+#include "server/tls.h"
 #include "server/worker_pool.h"
 
 #ifndef CDR_VERSION
@@ -66,6 +68,14 @@ int Run(int argc, char** argv) {
     return 0;
   }
   const ServerOptions& o = flags->options;
+  absl::StatusOr<TlsMaterial> tls = LoadTlsMaterial(o.tls);
+  if (!tls.ok()) {
+    Say(std::string(tls.status().message()));
+    return 2;
+  }
+  const std::string security = !o.tls.enabled() ? "plaintext"
+                               : o.tls.mutual() ? "mutual TLS, client certificates required"
+                                                : "TLS";
 
   Metrics metrics(CDR_VERSION);
   WorkerPool pool(o.pool);
@@ -80,7 +90,7 @@ int Run(int argc, char** argv) {
   grpc::ServerBuilder builder;
   int grpc_port = 0;
   builder.AddListeningPort(o.grpc.host + ":" + std::to_string(o.grpc.port),
-                           grpc::InsecureServerCredentials(), &grpc_port);
+                           GrpcServerCredentials(*tls), &grpc_port);
   // gRPC itself refuses (RESOURCE_EXHAUSTED) only beyond twice the cap, so that
   // a message over the cap gets the dispatcher's INVALID_ARGUMENT naming it.
   builder.SetMaxReceiveMessageSize(
@@ -95,13 +105,13 @@ int Run(int argc, char** argv) {
   health->SetServingStatus(true);
   health->SetServingStatus(kServiceName, true);
   Say("gRPC (cdr.v1.ConflictResolution, grpc.health.v1, reflection) listening on " +
-      o.grpc.host + ":" + std::to_string(grpc_port));
+      o.grpc.host + ":" + std::to_string(grpc_port) + " (" + security + ")");
 
   int rest_port = -1;
   std::unique_ptr<RestGateway> rest;
   if (o.rest.port >= 0) {
     rest = std::make_unique<RestGateway>(&dispatcher, o.rest, o.limits.max_message_bytes,
-                                         [&dispatcher] { return !dispatcher.draining(); });
+                                         [&dispatcher] { return !dispatcher.draining(); }, o.tls);
     absl::StatusOr<int> port = rest->Start();
     if (!port.ok()) {
       Say(std::string(port.status().message()));
@@ -109,8 +119,9 @@ int Run(int argc, char** argv) {
       return 1;
     }
     rest_port = *port;
-    Say("REST (POST /v1/detect /v1/resolve, GET /healthz /readyz) listening on http://" +
-        o.rest.host + ":" + std::to_string(rest_port));
+    Say(std::string("REST (POST /v1/detect /v1/resolve, GET /healthz /readyz) listening on ") +
+        (o.tls.enabled() ? "https://" : "http://") + o.rest.host + ":" +
+        std::to_string(rest_port) + " (" + security + ")");
   }
 
   int metrics_port = -1;
@@ -123,7 +134,7 @@ int Run(int argc, char** argv) {
     }
     metrics_port = *port;
     Say("metrics listening on http://" + o.metrics.host + ":" + std::to_string(metrics_port) +
-        "/metrics");
+        "/metrics (plaintext)");
   }
   Say("ready: " + std::to_string(pool.workers()) + " workers, queue capacity " +
       std::to_string(pool.queue_capacity()) + ", version " + CDR_VERSION);

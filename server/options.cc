@@ -60,11 +60,41 @@ const std::vector<Flag>& Flags() {
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.grpc.port, 0); }},
       {"rest-port", "CDR_REST_PORT", Str(d.rest.port), "REST/JSON port (0 = ephemeral, -1 = off)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.port, -1); }},
-      {"rest-threads", "CDR_REST_THREADS", Str(d.rest.threads), "HTTP I/O threads",
+      {"rest-threads", "CDR_REST_THREADS", Str(d.rest.threads),
+       "HTTP I/O threads (each open connection holds one)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.threads, 1); }},
+      {"rest-idle-timeout-s", "CDR_REST_IDLE_TIMEOUT_S", Str(d.rest.idle_timeout_s),
+       "REST: close a connection that sends nothing for this many seconds",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.idle_timeout_s, 1);
+       }},
       {"metrics-port", "CDR_METRICS_PORT", Str(d.metrics.port),
        "Prometheus /metrics port (0 = ephemeral, -1 = off)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.metrics.port, -1); }},
+      {"metrics-host", "CDR_METRICS_HOST", "",
+       "bind address of the (always plaintext) metrics port; default: --host",
+       [](const std::string& v, ServerOptions& o) {
+         if (v.empty()) return false;
+         o.metrics.host = v;
+         return true;
+       }},
+      {"tls-cert", "CDR_TLS_CERT", d.tls.cert_file,
+       "PEM server certificate chain: TLS on the gRPC and REST ports (with --tls-key)",
+       [](const std::string& v, ServerOptions& o) {
+         o.tls.cert_file = v;
+         return true;
+       }},
+      {"tls-key", "CDR_TLS_KEY", d.tls.key_file, "PEM private key of --tls-cert",
+       [](const std::string& v, ServerOptions& o) {
+         o.tls.key_file = v;
+         return true;
+       }},
+      {"tls-client-ca", "CDR_TLS_CLIENT_CA", d.tls.client_ca_file,
+       "PEM CA certificate(s): mutual TLS, only clients with a certificate it signed are served",
+       [](const std::string& v, ServerOptions& o) {
+         o.tls.client_ca_file = v;
+         return true;
+       }},
       {"workers", "CDR_WORKERS", Str(d.pool.workers),
        "worker threads for the numerics (0 = hardware threads)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.pool.workers, 0); }},
@@ -167,10 +197,23 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {
     if (env != nullptr && !f.set(env, parsed.options))
       return absl::InvalidArgumentError(std::string(f.env) + ": malformed value '" + env + "'");
   }
-  for (const auto& [f, value] : given)
+  const char* metrics_host = std::getenv("CDR_METRICS_HOST");
+  std::string metrics_host_value = metrics_host != nullptr ? metrics_host : "";
+  for (const auto& [f, value] : given) {
     if (!f->set(value, parsed.options))
       return absl::InvalidArgumentError(std::string("--") + f->name + ": malformed value '" +
                                         value + "'");
+    if (std::string(f->name) == "metrics-host") metrics_host_value = value;
+  }
+  ServerOptions& o = parsed.options;
+  if (!metrics_host_value.empty()) o.metrics.host = metrics_host_value;  // over --host
+  if (o.tls.cert_file.empty() != o.tls.key_file.empty())
+    return absl::InvalidArgumentError(o.tls.cert_file.empty()
+                                          ? "--tls-key needs --tls-cert"
+                                          : "--tls-cert needs --tls-key");
+  if (!o.tls.client_ca_file.empty() && o.tls.cert_file.empty())
+    return absl::InvalidArgumentError(
+        "--tls-client-ca needs --tls-cert and --tls-key (mutual TLS is TLS first)");
   return parsed;
 }
 

@@ -23,12 +23,35 @@ struct GrpcOptions {
 struct RestOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0 = ephemeral; < 0 = no REST gateway
-  int threads = 8;  // HTTP I/O threads (they only parse and wait; numerics run on the pool)
+  // HTTP I/O threads (they only parse and wait; numerics run on the pool).
+  // Each open connection holds one while it is served or idle, so at most
+  // this many clients are served at once; others wait for a free thread.
+  int threads = 8;
+  // Seconds (>= 1): a connection that sends nothing for this long (before its
+  // first request, between keep-alive requests, or in the middle of one) is
+  // closed, so a client that connects and never sends holds an I/O thread at
+  // most this long.
+  int idle_timeout_s = 5;
 };
 
+// The metrics endpoint is always plaintext HTTP, on its own bind address (a
+// scrape network apart from the ground stations' one).
 struct MetricsOptions {
   std::string host = "127.0.0.1";
   int port = 9090;  // 0 = ephemeral; < 0 = no metrics endpoint
+};
+
+// Transport security of the gRPC and REST ports (PEM file paths; empty = off).
+// cert + key: TLS (server authentication). client_ca as well: mutual TLS, only
+// clients presenting a certificate signed by that CA are served (gRPC:
+// REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY; REST: the handshake fails
+// without a verified client certificate).
+struct TlsOptions {
+  std::string cert_file;       // server certificate chain (PEM)
+  std::string key_file;        // its private key (PEM, unencrypted)
+  std::string client_ca_file;  // CA certificate(s) that client certificates must chain to
+  bool enabled() const { return !cert_file.empty(); }
+  bool mutual() const { return !client_ca_file.empty(); }
 };
 
 // Request caps: over a cap is kInvalidArgument naming the field and the cap.
@@ -47,6 +70,7 @@ struct ServerOptions {
   GrpcOptions grpc;
   RestOptions rest;
   MetricsOptions metrics;
+  TlsOptions tls;
   PoolOptions pool;
   LimitOptions limits;
   absl::Duration grace_period = absl::Seconds(10);  // SIGTERM: time for in-flight work
@@ -63,9 +87,12 @@ struct ParsedFlags {
 };
 
 // Parses argv (`--name=value` or `--name value`), falling back to the
-// environment variable of each flag, then to its default.
-// Errors: kInvalidArgument naming the flag (or variable) for an unknown flag
-// or a malformed value.
+// environment variable of each flag, then to its default. --metrics-host wins
+// over --host for the metrics port, whatever their order.
+// Errors: kInvalidArgument naming the flag (or variable) for an unknown flag,
+// a malformed value, or TLS flags that do not go together (--tls-cert without
+// --tls-key or the reverse, --tls-client-ca without --tls-cert). The files
+// themselves are read and checked at startup (server/tls.h).
 absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv);
 
 // Every flag with its environment variable, default and meaning.

@@ -81,18 +81,28 @@ absl::StatusOr<absl::Duration> ParseTimeout(const std::string& text) {
 }
 
 RestGateway::RestGateway(Dispatcher* dispatcher, const RestOptions& options, int max_body_bytes,
-                         std::function<bool()> ready)
+                         std::function<bool()> ready, const TlsOptions& tls)
     : dispatcher_(dispatcher),
       options_(options),
       max_body_bytes_(max_body_bytes),
       ready_(std::move(ready)),
-      http_(std::make_unique<httplib::Server>()) {}
+      http_(tls.enabled()
+                ? std::make_unique<httplib::SSLServer>(
+                      tls.cert_file.c_str(), tls.key_file.c_str(),
+                      tls.mutual() ? tls.client_ca_file.c_str() : nullptr)
+                : std::make_unique<httplib::Server>()) {}
 
 RestGateway::~RestGateway() { Stop(); }
 
 absl::StatusOr<int> RestGateway::Start() {
   httplib::Server& h = *http_;
+  if (!h.is_valid())
+    return absl::InvalidArgumentError("rest: cannot load the TLS certificate, key or client CA");
   h.set_tcp_nodelay(true);
+  // A silent client is dropped after the idle timeout: before its first
+  // request and between requests (keep-alive wait), and within one (reads).
+  h.set_keep_alive_timeout(options_.idle_timeout_s);
+  h.set_read_timeout(options_.idle_timeout_s, 0);
   h.set_payload_max_length(static_cast<size_t>(max_body_bytes_));
   const int threads = options_.threads;
   h.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };

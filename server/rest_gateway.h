@@ -34,13 +34,17 @@ namespace cdr::server {
 
 class RestGateway {
  public:
-  // `dispatcher` must outlive the gateway; `ready` answers /readyz.
+  // `dispatcher` must outlive the gateway; `ready` answers /readyz. With
+  // `tls.enabled()` the port speaks HTTPS only (cpp-httplib's SSLServer; files
+  // checked beforehand by LoadTlsMaterial), with `tls.mutual()` it completes
+  // a handshake only with a client certificate signed by the client CA.
   RestGateway(Dispatcher* dispatcher, const RestOptions& options, int max_body_bytes,
-              std::function<bool()> ready);
+              std::function<bool()> ready, const TlsOptions& tls = {});
   ~RestGateway();  // Stop()
 
   // Binds host:port (0 = ephemeral) and serves on a background thread.
-  // Returns the bound port. Errors: kUnavailable when the port cannot be bound.
+  // Returns the bound port. Errors: kUnavailable when the port cannot be
+  // bound; kInvalidArgument when the TLS files cannot be loaded.
   absl::StatusOr<int> Start();
 
   // Stops accepting and joins the listener (requests in progress finish). Idempotent.

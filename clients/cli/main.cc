@@ -3,6 +3,7 @@
 //   cdr-cli detect  FILE.json [--seed N] [--samples R] [--json]
 //   cdr-cli resolve FILE.json [--algorithm best-first|cslva|slva|brute]
 //                             [--seed N] [--samples R] [--json]
+//                             [--svg OUT.svg] [--png OUT.png]
 //
 // FILE is a ResolveRequest (or DetectRequest: same fields) in protobuf's JSON
 // mapping. Flags override the file's options. Without --server the engine
@@ -27,6 +28,7 @@
 #include "absl/status/statusor.h"
 #include "api/engine.h"
 #include "api/json.h"
+#include "clients/cli/picture_output.h"
 #include "clients/cli/remote.h"
 #include "clients/cli/report.h"
 
@@ -44,6 +46,8 @@ struct Flags {
   std::optional<uint64_t> seed;
   std::optional<uint32_t> samples;
   double timeout_s = 120;  // --server: the call's deadline
+  cdr::cli::ClientTls tls;  // --server: --tls-ca, --tls-cert, --tls-key
+  std::string svg, png;    // resolve: picture files (embedded engine only)
 };
 
 const std::map<std::string, cdr::v1::Algorithm>& Algorithms() {
@@ -99,9 +103,16 @@ absl::StatusOr<Request> LoadRequest(const Flags& f) {
 int RunResolve(const Flags& f) {
   const auto request = LoadRequest<cdr::v1::ResolveRequest>(f);
   if (!request.ok()) return FailStatus(request.status());
+  const bool picture = !f.svg.empty() || !f.png.empty();
+  if (picture && !f.server.empty())
+    return Fail(kExitBadInput,
+                "--svg/--png are not supported with --server (the picture needs the embedded "
+                "engine's samples)");
   const auto response =
-      f.server.empty() ? cdr::api::ResolveRequestProto(*request)
-                       : cdr::cli::RemoteResolve(f.server, *request, absl::Seconds(f.timeout_s));
+      picture            ? cdr::cli::ResolveWithPicture(*request, f.svg, f.png)
+      : f.server.empty() ? cdr::api::ResolveRequestProto(*request)
+                         : cdr::cli::RemoteResolve(f.server, *request, absl::Seconds(f.timeout_s),
+                                                   f.tls);
   if (!response.ok()) return FailStatus(InFile(f.file, response.status()));
   std::cout << (f.json ? cdr::api::MessageToJson(*response, true) + "\n"
                        : cdr::cli::ResolveReport(*response));
@@ -113,7 +124,8 @@ int RunDetect(const Flags& f) {
   if (!request.ok()) return FailStatus(request.status());
   const auto response =
       f.server.empty() ? cdr::api::DetectRequestProto(*request)
-                       : cdr::cli::RemoteDetect(f.server, *request, absl::Seconds(f.timeout_s));
+                       : cdr::cli::RemoteDetect(f.server, *request, absl::Seconds(f.timeout_s),
+                                                f.tls);
   if (!response.ok()) return FailStatus(InFile(f.file, response.status()));
   std::cout << (f.json ? cdr::api::MessageToJson(*response, true) + "\n"
                        : cdr::cli::DetectReport(*response));
@@ -130,6 +142,11 @@ void AddCommonFlags(CLI::App* cmd, Flags& f) {
                   "the embedded engine (same output)");
   cmd->add_option("--timeout", f.timeout_s, "with --server: the call's deadline in seconds")
       ->check(CLI::PositiveNumber);
+  cmd->add_option("--tls-ca", f.tls.ca_file,
+                  "with --server: TLS, trusting this PEM CA for the server's certificate");
+  cmd->add_option("--tls-cert", f.tls.cert_file,
+                  "with --server: TLS client certificate (PEM) for a mutual-TLS server");
+  cmd->add_option("--tls-key", f.tls.key_file, "with --server: the PEM private key of --tls-cert");
 }
 
 int Main(int argc, char** argv) {
@@ -144,6 +161,10 @@ int Main(int argc, char** argv) {
   for (const auto& [name, value] : Algorithms()) names.push_back(name);
   resolve->add_option("--algorithm", f.algorithm, "search algorithm (default best-first)")
       ->check(CLI::IsMember(names));
+  resolve->add_option("--svg", f.svg,
+                      "also write a picture of the encounter and its resolution (SVG; "
+                      "embedded engine only)");
+  resolve->add_option("--png", f.png, "as --svg, as PNG (needs rsvg-convert on PATH)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

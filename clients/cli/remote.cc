@@ -2,16 +2,34 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <tuple>
+
 #include "cdr/v1/cdr.grpc.pb.h"
 
 namespace cdr::cli {
 namespace {
 
+absl::StatusOr<std::string> ReadPem(const std::string& flag, const std::string& path) {
+  if (path.empty()) return std::string();
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    return absl::InvalidArgumentError("--" + flag + " " + path + ": cannot read (" +
+                                      std::strerror(errno) + ")");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
 template <typename Response, typename Request, typename Method>
 absl::StatusOr<Response> Call(const std::string& address, const Request& request,
-                              absl::Duration timeout, Method method) {
-  auto stub = v1::ConflictResolution::NewStub(
-      grpc::CreateChannel(address, grpc::InsecureChannelCredentials()));
+                              absl::Duration timeout, const ClientTls& tls, Method method) {
+  absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> creds = ChannelCredentialsFor(tls);
+  if (!creds.ok()) return creds.status();
+  auto stub = v1::ConflictResolution::NewStub(grpc::CreateChannel(address, *creds));
   grpc::ClientContext ctx;
   ctx.set_deadline(absl::ToChronoTime(absl::Now() + timeout));
   Response response;
@@ -24,17 +42,34 @@ absl::StatusOr<Response> Call(const std::string& address, const Request& request
 
 }  // namespace
 
+absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentialsFor(
+    const ClientTls& tls) {
+  if (!tls.enabled()) return grpc::InsecureChannelCredentials();
+  if (tls.cert_file.empty() != tls.key_file.empty())
+    return absl::InvalidArgumentError(tls.cert_file.empty() ? "--tls-key needs --tls-cert"
+                                                            : "--tls-cert needs --tls-key");
+  grpc::SslCredentialsOptions o;
+  for (auto [flag, path, out] : {std::tuple{"tls-ca", &tls.ca_file, &o.pem_root_certs},
+                                 std::tuple{"tls-cert", &tls.cert_file, &o.pem_cert_chain},
+                                 std::tuple{"tls-key", &tls.key_file, &o.pem_private_key}}) {
+    absl::StatusOr<std::string> pem = ReadPem(flag, *path);
+    if (!pem.ok()) return pem.status();
+    *out = *std::move(pem);
+  }
+  return grpc::SslCredentials(o);
+}
+
 absl::StatusOr<v1::ResolveResponse> RemoteResolve(const std::string& address,
                                                   const v1::ResolveRequest& request,
-                                                  absl::Duration timeout) {
-  return Call<v1::ResolveResponse>(address, request, timeout,
+                                                  absl::Duration timeout, const ClientTls& tls) {
+  return Call<v1::ResolveResponse>(address, request, timeout, tls,
                                    &v1::ConflictResolution::Stub::Resolve);
 }
 
 absl::StatusOr<v1::DetectResponse> RemoteDetect(const std::string& address,
                                                 const v1::DetectRequest& request,
-                                                absl::Duration timeout) {
-  return Call<v1::DetectResponse>(address, request, timeout,
+                                                absl::Duration timeout, const ClientTls& tls) {
+  return Call<v1::DetectResponse>(address, request, timeout, tls,
                                   &v1::ConflictResolution::Stub::Detect);
 }
 

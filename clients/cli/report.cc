@@ -37,7 +37,25 @@ std::string ModeRuns(const v1::PlanAssessment& plan) {
   return runs.empty() ? "(empty)" : absl::StrJoin(runs, ", ");
 }
 
-// "cost 4, max PC 0.043, conflict from step 8".
+std::string AlertName(v1::AlertLevel level) {
+  const std::string& name = v1::AlertLevel_Name(level);
+  return name.size() > 12 ? name.substr(12) : name;  // drop "ALERT_LEVEL_"
+}
+
+// "alert CORRECTIVE at 35 s (B1)" or "alert NONE".
+std::string AlertLine(const v1::PlanAssessment& plan) {
+  std::string out = absl::StrCat("alert ", AlertName(plan.alert_level()));
+  if (plan.alert_time_s() > 0) {
+    std::vector<std::string> ids;
+    for (const v1::IntruderPc& in : plan.intruders())
+      if (in.alert_level() == plan.alert_level()) ids.push_back(in.intruder_id());
+    absl::StrAppend(&out, " from ", absl::StrFormat("%g", plan.alert_time_s()), " s (",
+                    absl::StrJoin(ids, ", "), ")");
+  }
+  return out;
+}
+
+// "cost 4, max PC 0.043, conflict from step 8\n  alert ...".
 std::string PlanSummary(const v1::PlanAssessment& plan) {
   std::string out = absl::StrCat("cost ", FormatCost(plan.cost()), ", max PC ",
                                  FormatPc(plan.max_pc(), false), ", ");
@@ -45,7 +63,35 @@ std::string PlanSummary(const v1::PlanAssessment& plan) {
     absl::StrAppend(&out, "CONFLICT from step ", plan.earliest_conflict_step());
   else
     absl::StrAppend(&out, "no conflict");
+  absl::StrAppend(&out, "\n  ", AlertLine(plan));
   return out;
+}
+
+// "maneuver options (cheapest safe plan per first maneuver)" table.
+std::string OptionsBlock(const v1::ResolveResponse& r) {
+  TextTable t;
+  t.AddColumn("first mode", Align::kLeft);
+  t.AddColumn("outcome", Align::kLeft);
+  t.AddColumn("cost", Align::kRight);
+  t.AddColumn("max PC", Align::kRight);
+  t.AddColumn("alert", Align::kLeft);
+  t.AddColumn("plan", Align::kLeft);
+  for (const v1::ManeuverOption& o : r.maneuver_options()) {
+    const std::string first = absl::StrCat(o.first_mode(), " ", o.first_mode_name());
+    if (o.safe()) {
+      t.AddRow({first, "safe", FormatCost(o.cost()), FormatPc(o.plan().max_pc(), false),
+                AlertName(o.plan().alert_level()), ModeRuns(o.plan())});
+    } else {
+      t.AddRow({first,
+                o.termination() == v1::LIMIT_REACHED
+                    ? absl::StrCat("search limit: none safe below cost ",
+                                   absl::StrFormat("%g", o.unsafe_below_cost()))
+                    : "none safe",
+                "", "", "", ""});
+    }
+  }
+  return absl::StrCat("Maneuver options (cheapest safe plan per first maneuver):\n",
+                      t.Render("  "), "\n");
 }
 
 // Step x (mode, ownship position, PC of each intruder), steps 0..N.
@@ -128,6 +174,9 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
     kv.Add("nodes", absl::StrCat(d.nodes()));
     if (!d.stop_reason().empty()) kv.Add("stop reason", d.stop_reason());
   }
+  if (d.options_nodes() > 0)
+    kv.Add("options PC checks / nodes",
+           absl::StrCat(d.options_pc_checks(), " / ", d.options_nodes()));
   kv.Add("samples R", absl::StrCat(d.samples()));
   kv.Add("PC threshold", absl::StrFormat("%g", d.pc_threshold()));
   kv.Add("seed", absl::StrCat(d.seed()));
@@ -135,6 +184,7 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
   std::string timing = absl::StrCat("prediction ", Ms(t.prediction_s()), ", detection ",
                                     Ms(t.detection_s()));
   if (searched) absl::StrAppend(&timing, ", search ", Ms(t.search_s()));
+  if (t.options_s() > 0) absl::StrAppend(&timing, ", options ", Ms(t.options_s()));
   absl::StrAppend(&timing, ", total ", Ms(t.total_s()));
   kv.Add("wall time (ms)", timing);
   return kv.str();
@@ -177,6 +227,7 @@ std::string ResolveReport(const v1::ResolveResponse& r) {
                     PlanSummary(r.maneuver_plan()), "\n", Legend(threshold),
                     PlanTable(r.maneuver_plan(), threshold), "\n");
   }
+  if (!r.maneuver_options().empty()) absl::StrAppend(&out, OptionsBlock(r));
   absl::StrAppend(&out, DiagnosticsBlock(r.diagnostics(), searched));
   if (r.has_guidance()) {
     const v1::Guidance& g = r.guidance();

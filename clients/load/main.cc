@@ -3,7 +3,8 @@
 //
 //   cdr-load [--target ADDR[,ADDR...]] [--concurrency C | --rate R]
 //            [--duration-s S] [--requests N] [--scenarios a.json,b.json,...]
-//            [--deadline-ms MS] [--json]
+//            [--deadline-ms MS] [--service-config JSON|FILE]
+//            [--tls-ca CA.pem [--tls-cert C.pem --tls-key K.pem]] [--json]
 //
 // Closed loop (default): C callers, each sends its next request when its
 // previous one is answered. Open loop (--rate R): requests leave on a fixed
@@ -16,10 +17,14 @@
 // start) and round-robin through the targets (one channel, i.e. one HTTP/2
 // connection, per target and --connections-per-target).
 //
+// --service-config sets the channels' gRPC service config (e.g. a retry
+// policy for UNAVAILABLE, so calls ride out a server restart); --tls-* make
+// the channels TLS (mutual with a client certificate).
+//
 // Output: sent/answered counts, throughput (answered/s), latency
-// p50/p90/p99/max in ms over every answered call (errors included), counts
-// by gRPC status code, terminations of the OK answers, and answered calls
-// per target. --json prints the same as one JSON object on stdout, nothing
+// p50/p90/p99/max in ms over every answered call (errors included) and over
+// the OK ones, counts by gRPC status code, terminations of the OK answers,
+// and answered calls per target. --json prints the same as one JSON object on stdout, nothing
 // else. Memory is bounded: a fixed-size histogram per completion thread and
 // one small record per call in flight.
 // Exit codes: 0 the run finished (whatever the status codes); 1 a target did
@@ -41,6 +46,8 @@
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <google/protobuf/struct.pb.h>
+#include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
 #include "absl/status/status.h"
@@ -49,6 +56,7 @@
 #include "absl/strings/str_split.h"
 #include "api/json.h"
 #include "cdr/v1/cdr.grpc.pb.h"
+#include "clients/cli/remote.h"
 #include "clients/load/histogram.h"
 
 #ifndef CDR_SOURCE_DIR
@@ -77,6 +85,8 @@ struct Flags {
   int connections_per_target = 1;
   int threads = 1;  // completion-queue threads
   double connect_timeout_s = 5;
+  std::string service_config;  // JSON text, or a file holding it; empty = gRPC's default
+  cli::ClientTls tls;
   bool json = false;
 };
 
@@ -138,6 +148,7 @@ struct Call {
 // What one completion thread saw; merged at the end.
 struct Stats {
   LatencyHistogram latency;
+  LatencyHistogram ok_latency;  // the OK calls only
   std::map<int, uint64_t> by_code;
   std::map<int, uint64_t> by_termination;
   std::vector<uint64_t> by_channel;
@@ -148,8 +159,13 @@ struct Stats {
 class LoadRun {
  public:
   LoadRun(const Flags& flags, std::vector<std::string> targets,
-          std::vector<v1::ResolveRequest> requests)
-      : flags_(flags), targets_(std::move(targets)), requests_(std::move(requests)) {}
+          std::vector<v1::ResolveRequest> requests,
+          std::shared_ptr<grpc::ChannelCredentials> credentials, std::string service_config)
+      : flags_(flags),
+        targets_(std::move(targets)),
+        requests_(std::move(requests)),
+        credentials_(std::move(credentials)),
+        service_config_(std::move(service_config)) {}
 
   // Creates one channel per target and connection; false (and a message) if
   // one does not connect within the timeout.
@@ -161,7 +177,8 @@ class LoadRun {
         // Own subchannel pool: each channel really opens its own connection.
         args.SetInt(GRPC_ARG_USE_LOCAL_SUBCHANNEL_POOL, 1);
         args.SetMaxReceiveMessageSize(64 << 20);
-        auto channel = grpc::CreateCustomChannel(t, grpc::InsecureChannelCredentials(), args);
+        if (!service_config_.empty()) args.SetServiceConfigJSON(service_config_);
+        auto channel = grpc::CreateCustomChannel(t, credentials_, args);
         const auto until = std::chrono::system_clock::now() +
                            std::chrono::milliseconds(static_cast<int64_t>(flags_.connect_timeout_s * 1000));
         if (!channel->WaitForConnected(until)) {
@@ -219,6 +236,7 @@ class LoadRun {
     all.last_answer = start_;
     for (const Stats& s : stats_) {
       all.latency.Merge(s.latency);
+      all.ok_latency.Merge(s.ok_latency);
       for (auto [k, v] : s.by_code) all.by_code[k] += v;
       for (auto [k, v] : s.by_termination) all.by_termination[k] += v;
       for (size_t i = 0; i < s.by_channel.size(); ++i) all.by_channel[i] += s.by_channel[i];
@@ -235,6 +253,8 @@ class LoadRun {
     const double p50 = ms(all.latency.Percentile(0.50)), p90 = ms(all.latency.Percentile(0.90)),
                  p99 = ms(all.latency.Percentile(0.99)), pmax = ms(all.latency.max_us()),
                  mean = all.latency.mean_us() / 1000.0;
+    const double ok_p50 = ms(all.ok_latency.Percentile(0.50)),
+                 ok_p99 = ms(all.ok_latency.Percentile(0.99)), ok_max = ms(all.ok_latency.max_us());
     const uint64_t sent = sent_.load();
     const uint64_t errors = all.answered - ok;
     auto code_name = [](int c) {
@@ -256,6 +276,8 @@ class LoadRun {
       o += absl::StrFormat(
           "\"latency_ms\":{\"p50\":%.3f,\"p90\":%.3f,\"p99\":%.3f,\"max\":%.3f,\"mean\":%.3f},",
           p50, p90, p99, pmax, mean);
+      o += absl::StrFormat("\"ok_latency_ms\":{\"p50\":%.3f,\"p99\":%.3f,\"max\":%.3f},", ok_p50,
+                           ok_p99, ok_max);
       if (open_loop()) o += absl::StrFormat("\"max_send_lag_ms\":%.3f,", max_lag_us_ / 1000.0);
       o += "\"status\":{";
       bool first = true;
@@ -288,6 +310,7 @@ class LoadRun {
     std::printf("throughput:  %.1f answered/s (%.1f OK/s)\n", rps, ok_rps);
     std::printf("latency ms:  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f  (mean %.3f)%s\n", p50, p90,
                 p99, pmax, mean, open_loop() ? "  from the scheduled send time" : "");
+    std::printf("OK calls ms: p50 %.3f  p99 %.3f  max %.3f\n", ok_p50, ok_p99, ok_max);
     if (open_loop()) std::printf("send lag:    max %.3f ms behind schedule\n", max_lag_us_ / 1000.0);
     std::printf("status:     ");
     for (auto [k, v] : all.by_code)
@@ -337,8 +360,11 @@ class LoadRun {
     while (cq->Next(&tag, &ok)) {
       auto* call = static_cast<Call*>(tag);
       const Clock::time_point now = Clock::now();
-      st.latency.Record(std::chrono::duration_cast<std::chrono::microseconds>(now - call->start).count());
+      const int64_t us =
+          std::chrono::duration_cast<std::chrono::microseconds>(now - call->start).count();
+      st.latency.Record(us);
       const int code = static_cast<int>(call->status.error_code());
+      if (code == 0) st.ok_latency.Record(us);
       ++st.by_code[code];
       if (code == 0) ++st.by_termination[static_cast<int>(call->response.termination())];
       ++st.by_channel[call->channel];
@@ -374,6 +400,8 @@ class LoadRun {
   const Flags flags_;
   const std::vector<std::string> targets_;
   const std::vector<v1::ResolveRequest> requests_;
+  const std::shared_ptr<grpc::ChannelCredentials> credentials_;
+  const std::string service_config_;
   std::vector<std::shared_ptr<grpc::Channel>> channels_;
   std::vector<std::unique_ptr<v1::ConflictResolution::Stub>> stubs_;
   std::vector<size_t> channel_target_;  // channel -> index into targets_
@@ -435,6 +463,14 @@ int Main(int argc, char** argv) {
                  "time each connection gets to come up before the run (not measured)")
       ->check(CLI::Range(0.001, 3600.0))
       ->capture_default_str();
+  app.add_option("--service-config", f.service_config,
+                 "gRPC service config of the channels: JSON text, or a file holding it; e.g. a\n"
+                 "retry policy: {\"methodConfig\":[{\"name\":[{\"service\":\"cdr.v1.ConflictResolution\"}],\n"
+                 "\"retryPolicy\":{\"maxAttempts\":5,\"initialBackoff\":\"0.1s\",\"maxBackoff\":\"1s\",\n"
+                 "\"backoffMultiplier\":2,\"retryableStatusCodes\":[\"UNAVAILABLE\"]}}]}");
+  app.add_option("--tls-ca", f.tls.ca_file, "TLS: PEM CA that signed the server's certificate");
+  app.add_option("--tls-cert", f.tls.cert_file, "TLS: PEM client certificate (mutual TLS)");
+  app.add_option("--tls-key", f.tls.key_file, "TLS: PEM private key of --tls-cert");
   app.add_flag("--json", f.json, "print the results as one JSON object on stdout, nothing else");
   try {
     app.parse(argc, argv);
@@ -457,7 +493,24 @@ int Main(int argc, char** argv) {
   absl::StatusOr<std::vector<v1::ResolveRequest>> requests = LoadScenarios(files);
   if (!requests.ok()) return Fail(kExitUsage, std::string(requests.status().message()));
 
-  LoadRun run(f, targets, *std::move(requests));
+  std::string service_config = f.service_config;
+  if (!service_config.empty() && service_config.front() != '{') {
+    std::ifstream in(service_config);
+    if (!in) return Fail(kExitUsage, "--service-config: cannot read " + service_config);
+    std::ostringstream s;
+    s << in.rdbuf();
+    service_config = s.str();
+  }
+  if (!service_config.empty()) {
+    google::protobuf::Struct parsed;
+    if (!google::protobuf::util::JsonStringToMessage(service_config, &parsed).ok())
+      return Fail(kExitUsage, "--service-config: not a JSON object");
+  }
+  absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> credentials =
+      cli::ChannelCredentialsFor(f.tls);
+  if (!credentials.ok()) return Fail(kExitUsage, std::string(credentials.status().message()));
+
+  LoadRun run(f, targets, *std::move(requests), *std::move(credentials), std::move(service_config));
   std::string error;
   if (!run.Connect(&error)) return Fail(kExitConnect, error);
   run.Run();

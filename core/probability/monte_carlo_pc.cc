@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "absl/strings/str_cat.h"
+#include "core/probability/binomial_bound.h"
 #include "core/probability/pc_kernel.h"
 
 namespace cdr {
@@ -37,6 +38,13 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
     --e->threshold_hits_;
   while (static_cast<double>(e->threshold_hits_) / std::max(e->samples_, 1) < options.threshold)
     ++e->threshold_hits_;
+  if (options.confidence_level != 0.0) {
+    if (!(options.confidence_level > 0.0 && options.confidence_level < 1.0))
+      return absl::InvalidArgumentError("confidence level must be in (0, 1)");
+    e->confidence_level_ = options.confidence_level;
+    e->threshold_hits_ =
+        ConfidenceThresholdHits(e->samples_, options.threshold, options.confidence_level);
+  }
   const std::size_t total = e->padded_ * clouds.size() * steps;
   for (auto* v : {&e->bx_, &e->by_, &e->bz_, &e->u0_, &e->u1_, &e->u2_}) v->assign(total, 0.0f);
   // Padding samples sit far outside the unit ball with zero ownship noise.
@@ -182,9 +190,16 @@ PcResult MonteCarloPcEstimator::Evaluate(int intruder, int step, const OwnshipPo
   const int stop_at = std::max(threshold_hits_, static_cast<int>(above));
   const int hits = CountHitsAt(intruder, step, own, stop_at);
   result.pc = static_cast<double>(hits) / samples_;
-  result.conflict = hits >= threshold_hits_;  // eq. 14: pc >= delta
+  result.conflict = hits >= threshold_hits_;  // eq. 14 (or its confidence bound) >= delta
   result.exact = hits < stop_at || stop_at > samples_;
   return result;
+}
+
+double MonteCarloPcEstimator::UpperBound(const PcResult& result) const {
+  if (confidence_level_ == 0.0 || samples_ == 0) return -1.0;
+  if (!result.exact) return 1.0;
+  const int hits = static_cast<int>(std::lround(result.pc * samples_));
+  return ClopperPearsonUpper(hits, samples_, confidence_level_);
 }
 
 }  // namespace cdr

@@ -23,6 +23,11 @@ namespace cdr {
 
 struct MonteCarloPcOptions {
   double threshold = 1e-3;  // delta of eq. 14
+  // 0: the paper's test hits / R >= delta. In (0, 1): the confidence option —
+  // conflict when the one-sided Clopper–Pearson upper bound of hits / R at this
+  // level reaches delta (binomial_bound.h). It needs R >= log(1 - level) /
+  // log(1 - delta) for zero hits to pass (2995 at 0.95 and delta = 1e-3).
+  double confidence_level = 0.0;
 };
 
 class MonteCarloPcEstimator final : public PcEstimator {
@@ -38,9 +43,15 @@ class MonteCarloPcEstimator final : public PcEstimator {
   int num_intruders() const override { return num_intruders_; }
   int num_steps() const override { return steps_; }
   int samples() const { return samples_; }
+  // The hit count from which a check is a conflict (1 for the paper's test at
+  // R = 1000, delta = 1e-3; 0 when even zero hits conflict).
+  int threshold_hits() const { return threshold_hits_; }
   using PcEstimator::Evaluate;
   PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
                     double stop_above_pc) const override;
+  // With the confidence option: the Clopper–Pearson upper bound of an exact
+  // result (1 for a count that stopped early); otherwise -1 (no bound).
+  double UpperBound(const PcResult& result) const override;
   // Hit count behind Evaluate (the estimate is hits / samples()), counting
   // stopped once it reaches `stop_at`.
   int CountHitsAt(int intruder, int step, const OwnshipPosition& own,
@@ -70,6 +81,7 @@ class MonteCarloPcEstimator final : public PcEstimator {
   std::size_t padded_ = 0;  // samples rounded up to a multiple of 16
   Vector3d scale_;          // diagonal of Lambda
   double threshold_ = 1e-3;
+  double confidence_level_ = 0.0;
   int threshold_hits_ = 1;  // smallest hit count k with k / R >= threshold
   std::vector<Block> blocks_;
   std::vector<float> bx_, by_, bz_, u0_, u1_, u2_;

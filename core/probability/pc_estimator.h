@@ -23,8 +23,16 @@ OwnshipPosition OwnshipPositionOf(const Gaussian& state);
 
 struct PcResult {
   double pc = 0.0;        // the estimate (a lower bound of it when !exact)
-  bool conflict = false;  // the conflict test of eq. 14/16 (pc >= delta for Monte Carlo)
+  // The conflict test of eq. 14/16: pc >= delta for Monte Carlo, its confidence
+  // bound >= delta with that option, pc + error_bound >= delta for the exact PC.
+  bool conflict = false;
   bool exact = true;      // false: evaluation stopped early (see Evaluate)
+  // Deterministic estimators: |true PC - pc| <= error_bound (0 for Monte Carlo).
+  double error_bound = 0.0;
+  // An upper bound of the true PC where the method has one (exact: pc +
+  // error_bound); < 0 when it has none or it is computed on request
+  // (PcEstimator::UpperBound).
+  double upper_bound = -1.0;
 };
 
 class PcEstimator {
@@ -43,6 +51,11 @@ class PcEstimator {
   PcResult Evaluate(int intruder, int step, const OwnshipPosition& own) const {
     return Evaluate(intruder, step, own, 2.0);
   }
+  // The upper bound reported with `result` (an Evaluate result of this
+  // estimator): result.upper_bound, unless the estimator computes it only on
+  // request (the Monte Carlo confidence bound, too costly for every search
+  // check). < 0: the method has no bound.
+  virtual double UpperBound(const PcResult& result) const { return result.upper_bound; }
 };
 
 }  // namespace cdr

@@ -15,6 +15,13 @@ absl::Status ValidateOptions(const ResolverOptions& o) {
         "options.samples: ", o.samples, " is not in 1..", o.max_samples, " (the cap)"));
   if (!std::isfinite(o.pc_threshold) || o.pc_threshold <= 0 || o.pc_threshold > 1)
     return absl::InvalidArgumentError("options.pc_threshold: must be in (0, 1]");
+  CDR_RETURN_IF_ERROR(ValidateAlertOptions(o.alerts));
+  if (o.pc_method == PcMethod::kMonteCarloConfidence &&
+      !(o.confidence_level > 0 && o.confidence_level < 1))
+    return absl::InvalidArgumentError("options.confidence_level: must be in (0, 1)");
+  if (!(o.exact_min_component_weight >= 0 && o.exact_min_component_weight < 1) ||
+      !(o.exact_skip_below >= 0 && o.exact_skip_below < 1))
+    return absl::InvalidArgumentError("exact PC pruning levels must be in [0, 1)");
   return absl::OkStatus();
 }
 
@@ -34,7 +41,30 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
   p.dynamics_ = std::make_shared<const std::vector<ModeDynamics>>(
       DiscretizeModes(own.modes, encounter.step_s, own.noise));
 
+  p.pc_method_ = options.pc_method;
   auto clouds = std::make_shared<std::vector<SampleCloud>>();
+  if (options.pc_method == PcMethod::kExact) {
+    // Exact mixture expansion (eqs. 10-12) with weight pruning; the pruned
+    // weight is part of the estimator's error bound.
+    std::vector<std::vector<PredictedMixture>> mixtures;
+    MixturePredictionOptions prune;
+    prune.min_weight = options.exact_min_component_weight;
+    for (size_t b = 0; b < encounter.intruders.size(); ++b) {
+      auto mixture = PredictMixture(encounter.intruders[b], encounter.step_s, n, prune);
+      if (!mixture.ok())
+        return absl::InvalidArgumentError(
+            absl::StrCat("encounter.intruders[", b, "]: ", mixture.status().message()));
+      mixtures.push_back(std::move(*mixture));
+    }
+    ExactPcOptions exact;
+    exact.threshold = options.pc_threshold;
+    exact.skip_below = options.exact_skip_below;
+    CDR_ASSIGN_OR_RETURN(auto estimator,
+                         ExactPcEstimator::Create(mixtures, encounter.zone, n, exact));
+    p.pc_ = std::move(estimator);
+    p.clouds_ = std::move(clouds);
+    return p;
+  }
   std::vector<std::shared_ptr<const StandardDraws>> draws;
   for (size_t b = 0; b < encounter.intruders.size(); ++b) {
     draws.push_back(GetStandardDraws(options.seed, static_cast<int>(b), options.samples, n));
@@ -44,9 +74,12 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
           absl::StrCat("encounter.intruders[", b, "]: ", cloud.status().message()));
     clouds->push_back(std::move(*cloud));
   }
+  MonteCarloPcOptions mc;
+  mc.threshold = options.pc_threshold;
+  if (options.pc_method == PcMethod::kMonteCarloConfidence)
+    mc.confidence_level = options.confidence_level;
   CDR_ASSIGN_OR_RETURN(auto estimator,
-                       MonteCarloPcEstimator::Create(*clouds, draws, encounter.zone, n,
-                                                     {.threshold = options.pc_threshold}));
+                       MonteCarloPcEstimator::Create(*clouds, draws, encounter.zone, n, mc));
   p.pc_ = std::move(estimator);
   p.clouds_ = std::move(clouds);
   return p;
@@ -71,6 +104,10 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
   PcTable& t = out.pc;
   t.pc.assign(b_count, std::vector<double>(modes.size(), 0.0));
   t.earliest_conflict_step.assign(b_count, 0);
+  const bool bounds = pc_method_ != PcMethod::kMonteCarlo;
+  if (bounds) t.pc_upper_bound.assign(b_count, std::vector<double>(modes.size(), 0.0));
+  if (pc_method_ == PcMethod::kExact)
+    t.pc_error_bound.assign(b_count, std::vector<double>(modes.size(), 0.0));
   Gaussian g = encounter_->ownship.state;
   out.track.push_back(g);
   for (size_t n = 1; n <= modes.size(); ++n) {
@@ -80,6 +117,8 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
     for (int b = 0; b < b_count; ++b) {
       const PcResult r = pc_->Evaluate(b, static_cast<int>(n), own);
       t.pc[b][n - 1] = r.pc;
+      if (bounds) t.pc_upper_bound[b][n - 1] = pc_->UpperBound(r);
+      if (!t.pc_error_bound.empty()) t.pc_error_bound[b][n - 1] = r.error_bound;
       t.max_pc = std::max(t.max_pc, r.pc);
       if (r.conflict) {
         t.conflict = true;

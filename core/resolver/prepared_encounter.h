@@ -1,5 +1,6 @@
 // An encounter made ready for detection and search: validated, trellis built,
-// intruders predicted (Monte Carlo samples) and the PC estimator set up.
+// intruders predicted (Monte Carlo samples, or the pruned mixture for the
+// exact PC) and the PC estimator set up.
 // Everything here is a pure function of (encounter, options): preparing the
 // same request twice gives identical state.
 #ifndef CDR_CORE_RESOLVER_PREPARED_ENCOUNTER_H_
@@ -12,12 +13,33 @@
 #include "core/model/encounter.h"
 #include "core/motion/mode_dynamics.h"
 #include "core/prediction/intruder_samples.h"
+#include "core/resolver/alert_levels.h"
+#include "core/probability/exact_pc.h"
 #include "core/probability/monte_carlo_pc.h"
 #include "core/search/search.h"
 #include "core/trellis/trellis.h"
 #include "core/validation/validate.h"
 
 namespace cdr {
+
+// How PC is computed (issue #7).
+enum class PcMethod {
+  // The paper's test: hits / R >= delta over R Monte Carlo runs (Table I).
+  kMonteCarlo,
+  // Conflict when the one-sided Clopper–Pearson upper bound of hits / R at
+  // `confidence_level` reaches delta. Needs R >= log(1 - level) / log(1 -
+  // delta) (2995 at 0.95, delta = 1e-3), else every check conflicts; the API
+  // default R for this method is kConfidenceDefaultSamples.
+  kMonteCarloConfidence,
+  // Deterministic: exact mixture expansion (pruned) and Ruben's series per
+  // component (core/probability/exact_pc.h); conflict when PC + error bound >= delta.
+  kExact,
+};
+
+// R for kMonteCarloConfidence when the request gives none: 0 hits then has
+// the upper bound 3.0e-4 (95 %), and conflict starts at 5 hits (PC ~ 5e-4)
+// for delta = 1e-3.
+inline constexpr int kConfidenceDefaultSamples = 10'000;
 
 struct ResolverOptions {
   Algorithm algorithm = Algorithm::kBestFirst;  // the service default (SPEC §4)
@@ -27,6 +49,24 @@ struct ResolverOptions {
   SearchLimits limits;          // depth, PC checks, nodes, deadline, cancellation
   EncounterCaps caps;           // request size caps (SPEC §7)
   int max_samples = 100'000;    // cap on `samples`
+  PcMethod pc_method = PcMethod::kMonteCarlo;  // the paper's test by default
+  double confidence_level = 0.95;  // kMonteCarloConfidence: in (0, 1)
+  // kExact: mixture components below this weight are pruned at each step
+  // (their weight goes to the error bound: 1e-5 at N = 10 for the paper's
+  // intruder model, which keeps ~18k of the 3^11 components; 1e-7 would give
+  // 2e-4 with ~14k), and components whose half-space bound is below
+  // exact_skip_below are not computed (each adds at most that to the bound).
+  double exact_min_component_weight = 1e-8;
+  double exact_skip_below = 1e-9;
+  // Also search the cheapest safe plan for each first maneuver (the mode at
+  // step 1; Resolution::maneuver_options). Off by default: the default
+  // answer's latency is unchanged.
+  bool maneuver_options = false;
+  // PC-check budget of that search (besides `limits`): first modes not
+  // settled within it are reported kLimitReached with a cost bound. Proving
+  // that no plan with some first mode is safe can take ~5^(N-1) checks.
+  uint64_t maneuver_options_max_pc_checks = 20'000;
+  AlertOptions alerts;          // alert-level thresholds (alert_levels.h defaults)
 };
 
 // Validates the options against their caps (kInvalidArgument naming the field).
@@ -35,6 +75,11 @@ absl::Status ValidateOptions(const ResolverOptions& options);
 // The PC of every intruder at every step along one plan.
 struct PcTable {
   std::vector<std::vector<double>> pc;        // [intruder][step - 1]
+  // Upper bounds of the true PC, [intruder][step - 1], where the method has
+  // them (kExact: pc + error bound; kMonteCarloConfidence: the Clopper–Pearson
+  // bound); empty for kMonteCarlo. pc_error_bound: kExact only.
+  std::vector<std::vector<double>> pc_upper_bound;
+  std::vector<std::vector<double>> pc_error_bound;
   std::vector<int> earliest_conflict_step;    // per intruder; 0 = none
   int earliest_conflict_step_any = 0;         // over all intruders; 0 = none
   double max_pc = 0.0;                        // eq. 3 over intruders and steps
@@ -47,6 +92,7 @@ struct PlanEvaluation {
   double cost = 0.0;              // eq. 15, request units; +inf when not a trellis path
   PcTable pc;
   std::vector<Gaussian> track;    // ownship prediction at steps 0..N
+  PlanAlerts alerts;              // alert levels of `pc` (filled by Detect / Resolve)
 };
 
 class PreparedEncounter {
@@ -57,8 +103,11 @@ class PreparedEncounter {
   const Encounter& encounter() const { return *encounter_; }
   const Trellis& trellis() const { return *trellis_; }
   const std::vector<ModeDynamics>& ownship_dynamics() const { return *dynamics_; }
-  const MonteCarloPcEstimator& pc() const { return *pc_; }
-  // Intruder b's predicted position samples (for pictures and tests).
+  // The estimator the options chose (ResolverOptions::pc_method).
+  const PcEstimator& pc() const { return *pc_; }
+  PcMethod pc_method() const { return pc_method_; }
+  // Intruder b's predicted position samples (for pictures and tests); empty
+  // for kExact.
   const std::vector<SampleCloud>& clouds() const { return *clouds_; }
   SearchProblem problem() const;
 
@@ -73,7 +122,8 @@ class PreparedEncounter {
   std::shared_ptr<const Trellis> trellis_;
   std::shared_ptr<const std::vector<ModeDynamics>> dynamics_;
   std::shared_ptr<const std::vector<SampleCloud>> clouds_;
-  std::shared_ptr<const MonteCarloPcEstimator> pc_;
+  std::shared_ptr<const PcEstimator> pc_;
+  PcMethod pc_method_ = PcMethod::kMonteCarlo;
 };
 
 }  // namespace cdr

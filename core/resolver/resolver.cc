@@ -1,9 +1,11 @@
 #include "core/resolver/resolver.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "core/common/status_macros.h"
+#include "core/search/maneuver_options.h"
 
 namespace cdr {
 namespace {
@@ -22,6 +24,34 @@ Guidance GuidanceTo(const Vector3d& waypoint, const Gaussian& final_state) {
   return g;
 }
 
+// A plan's evaluation with its alert levels.
+absl::StatusOr<PlanEvaluation> EvaluateWithAlerts(const PreparedEncounter& prepared,
+                                                  const std::vector<int>& modes,
+                                                  const ResolverOptions& options) {
+  CDR_ASSIGN_OR_RETURN(PlanEvaluation plan, prepared.Evaluate(modes));
+  plan.alerts = ClassifyPlanAlerts(plan.pc.pc, prepared.encounter().step_s, options.alerts);
+  return plan;
+}
+
+absl::Status AddManeuverOptions(const PreparedEncounter& prepared, const ResolverOptions& options,
+                                Resolution* out) {
+  SearchLimits limits = options.limits;
+  limits.max_pc_checks = std::min(limits.max_pc_checks, options.maneuver_options_max_pc_checks);
+  const ManeuverOptionsResult found = SearchManeuverOptions(prepared.problem(), limits);
+  out->maneuver_options_stats = found.stats;
+  for (const FirstModeOption& f : found.options) {
+    ManeuverOption o;
+    o.first_mode = f.first_mode;
+    o.termination = f.termination;
+    o.unsafe_below_cost = FromCost(f.unsafe_below_cost);
+    if (f.termination == Termination::kResolved) {
+      CDR_ASSIGN_OR_RETURN(o.plan, EvaluateWithAlerts(prepared, f.path, options));
+    }
+    out->maneuver_options.push_back(std::move(o));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
@@ -31,7 +61,8 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
   DetectionResult out;
   out.timing.prediction_s = SecondsSince(start);
   const absl::Time detect_start = absl::Now();
-  CDR_ASSIGN_OR_RETURN(out.current_plan, prepared.Evaluate(encounter.ownship.plan));
+  CDR_ASSIGN_OR_RETURN(out.current_plan,
+                       EvaluateWithAlerts(prepared, encounter.ownship.plan, options));
   out.timing.detection_s = SecondsSince(detect_start);
   out.timing.total_s = SecondsSince(start);
   return out;
@@ -52,7 +83,8 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
   const absl::Time start = absl::Now();
   Resolution out;
   out.algorithm = options.algorithm;
-  CDR_ASSIGN_OR_RETURN(out.current_plan, prepared.Evaluate(prepared.encounter().ownship.plan));
+  CDR_ASSIGN_OR_RETURN(out.current_plan,
+                       EvaluateWithAlerts(prepared, prepared.encounter().ownship.plan, options));
   out.timing.detection_s = SecondsSince(start);
   if (!out.current_plan.pc.conflict) {
     out.termination = Termination::kNoConflict;
@@ -67,7 +99,12 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
     out.stop_reason = search.stop_reason;
     out.stats = search.stats;
     out.safe = search.safe;
-    CDR_ASSIGN_OR_RETURN(out.maneuver, prepared.Evaluate(search.path));
+    CDR_ASSIGN_OR_RETURN(out.maneuver, EvaluateWithAlerts(prepared, search.path, options));
+  }
+  if (options.maneuver_options) {
+    const absl::Time options_start = absl::Now();
+    CDR_RETURN_IF_ERROR(AddManeuverOptions(prepared, options, &out));
+    out.timing.options_s = SecondsSince(options_start);
   }
   if (prepared.encounter().next_waypoint)
     out.guidance = GuidanceTo(*prepared.encounter().next_waypoint, out.maneuver.track.back());

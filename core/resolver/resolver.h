@@ -4,6 +4,7 @@
 #define CDR_CORE_RESOLVER_RESOLVER_H_
 
 #include <optional>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "core/resolver/prepared_encounter.h"
@@ -14,7 +15,22 @@ struct Timing {
   double prediction_s = 0.0;  // validation, trellis, intruder sampling, PC set-up
   double detection_s = 0.0;   // full PC table of the current plan
   double search_s = 0.0;      // the trellis search
+  double options_s = 0.0;     // the maneuver-options search and its plans' PC tables
   double total_s = 0.0;
+};
+
+// The cheapest safe plan that starts with one first maneuver (the mode at
+// step 1), from core/search/maneuver_options.h.
+struct ManeuverOption {
+  int first_mode = 0;
+  // kResolved: `plan` is that plan with its evidence. kNoSafeManeuver: every
+  // plan starting with this mode conflicts. kLimitReached: a search limit
+  // stopped before this mode was settled. `plan` is empty unless kResolved.
+  Termination termination = Termination::kNoSafeManeuver;
+  PlanEvaluation plan;
+  // kLimitReached: every plan with this first mode cheaper than this (request
+  // units) conflicts.
+  double unsafe_below_cost = 0.0;
 };
 
 // Bearing (degrees clockwise from north, [0, 360)) and horizontal distance
@@ -43,6 +59,10 @@ struct Resolution {
   SearchStats stats;
   std::optional<Guidance> guidance;
   Timing timing;
+  // Only with ResolverOptions::maneuver_options: one entry per first mode the
+  // trellis allows, in increasing mode order, and the search's counters.
+  std::vector<ManeuverOption> maneuver_options;
+  SearchStats maneuver_options_stats;
 };
 
 // Detects a conflict on the ownship's current plan.

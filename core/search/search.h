@@ -87,7 +87,7 @@ struct SearchProblem {
 
 // Runs one algorithm. Same problem and limits => same result (unless the
 // deadline or cancellation stops it). Errors: kInvalidArgument for a brute
-// force request over more than 2^26 paths.
+// force request over more than 2^22 paths.
 absl::StatusOr<SearchResult> Search(const SearchProblem& problem, Algorithm algorithm,
                                     const SearchLimits& limits);
 

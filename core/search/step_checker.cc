@@ -16,7 +16,9 @@ StepChecker::Outcome StepChecker::Check(int step, const OwnshipPosition& own) {
     ++pc_checks_;
     // Once the candidate list is full, a conflict whose PC exceeds its worst
     // entry cannot enter it: the estimator may stop counting there.
-    const double stop_above = candidates_.size() == kCandidates ? candidates_.back().pc : 2.0;
+    const double stop_above = conflict_only_                         ? 0.0
+                              : candidates_.size() == kCandidates ? candidates_.back().pc
+                                                                  : 2.0;
     const PcResult r = problem_.pc->Evaluate(b, step, own, stop_above);
     if (r.conflict) {  // eq. 16 violated
       out.conflict = true;
@@ -57,12 +59,16 @@ bool StepChecker::LimitReached(std::size_t nodes) {
   if (stop_reason_ != StopReason::kNone) return true;
   if (pc_checks_ >= limits_.max_pc_checks) stop_reason_ = StopReason::kPcChecks;
   else if (nodes > limits_.max_nodes) stop_reason_ = StopReason::kNodes;
-  else if ((++calls_ & 63) == 0) {
-    if (limits_.cancelled != nullptr && limits_.cancelled->load(std::memory_order_relaxed))
-      stop_reason_ = StopReason::kCancelled;
-    else if (limits_.deadline != absl::InfiniteFuture() && absl::Now() >= limits_.deadline)
-      stop_reason_ = StopReason::kDeadline;
-  }
+  else if ((++calls_ & 63) == 0) return ClockOrCancelStops();
+  return stop_reason_ != StopReason::kNone;
+}
+
+bool StepChecker::ClockOrCancelStops() {
+  if (stop_reason_ != StopReason::kNone) return true;
+  if (limits_.cancelled != nullptr && limits_.cancelled->load(std::memory_order_relaxed))
+    stop_reason_ = StopReason::kCancelled;
+  else if (limits_.deadline != absl::InfiniteFuture() && absl::Now() >= limits_.deadline)
+    stop_reason_ = StopReason::kDeadline;
   return stop_reason_ != StopReason::kNone;
 }
 

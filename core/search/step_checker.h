@@ -26,6 +26,10 @@ class StepChecker {
   // Checks step `step` (1..N) for every intruder in order, stopping at the
   // first conflict; one PC check per intruder evaluated.
   Outcome Check(int step, const OwnshipPosition& own);
+  // For searches that keep no least-risk candidates (NoteConflict unused):
+  // the estimator may stop counting as soon as a conflict is decided, so
+  // Outcome::pc is then only a lower bound. Off by default.
+  void set_conflict_only(bool on) { conflict_only_ = on; }
 
   // Ownship position at a prefix-tree node, computed once per node (its
   // ancestors first). Uses PrefixNode::slot.
@@ -36,6 +40,9 @@ class StepChecker {
   // True when a limit has stopped the search; `reason` says which. Checks
   // the clock every 64 calls.
   bool LimitReached(std::size_t nodes);
+  // Checks cancellation and the deadline now (LimitReached looks at the clock
+  // only every 64th call); true when either stops the search.
+  bool ClockOrCancelStops();
   StopReason stop_reason() const { return stop_reason_; }
 
   // Records a conflicting path: the search keeps the kCandidates best by
@@ -76,6 +83,7 @@ class StepChecker {
   uint64_t pc_checks_ = 0;
   uint64_t calls_ = 0;
   StopReason stop_reason_ = StopReason::kNone;
+  bool conflict_only_ = false;
   struct Candidate {
     double pc;  // at the first conflict
     int step;   // the first conflict step

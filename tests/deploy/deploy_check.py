@@ -225,7 +225,9 @@ def soname_packages(sonames):
 
 # In every Debian image (dependencies of essential packages).
 BASE_IMAGE_PACKAGES = {"libc6", "libgcc-s1"}
-TEST_ONLY = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "prometheus", "python3-yaml"}
+# Packages only the tests (or the Python client, which the image does not ship) need.
+TEST_ONLY = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "prometheus", "python3-yaml",
+             "python3-grpcio", "python3-protobuf", "openssl"}
 
 
 def check_dockerfile(src, binaries):

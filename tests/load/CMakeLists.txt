@@ -1,8 +1,9 @@
 # cdr-load tests: the real cdr-load binary (--json) against real cdr-server
 # processes on 127.0.0.1 with ephemeral ports (tests/server/server_harness.h),
-# plus the latency histogram alone.
+# plus the latency histogram alone; fault_test.cc: overload burst, kill and
+# restart under load with a retry policy, mutual TLS.
 cdr_cc_test(NAME load_test
-  SRCS load_test.cc histogram_test.cc
+  SRCS load_test.cc histogram_test.cc fault_test.cc
   DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing)
 target_compile_definitions(load_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"

@@ -12,40 +12,11 @@
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
 
+#include "tests/load/load_runner.h"
 #include "tests/server/server_harness.h"
 
 namespace cdr::server_test {
 namespace {
-
-struct LoadResult {
-  int exit_code = -1;
-  std::string out;
-  google::protobuf::Struct json;
-  bool parsed = false;
-
-  double Number(const std::string& key) const {
-    auto it = json.fields().find(key);
-    return it == json.fields().end() ? -1 : it->second.number_value();
-  }
-  const google::protobuf::Struct& Object(const std::string& key) const {
-    return json.fields().at(key).struct_value();
-  }
-};
-
-// Runs cdr-load with `args` and --json (killed after 30 s), parses stdout.
-LoadResult RunLoad(const std::string& args) {
-  LoadResult r;
-  const std::string cmd = std::string("timeout -s KILL 30 ") + CDR_LOAD_PATH + " " + args + " --json";
-  FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int status = ::pclose(p);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.parsed = google::protobuf::util::JsonStringToMessage(r.out, &r.json).ok();
-  return r;
-}
 
 // Sum of a server's cdr_requests_total{method="Resolve",...} over codes, from
 // its /metrics; -1 when the scrape fails.

@@ -29,6 +29,13 @@
 
 namespace cdr::server_test {
 
+// A client writing to a connection the server refused (a failed TLS
+// handshake, a closed idle socket) must see EPIPE, not die of SIGPIPE.
+inline const bool kIgnoreSigpipe = [] {
+  ::signal(SIGPIPE, SIG_IGN);
+  return true;
+}();
+
 inline std::string ReadFile(const std::string& path) {
   std::ifstream in(path);
   std::ostringstream s;
@@ -152,6 +159,7 @@ class ServerProcess {
   }
 
   bool started() const { return grpc_port_ > 0 && pid_ > 0; }
+  pid_t pid() const { return pid_; }
   int grpc_port() const { return grpc_port_; }
   int rest_port() const { return rest_port_; }
   int metrics_port() const { return metrics_port_; }

@@ -111,8 +111,8 @@ TEST(WorkerPool, WaitIdleTimesOutWhileBusy) {
 TEST(WorkerPool, ShutdownRefusesNewJobsAndRunsQueuedOnes) {
   std::atomic<int> done{0};
   {
+    Gate gate;  // outlives the pool: its worker may still be in Wait() until joined
     WorkerPool pool({.workers = 1, .queue_capacity = 10});
-    Gate gate;
     ASSERT_THAT(pool.TrySubmit([&] {
       gate.Wait();
       done.fetch_add(1);

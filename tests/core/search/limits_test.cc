@@ -217,13 +217,13 @@ TEST(SearchLimits, MaxNodesBoundsTheTreeOfTreeBasedAlgorithms) {
   }
 }
 
-TEST(SearchLimits, BruteForceRefusesTrellisesOverTwoToThe26Paths) {
+TEST(SearchLimits, BruteForceRefusesTrellisesOverTwoToThe22Paths) {
   const auto modes = testing::PaperHorizontalModes();
-  auto t = Trellis::Create(5, 13, 0, 0, testing::AbsDifferenceCost(modes), {});  // 5^12 > 2^26
+  auto t = Trellis::Create(5, 11, 0, 0, testing::AbsDifferenceCost(modes), {});  // 5^10 > 2^22
   ASSERT_THAT(t, IsOk());
   const std::vector<ModeDynamics> dyn = DiscretizeModes(modes, 5.0, {});
   Gaussian own;
-  const testing::SyntheticPc pc(1, 13, 1, std::vector<double>(13, 0.0));
+  const testing::SyntheticPc pc(1, 11, 1, std::vector<double>(11, 0.0));
   const SearchProblem problem{&*t, &own, &dyn, &pc};
   EXPECT_THAT(Search(problem, Algorithm::kBruteForce, {}),
               StatusIs(absl::StatusCode::kInvalidArgument, ::testing::HasSubstr("brute")));
@@ -233,7 +233,7 @@ TEST(SearchLimits, BruteForceRefusesTrellisesOverTwoToThe26Paths) {
     ASSERT_THAT(r, IsOk());
     EXPECT_EQ(r->termination, Termination::kResolved);
     EXPECT_EQ(r->stats.search_depth, 1u);
-    EXPECT_EQ(r->path, std::vector<int>(13, 0));
+    EXPECT_EQ(r->path, std::vector<int>(11, 0));
   }
 }
 
@@ -246,6 +246,24 @@ TEST(SearchNames, AreTheWireNames) {
   EXPECT_STREQ(TerminationName(Termination::kResolved), "RESOLVED");
   EXPECT_STREQ(TerminationName(Termination::kNoSafeManeuver), "NO_SAFE_MANEUVER");
   EXPECT_STREQ(TerminationName(Termination::kLimitReached), "LIMIT_REACHED");
+}
+
+TEST(SearchLimits, BruteForceHonoursAnExpiredDeadlineWhileListingPaths) {
+  const auto modes = testing::PaperHorizontalModes();
+  auto t = Trellis::Create(5, 10, 0, 0, testing::AbsDifferenceCost(modes), {});  // 5^9 paths
+  ASSERT_THAT(t, IsOk());
+  const std::vector<ModeDynamics> dyn = DiscretizeModes(modes, 5.0, {});
+  Gaussian own;
+  const testing::SyntheticPc pc(1, 10, 1, std::vector<double>(10, 0.0));
+  const SearchProblem problem{&*t, &own, &dyn, &pc};
+  SearchLimits limits;
+  limits.deadline = absl::Now() - absl::Seconds(1);
+  auto r = Search(problem, Algorithm::kBruteForce, limits);
+  ASSERT_THAT(r, IsOk());
+  EXPECT_EQ(r->termination, Termination::kLimitReached);
+  EXPECT_EQ(r->stop_reason, StopReason::kDeadline);
+  EXPECT_EQ(r->stats.paths_enumerated, 0u);
+  EXPECT_FALSE(r->safe);
 }
 
 }  // namespace

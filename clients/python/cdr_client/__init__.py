@@ -1,0 +1,22 @@
+"""cdr_client: the Python client of cdr-server (probabilistic conflict detection and
+resolution, proto/cdr/v1/cdr.proto).
+
+    from cdr_client import Client
+    with Client("127.0.0.1:50051", timeout=5) as client:
+        r = client.resolve("clients/scenarios/paper/h1-2.json")
+        print(r.termination.name, r.maneuver.mode_names, r.maneuver.cost, r.safe)
+
+The generated stubs (cdr.v1.cdr_pb2, cdr_pb2_grpc) come from the build: put the
+build tree's clients/python on PYTHONPATH. Errors raise CdrError (gRPC code + message).
+"""
+from .client import Client
+from .errors import CdrError
+from .requests import EncounterLike, OptionsLike, build_request, load_request
+from .results import (AlertLevel, Detection, Diagnostics, Guidance, IntruderPc, Kinematics,
+                      Maneuver, ManeuverOption, PcMethod, PlanAssessment, Resolution, Termination,
+                      Timing, TrackPoint, mode_runs)
+
+__all__ = ["Client", "CdrError", "EncounterLike", "OptionsLike", "build_request", "load_request",
+           "AlertLevel", "Detection", "Diagnostics", "Guidance", "IntruderPc", "Kinematics",
+           "Maneuver", "ManeuverOption", "PcMethod", "PlanAssessment", "Resolution", "Termination",
+           "Timing", "TrackPoint", "mode_runs"]

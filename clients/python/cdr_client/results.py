@@ -1,0 +1,258 @@
+"""Typed results: frozen dataclasses mirroring cdr.v1's response messages.
+
+Field names and units are the .proto's (proto/cdr/v1/cdr.proto): metres, m/s,
+seconds, ENU frame, 0-based mode indices; `pc` lists cover steps 1..N. Every
+result keeps the message it came from in `raw` (not compared, not printed).
+"""
+from __future__ import annotations
+
+import enum
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+from cdr.v1 import cdr_pb2
+
+
+class Termination(enum.Enum):
+    """How a resolution ended (cdr.v1.Termination)."""
+    TERMINATION_UNSPECIFIED = 0
+    NO_CONFLICT = 1       # the current plan is conflict-free; maneuver = plan
+    RESOLVED = 2          # maneuver is the cheapest conflict-free plan
+    NO_SAFE_MANEUVER = 3  # every plan conflicts; maneuver = least-risk, unsafe
+    LIMIT_REACHED = 4     # a limit stopped the search; maneuver = least-risk, unsafe
+
+
+class AlertLevel(enum.Enum):
+    """An intruder's or plan's alert level (cdr.v1.AlertLevel; DO-365's names), lowest first."""
+    ALERT_LEVEL_UNSPECIFIED = 0  # never in a response
+    ALERT_LEVEL_NONE = 1
+    ALERT_LEVEL_PREVENTIVE = 2
+    ALERT_LEVEL_CORRECTIVE = 3
+    ALERT_LEVEL_WARNING = 4
+
+
+class PcMethod(enum.Enum):
+    """How PC was computed (cdr.v1.PcMethod)."""
+    PC_METHOD_UNSPECIFIED = 0
+    MONTE_CARLO = 1             # hits / R >= pc_threshold (the paper's test)
+    MONTE_CARLO_CONFIDENCE = 2  # Clopper-Pearson upper bound at confidence_level
+    EXACT = 3                   # exact mixture with a rigorous error bound
+
+
+def mode_runs(mode_names: Sequence[str]) -> str:
+    """A plan as runs of equal modes, as cdr-cli prints it: "CT+2 steps 1-6, CV steps 7-10"."""
+    runs, n, begin = [], len(mode_names), 0
+    while begin < n:
+        end = begin
+        while end + 1 < n and mode_names[end + 1] == mode_names[begin]:
+            end += 1
+        span = f"step {begin + 1}" if begin == end else f"steps {begin + 1}-{end + 1}"
+        runs.append(f"{mode_names[begin]} {span}")
+        begin = end + 1
+    return ", ".join(runs) if runs else "(empty)"
+
+
+@dataclass(frozen=True)
+class Kinematics:
+    """[x, vx, y, vy, z] in the ENU frame: m and m/s."""
+    x_m: float
+    vx_mps: float
+    y_m: float
+    vy_mps: float
+    z_m: float
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.Kinematics) -> Kinematics:
+        return cls(m.x_m, m.vx_mps, m.y_m, m.vy_mps, m.z_m)
+
+
+@dataclass(frozen=True)
+class TrackPoint:
+    """The ownship's predicted state at one step (0..N) along a plan."""
+    step: int
+    time_s: float
+    mean: Kinematics
+    std_dev: Kinematics  # square roots of the covariance diagonal
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.TrackPoint) -> TrackPoint:
+        return cls(m.step, m.time_s, Kinematics.from_proto(m.mean), Kinematics.from_proto(m.std_dev))
+
+
+@dataclass(frozen=True)
+class IntruderPc:
+    """The probability of conflict with one intruder along one plan."""
+    intruder_id: str
+    pc: tuple[float, ...]        # steps 1..N
+    earliest_conflict_step: int  # 0 = none
+    max_pc: float
+    alert_level: AlertLevel
+    alert_time_s: float          # s from now of the first step at that level; 0 = none
+    pc_upper_bound: tuple[float, ...]  # steps 1..N; empty for MONTE_CARLO
+    pc_error_bound: tuple[float, ...]  # EXACT: |true PC - pc| <= this
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.IntruderPc) -> IntruderPc:
+        return cls(m.intruder_id, tuple(m.pc), m.earliest_conflict_step, m.max_pc,
+                   AlertLevel(m.alert_level), m.alert_time_s, tuple(m.pc_upper_bound),
+                   tuple(m.pc_error_bound))
+
+
+@dataclass(frozen=True)
+class PlanAssessment:
+    """A plan (the mode at steps 1..N) with its cost, PC per intruder and step, and track."""
+    mode_indices: tuple[int, ...]
+    mode_names: tuple[str, ...]
+    cost: float                  # eq. 15 in the cost unit; inf if not a trellis path
+    conflict: bool               # eq. 14
+    max_pc: float
+    earliest_conflict_step: int  # 0 = none
+    intruders: tuple[IntruderPc, ...]
+    track: tuple[TrackPoint, ...]
+    alert_level: AlertLevel      # the highest over intruders
+    alert_time_s: float          # s from now of the earliest step at that level; 0 = none
+
+    def pc(self, intruder_id: str) -> tuple[float, ...]:
+        """The PC of `intruder_id` at steps 1..N. Raises KeyError for an unknown id."""
+        for intruder in self.intruders:
+            if intruder.intruder_id == intruder_id:
+                return intruder.pc
+        raise KeyError(intruder_id)
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.PlanAssessment) -> PlanAssessment:
+        return cls(tuple(m.mode_indices), tuple(m.mode_names), m.cost, m.conflict, m.max_pc,
+                   m.earliest_conflict_step, tuple(IntruderPc.from_proto(i) for i in m.intruders),
+                   tuple(TrackPoint.from_proto(p) for p in m.track), AlertLevel(m.alert_level),
+                   m.alert_time_s)
+
+
+@dataclass(frozen=True)
+class ManeuverOption:
+    """The cheapest safe plan whose first maneuver (the mode at step 1) is `first_mode`
+    (requested with options {"maneuverOptions": true})."""
+    first_mode: int
+    first_mode_name: str
+    termination: Termination    # RESOLVED: `plan` is that plan; else no plan
+    safe: bool
+    cost: float                 # inf when none
+    plan: PlanAssessment | None  # the evidence, when safe
+    unsafe_below_cost: float    # LIMIT_REACHED: every plan with this first mode cheaper than this conflicts
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.ManeuverOption) -> ManeuverOption:
+        return cls(m.first_mode, m.first_mode_name, Termination(m.termination), m.safe, m.cost,
+                   PlanAssessment.from_proto(m.plan) if m.HasField("plan") else None,
+                   m.unsafe_below_cost)
+
+
+@dataclass(frozen=True)
+class Maneuver:
+    """The answer: the ownship mode at steps 1..N. `safe` is False for the least-risk
+    candidate of NO_SAFE_MANEUVER / LIMIT_REACHED."""
+    mode_indices: tuple[int, ...]
+    mode_names: tuple[str, ...]
+    cost: float
+    safe: bool
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.Maneuver) -> Maneuver:
+        return cls(tuple(m.mode_indices), tuple(m.mode_names), m.cost, m.safe)
+
+
+@dataclass(frozen=True)
+class Guidance:
+    """From the predicted step-N position to the encounter's next waypoint."""
+    bearing_deg: float        # clockwise from north, [0, 360)
+    distance_m: float
+    vertical_offset_m: float
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.Guidance) -> Guidance:
+        return cls(m.bearing_deg, m.distance_m, m.vertical_offset_m)
+
+
+@dataclass(frozen=True)
+class Timing:
+    """Wall times in seconds: the only non-deterministic part of a result."""
+    prediction_s: float
+    detection_s: float
+    search_s: float
+    total_s: float
+    options_s: float  # the maneuver-options search
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.Timing) -> Timing:
+        return cls(m.prediction_s, m.detection_s, m.search_s, m.total_s, m.options_s)
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """What the search did (cdr.v1.Diagnostics)."""
+    algorithm: str                  # "best-first", "cslva", "slva", "brute"
+    search_depth: int               # rank of the answer in (cost, lexicographic) order
+    paths_enumerated: int
+    paths_rejected_without_pc: int
+    pc_checks: int
+    nodes: int
+    stop_reason: str                # LIMIT_REACHED: which limit
+    samples: int
+    pc_threshold: float
+    seed: int
+    timing: Timing = field(compare=False)  # wall times differ from run to run
+    options_pc_checks: int          # PC checks of the maneuver-options search
+    options_nodes: int
+    pc_method: PcMethod             # the method used
+    confidence_level: float         # MONTE_CARLO_CONFIDENCE only
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.Diagnostics) -> Diagnostics:
+        return cls(m.algorithm, m.search_depth, m.paths_enumerated, m.paths_rejected_without_pc,
+                   m.pc_checks, m.nodes, m.stop_reason, m.samples, m.pc_threshold, m.seed,
+                   Timing.from_proto(m.timing), m.options_pc_checks, m.options_nodes,
+                   PcMethod(m.pc_method), m.confidence_level)
+
+
+@dataclass(frozen=True)
+class Resolution:
+    """The answer of resolve(): termination, maneuver, both plans' evidence, diagnostics."""
+    termination: Termination
+    maneuver: Maneuver
+    current_plan: PlanAssessment
+    maneuver_plan: PlanAssessment
+    guidance: Guidance | None       # None unless the encounter has a next_waypoint
+    diagnostics: Diagnostics
+    maneuver_options: tuple[ManeuverOption, ...]  # with options {"maneuverOptions": true}
+    raw: cdr_pb2.ResolveResponse = field(repr=False, compare=False)
+
+    @property
+    def safe(self) -> bool:
+        """True when the maneuver keeps every PC below the threshold."""
+        return self.maneuver.safe
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.ResolveResponse) -> Resolution:
+        return cls(Termination(m.termination), Maneuver.from_proto(m.maneuver),
+                   PlanAssessment.from_proto(m.current_plan),
+                   PlanAssessment.from_proto(m.maneuver_plan),
+                   Guidance.from_proto(m.guidance) if m.HasField("guidance") else None,
+                   Diagnostics.from_proto(m.diagnostics),
+                   tuple(ManeuverOption.from_proto(o) for o in m.maneuver_options), m)
+
+
+@dataclass(frozen=True)
+class Detection:
+    """The answer of detect(): the current plan's PC and conflict (eq. 14)."""
+    current_plan: PlanAssessment
+    diagnostics: Diagnostics
+    raw: cdr_pb2.DetectResponse = field(repr=False, compare=False)
+
+    @property
+    def conflict(self) -> bool:
+        return self.current_plan.conflict
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.DetectResponse) -> Detection:
+        return cls(PlanAssessment.from_proto(m.current_plan), Diagnostics.from_proto(m.diagnostics), m)
+
+

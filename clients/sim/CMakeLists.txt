@@ -1,0 +1,12 @@
+# cdr-sim: the closed loop of issue #4 (core/simulation) on the paper's
+# request files; reports as markdown and JSON; --svg pictures when cdr::plot
+# (clients/plot) is built.
+cdr_cc_library(NAME sim_report
+  SRCS report.cc
+  HDRS report.h
+  DEPS cdr::simulation absl::strings absl::str_format)
+
+add_executable(cdr-sim main.cc)
+target_compile_definitions(cdr-sim PRIVATE CDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(cdr-sim PRIVATE cdr::sim_report cdr::simulation cdr::api CLI11::CLI11
+  absl::status absl::statusor absl::strings Threads::Threads)

@@ -1,0 +1,234 @@
+// cdr-sim: the closed loop of issue #4 (the paper's 5000 runs per scenario),
+// core/simulation on the paper's request files, with the report as text,
+// markdown and JSON.
+//
+//   cdr-sim [--scenario FILE]... [--runs 5000] [--threads 0] [--seed 0]
+//           [--estimates truth|imm] [--resolution on|off|both]
+//           [--markdown PATH] [--json PATH] [--svg DIR]
+//
+// Default scenarios: clients/scenarios/paper/{h1-1,h1-2,h2-1,h2-2,v-1,v-2}.json.
+// The markdown table goes to stdout unless --markdown or --json is "-".
+// Exit codes: 0 success; 2 bad usage or bad input; 1 any other error.
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/str_cat.h"
+#include "api/convert.h"
+#include "api/json.h"
+#include "clients/sim/report.h"
+#include "core/simulation/batch.h"
+#ifdef CDR_SIM_WITH_PLOT
+#include "clients/sim/picture.h"
+#endif
+
+#ifndef CDR_SOURCE_DIR
+#define CDR_SOURCE_DIR "."
+#endif
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitError = 1;
+constexpr int kExitBadInput = 2;
+
+struct Flags {
+  std::vector<std::string> scenarios;
+  int runs = 5000;
+  int threads = 0;
+  uint64_t seed = 0;
+  std::string estimates = "truth";
+  std::string resolution = "both";
+  std::string markdown, json, svg;
+  std::optional<int> samples;
+  uint64_t max_pc_checks = 20000;
+  std::string on_unsafe = "candidate";
+  int max_steps = cdr::simulation::ClosedLoopOptions{}.max_steps;
+  int substeps = cdr::simulation::ClosedLoopOptions{}.substeps;
+  double measurement_sd_xy_m = cdr::simulation::ClosedLoopOptions{}.measurement_sd_xy_m;
+  double measurement_sd_z_m = cdr::simulation::ClosedLoopOptions{}.measurement_sd_z_m;
+};
+
+struct Scenario {
+  std::string file;
+  cdr::Encounter encounter;
+  cdr::ResolverOptions options;
+};
+
+absl::StatusOr<std::string> ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+absl::StatusOr<Scenario> LoadScenario(const std::string& path) {
+  absl::StatusOr<std::string> text = ReadFile(path);
+  if (!text.ok()) return text.status();
+  auto request = cdr::api::ParseResolveRequestJson(*text);
+  if (!request.ok()) return request.status();
+  auto encounter = cdr::api::EncounterFromProto(request->encounter());
+  if (!encounter.ok()) return encounter.status();
+  auto options = cdr::api::OptionsFromProto(request->options(), cdr::ResolverOptions{});
+  if (!options.ok()) return options.status();
+  return Scenario{path, *std::move(encounter), *std::move(options)};
+}
+
+absl::Status WriteOutput(const std::string& path, const std::string& text) {
+  if (path == "-") {
+    std::cout << text;
+    return absl::OkStatus();
+  }
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+  if (!out) return absl::InternalError(absl::StrCat(path, ": cannot write"));
+  return absl::OkStatus();
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+int Fail(int code, const std::string& message) {
+  std::cerr << "cdr-sim: " << message << "\n";
+  return code;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Flags f;
+  CLI::App app{"cdr-sim: closed-loop validation of the conflict resolver (issue #4)"};
+  app.add_option("--scenario", f.scenarios,
+                 "request file (repeatable; default the six paper scenarios)");
+  app.add_option("--runs", f.runs, "runs per scenario")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", f.threads, "worker threads (0 = hardware threads)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", f.seed, "keys every draw; the tables are a pure function of it");
+  app.add_option("--estimates", f.estimates,
+                 "truth: truth + error from the scenario covariance; imm: IMM on noisy positions")
+      ->check(CLI::IsMember({"truth", "imm"}));
+  app.add_option("--resolution", f.resolution, "on, off, or both (the same runs)")
+      ->check(CLI::IsMember({"on", "off", "both"}));
+  app.add_option("--markdown", f.markdown, "write the markdown table to PATH (- = stdout)");
+  app.add_option("--json", f.json, "write the JSON report to PATH (- = stdout)");
+  app.add_option("--svg", f.svg, "write one picture per scenario (a run with an alert) to DIR");
+  app.add_option("--samples", f.samples, "override the scenario's Monte Carlo samples R")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-pc-checks", f.max_pc_checks,
+                 "PC-check limit of each search (0 = none); a search stopped by it is "
+                 "LIMIT_REACHED");
+  app.add_option("--on-unsafe", f.on_unsafe,
+                 "after NO_SAFE_MANEUVER / LIMIT_REACHED: keep the plan in force, or fly the "
+                 "engine's least-risk candidate")
+      ->check(CLI::IsMember({"keep", "candidate"}));
+  app.add_option("--max-steps", f.max_steps, "most steps per run")->check(CLI::PositiveNumber);
+  app.add_option("--substeps", f.substeps, "true-separation samples per step")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--measurement-sd-xy", f.measurement_sd_xy_m,
+                 "imm: position measurement sd per horizontal axis (m)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--measurement-sd-z", f.measurement_sd_z_m,
+                 "imm: vertical position measurement sd (m)")
+      ->check(CLI::PositiveNumber);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (f.scenarios.empty())
+    for (const char* stem : {"h1-1", "h1-2", "h2-1", "h2-2", "v-1", "v-2"})
+      f.scenarios.push_back(absl::StrCat(CDR_SOURCE_DIR, "/clients/scenarios/paper/", stem, ".json"));
+#ifndef CDR_SIM_WITH_PLOT
+  if (!f.svg.empty()) return Fail(kExitBadInput, "--svg: built without cdr::plot");
+#endif
+
+  std::vector<Scenario> scenarios;
+  for (const std::string& path : f.scenarios) {
+    auto s = LoadScenario(path);
+    if (!s.ok()) return Fail(kExitBadInput, std::string(s.status().message()));
+    if (f.samples) s->options.samples = *f.samples;
+    scenarios.push_back(*std::move(s));
+  }
+
+  const int threads =
+      f.threads > 0 ? f.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  cdr::sim::Report report;
+  report.seed = f.seed;
+  report.runs = f.runs;
+  report.threads = threads;
+  report.estimates = f.estimates;
+  report.measurement_sd_xy_m = f.estimates == "imm" ? f.measurement_sd_xy_m : 0.0;
+  report.measurement_sd_z_m = f.estimates == "imm" ? f.measurement_sd_z_m : 0.0;
+  const auto start = std::chrono::steady_clock::now();
+  for (const Scenario& s : scenarios) {
+    cdr::simulation::ClosedLoopOptions o;
+    o.estimates = f.estimates == "imm" ? cdr::simulation::EstimateSource::kImm
+                                       : cdr::simulation::EstimateSource::kTruth;
+    o.seed = f.seed;
+    o.max_steps = f.max_steps;
+    o.substeps = f.substeps;
+    o.measurement_sd_xy_m = f.measurement_sd_xy_m;
+    o.measurement_sd_z_m = f.measurement_sd_z_m;
+    o.resolver = s.options;
+    if (f.max_pc_checks > 0) o.resolver.limits.max_pc_checks = f.max_pc_checks;
+    o.unsafe_policy = f.on_unsafe == "candidate" ? cdr::simulation::UnsafePolicy::kFlyCandidate
+                                                 : cdr::simulation::UnsafePolicy::kKeepPlan;
+    report.samples = s.options.samples;
+    report.pc_threshold = s.options.pc_threshold;
+    report.algorithm = cdr::AlgorithmName(s.options.algorithm);
+    cdr::sim::ScenarioResult result;
+    result.file = s.file;
+    result.name = cdr::sim::ScenarioName(s.file);
+    const auto scenario_start = std::chrono::steady_clock::now();
+    for (bool on : {true, false}) {
+      if ((on && f.resolution == "off") || (!on && f.resolution == "on")) continue;
+      o.resolution = on;
+      auto records = cdr::simulation::SimulateRuns(s.encounter, o, f.runs, threads);
+      if (!records.ok())
+        return Fail(records.status().code() == absl::StatusCode::kInvalidArgument ? kExitBadInput
+                                                                                  : kExitError,
+                    absl::StrCat(s.file, ": ", records.status().message()));
+      (on ? result.on : result.off) = cdr::simulation::Summarise(*records);
+    }
+    result.wall_time_s = SecondsSince(scenario_start);
+    {
+      cdr::sim::Report one = report;  // progress: this scenario's rows, as they come
+      one.scenarios = {result};
+      std::cerr << "cdr-sim: " << result.name << " done in " << result.wall_time_s << " s\n"
+                << cdr::sim::ToMarkdown(one);
+    }
+#ifdef CDR_SIM_WITH_PLOT
+    if (!f.svg.empty()) {
+      o.resolution = true;
+      const absl::Status drawn = cdr::sim::WriteRunPicture(
+          s.encounter, o, absl::StrCat(f.svg, "/", s.file.substr(s.file.find_last_of('/') + 1)));
+      if (!drawn.ok()) return Fail(kExitError, std::string(drawn.message()));
+    }
+#endif
+    report.scenarios.push_back(std::move(result));
+  }
+  report.wall_time_s = SecondsSince(start);
+
+  const std::string markdown = cdr::sim::ToMarkdown(report);
+  if (!f.markdown.empty())
+    if (absl::Status s = WriteOutput(f.markdown, markdown); !s.ok())
+      return Fail(kExitError, std::string(s.message()));
+  if (!f.json.empty())
+    if (absl::Status s = WriteOutput(f.json, cdr::sim::ToJson(report)); !s.ok())
+      return Fail(kExitError, std::string(s.message()));
+  if (f.markdown != "-" && f.json != "-") std::cout << markdown;
+  return kExitOk;
+}

@@ -1,0 +1,139 @@
+// One run of the closed loop of SPEC §5 / Table III's outer loop, the paper's
+// "each scenario was repeated 5000 times with random maneuver sequences of the
+// intruder(s)" (§IV).
+//
+// The truth. Run r starts from a draw of the scenario's estimates: the
+// ownship's true state ~ N(mean, covariance) of Ownship::state; each
+// intruder's true mode m_0 and state ~ its filter mixture (eq. 8: component by
+// weight — the scenario's mu_0 — then its Gaussian). Every step T each
+// intruder switches mode by its own pi (eq. 6) and moves by eq. 4 with its q;
+// the ownship flies the first mode of its plan with its own q. Both are
+// propagated by core/motion's dynamics (TruthDynamics), sampled at S sub-steps
+// per step for the true minimum of ||Lambda rho|| (eq. 1) over the run; a run
+// whose minimum is <= 1 is a loss of separation (LoS). Intruders do not react
+// to the ownship, so a run's intruder truth is the same with resolution on or
+// off and under either estimate source: the runs are paired.
+//
+// At each step k = 0, 1, ... (Table III): the engine gets the current
+// estimates and the current plan; resolution on: cdr::Resolve runs detection
+// (eq. 14) on the plan and, on an alert, the search (eqs. 15-16). The plan
+// after an alert is the answer's maneuver — the resolved plan, or for
+// NO_SAFE_MANEUVER / LIMIT_REACHED the least-risk candidate it returns (a real
+// system flies its best option). Then the ownship flies one step of the plan;
+// the plan shifts by one step and is padded with the trellis end mode (CV/CH):
+// after a maneuver the ownship holds its new heading (or level); the return to
+// the route is outside the loop, as in the paper. The engine's start mode is
+// the mode just flown, so a maneuver in progress is costed from where it is.
+// Resolution off: the ownship flies its nominal plan and the engine is not called.
+//
+// The estimates (EstimateSource):
+//  * kTruth: ownship and each intruder get mean = truth + an error drawn
+//    afresh every step from the scenario's covariance (one standard-normal
+//    vector per aircraft and step, scaled by each component's factor), that
+//    covariance, and the scenario's mode probabilities mu_0 as weights.
+//  * kImm: the ownship as above; each intruder's estimate comes from an IMM
+//    filter (core/tracking) over its modes, pi and q, started at step 0 from
+//    the kTruth estimate and updated every step (step 0 included) with a
+//    position measurement = truth + N(0, diag(sd_xy^2, sd_xy^2, sd_z^2)).
+//
+// A run ends after step k when every intruder's separation is opening
+// (SeparationOpening: the encounter is over, each pair past its closest
+// approach), or after max_steps steps.
+//
+// Randomness: every draw is CounterRng(seed, kSimulation, channel, step, run),
+// so a run is a pure function of (scenario, options, run index), never of
+// thread count or order; the engine's seed for run r is drawn the same way
+// and held for the whole run (its Monte Carlo draws are reused across steps,
+// fresh across runs). Wall times are the only non-deterministic outputs.
+#ifndef CDR_CORE_SIMULATION_CLOSED_LOOP_H_
+#define CDR_CORE_SIMULATION_CLOSED_LOOP_H_
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "core/model/encounter.h"
+#include "core/resolver/resolver.h"
+
+namespace cdr::simulation {
+
+enum class EstimateSource { kTruth, kImm };
+
+// What the ownship flies after an alert whose search found no safe plan
+// (NO_SAFE_MANEUVER or LIMIT_REACHED).
+enum class UnsafePolicy {
+  kFlyCandidate,  // the least-risk candidate the engine returns
+  kKeepPlan,      // the plan in force (e.g. the last resolution), unchanged
+};
+
+const char* EstimateSourceName(EstimateSource s);  // "truth", "imm"
+
+struct ClosedLoopOptions {
+  EstimateSource estimates = EstimateSource::kTruth;
+  // false: the ownship flies its nominal plan, the engine is never called.
+  bool resolution = true;
+  // Most steps (of T) in a run. The paper scenarios meet within ~15 steps.
+  int max_steps = 30;
+  // Sub-steps per T at which the true separation is sampled (>= 1). With 10
+  // at T = 5 s a 430 m/s closure moves 215 m between samples: the sampled
+  // minimum is within ~0.001 of the continuous one at ||Lambda rho|| ~ 1.
+  int substeps = 10;
+  uint64_t seed = 0;  // keys every draw of every run
+  // kImm: standard deviation of the position measurement noise (m), per
+  // horizontal axis and vertically. Both > 0.
+  double measurement_sd_xy_m = 50.0;
+  double measurement_sd_z_m = 30.0;
+  // The engine's options (samples, delta, algorithm, limits); `seed` is
+  // replaced by each run's engine seed.
+  ResolverOptions resolver;
+  UnsafePolicy unsafe_policy = UnsafePolicy::kFlyCandidate;
+  // Keep a RunTrace (true positions, the first alert) in the record.
+  bool record_trace = false;
+};
+
+// Validates the options (kInvalidArgument naming the field).
+absl::Status ValidateClosedLoopOptions(const ClosedLoopOptions& options);
+
+// What a run leaves for pictures: true positions and the first alert.
+struct RunTrace {
+  std::vector<Vector3d> ownship;                 // true position at steps 0..K
+  std::vector<std::vector<Vector3d>> intruders;  // [b][k], steps 0..K
+  // [b][k]: the true mode m_0 at k = 0, then the mode flown over (k-1, k].
+  std::vector<std::vector<int>> intruder_modes;
+  int first_alert_step = -1;                     // -1: no alert
+  std::optional<Encounter> first_alert_encounter;  // what the engine got then
+  std::optional<Resolution> first_resolution;      // and what it answered
+  uint64_t engine_seed = 0;
+};
+
+struct RunRecord {
+  int run = 0;
+  int steps = 0;                     // steps flown
+  double min_separation = 0.0;       // true min ||Lambda rho|| over intruders and time
+  double min_separation_time_s = 0.0;
+  int min_separation_intruder = 0;
+  bool loss_of_separation = false;   // min_separation <= 1
+  int alert_steps = 0;               // steps whose detection alerted (eq. 14)
+  // Searches by termination, indexed by cdr::Termination (kNoConflict stays 0).
+  std::array<int, 4> resolutions{};
+  // Cost (eq. 15, the scenario's unit) of the mode sequence flown plus the
+  // rest of the plan in force at the end: the whole maneuver.
+  double maneuver_cost = 0.0;
+  std::vector<double> resolution_times_s;  // wall time of each alerted Resolve call
+  std::vector<int> flown_modes;            // ownship mode of each step flown
+  std::optional<RunTrace> trace;
+};
+
+// Runs run `run` of the closed loop on `scenario` (a fully specified core
+// encounter, e.g. from api::EncounterFromProto; its ownship plan is the
+// nominal plan, its intruders' filters the prior). Errors: kInvalidArgument
+// for bad options or a scenario the engine rejects, or an intruder given as
+// a predicted mixture (the truth needs its modes and pi).
+absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoopOptions& options,
+                                      int run);
+
+}  // namespace cdr::simulation
+
+#endif  // CDR_CORE_SIMULATION_CLOSED_LOOP_H_

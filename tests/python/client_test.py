@@ -1,0 +1,217 @@
+"""cdr_client against a real cdr-server: typed results equal cdr-cli's JSON field by
+field, every encounter form gives the same answer, errors carry the gRPC code."""
+import dataclasses
+import json
+import os
+import pathlib
+import socket
+import tempfile
+import unittest
+
+import grpc
+
+import cdr_client
+from cdr.v1 import cdr_pb2
+from cdr_client import CdrError, Client, Termination
+from cdr_testing import (PAPER_SCENARIOS, ServerProcess, cli_json, json_differences, load_json,
+                         scenario, very_hard_request)
+
+
+class SchemaTest(unittest.TestCase):
+    """The typed results cover the whole response schema: a field added to the .proto
+    fails here until the dataclass has it."""
+
+    def test_enums_match_the_proto(self):
+        for enum_type, proto in ((Termination, cdr_pb2.Termination),
+                                 (cdr_client.AlertLevel, cdr_pb2.AlertLevel),
+                                 (cdr_client.PcMethod, cdr_pb2.PcMethod)):
+            with self.subTest(enum=enum_type.__name__):
+                self.assertEqual({t.name: t.value for t in enum_type},
+                                 {v.name: v.number for v in proto.DESCRIPTOR.values})
+
+    def test_every_response_field_is_a_dataclass_field(self):
+        for cls in (cdr_client.Resolution, cdr_client.Detection, cdr_client.Maneuver,
+                    cdr_client.PlanAssessment, cdr_client.IntruderPc, cdr_client.TrackPoint,
+                    cdr_client.Kinematics, cdr_client.ManeuverOption, cdr_client.Guidance,
+                    cdr_client.Diagnostics, cdr_client.Timing):
+            message = {"Resolution": "ResolveResponse", "Detection": "DetectResponse"}.get(
+                cls.__name__, cls.__name__)
+            with self.subTest(message=message):
+                proto = [f.name for f in getattr(cdr_pb2, message).DESCRIPTOR.fields]
+                ours = [f.name for f in dataclasses.fields(cls) if f.name != "raw"]
+                self.assertEqual(sorted(ours), sorted(proto))
+
+
+class ModeRunsTest(unittest.TestCase):
+    def test_groups_equal_modes_into_step_ranges(self):
+        self.assertEqual(cdr_client.mode_runs(["CT+2", "CT+2", "CV", "CT+1", "CT+1", "CT+1"]),
+                         "CT+2 steps 1-2, CV step 3, CT+1 steps 4-6")
+        self.assertEqual(cdr_client.mode_runs([]), "(empty)")
+
+
+class ClientTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.server = ServerProcess()
+        cls.client = Client(cls.server.target, timeout=30)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.server.close()
+
+    def assert_matches_json(self, result, wire):
+        diff = json_differences(result, wire)
+        self.assertEqual(diff, [], "\n".join(diff[:20]))
+
+    def test_resolve_equals_cli_json_for_every_paper_scenario(self):
+        for name in PAPER_SCENARIOS:
+            with self.subTest(scenario=name):
+                r = self.client.resolve(scenario(name))
+                self.assertIsInstance(r, cdr_client.Resolution)
+                self.assert_matches_json(r, cli_json("resolve", scenario(name)))
+                self.assertEqual(r.safe, r.termination in (Termination.RESOLVED,
+                                                           Termination.NO_CONFLICT))
+
+    def test_paper_answers(self):
+        h12 = self.client.resolve(scenario("h1-2"))
+        self.assertEqual(h12.termination, Termination.RESOLVED)
+        self.assertEqual(h12.maneuver.cost, 4)
+        self.assertTrue(h12.maneuver.safe)
+        self.assertTrue(h12.current_plan.conflict)
+        self.assertFalse(h12.maneuver_plan.conflict)
+        self.assertEqual([i.intruder_id for i in h12.current_plan.intruders], ["B1", "B2"])
+        self.assertEqual(len(h12.current_plan.pc("B1")), 10)
+        self.assertGreaterEqual(h12.current_plan.max_pc, h12.diagnostics.pc_threshold)
+        self.assertLess(h12.maneuver_plan.max_pc, h12.diagnostics.pc_threshold)
+        unavoidable = self.client.resolve(scenario("unavoidable"))
+        self.assertEqual(unavoidable.termination, Termination.NO_SAFE_MANEUVER)
+        self.assertFalse(unavoidable.safe)
+
+    def test_every_encounter_form_gives_the_same_resolution(self):
+        path = scenario("h2-2")
+        want = self.client.resolve(path)
+        as_dict = load_json(path)
+        request = cdr_client.load_request(path)
+        forms = {
+            "request dict": (as_dict, None),
+            "encounter dict": (as_dict["encounter"], as_dict["options"]),
+            "ResolveRequest": (request, None),
+            "DetectRequest": (cdr_pb2.DetectRequest(encounter=request.encounter,
+                                                    options=request.options), None),
+            "Encounter": (request.encounter, request.options),
+            "PathLike": (pathlib.Path(path), None),
+        }
+        for form, (encounter, options) in forms.items():
+            with self.subTest(form=form):
+                self.assertEqual(self.client.resolve(encounter, options=options), want)
+
+    def test_options_override_the_request_file(self):
+        # h1-2 at seed 3 is NO_SAFE_MANEUVER (the scenario's description; README table).
+        r = self.client.resolve(scenario("h1-2"), options={"seed": "3"})
+        self.assertEqual(r.termination, Termination.NO_SAFE_MANEUVER)
+        self.assertFalse(r.safe)
+        self.assert_matches_json(r, cli_json("resolve", scenario("h1-2"), "--seed", "3"))
+        cslva = self.client.resolve(scenario("h1-2"),
+                                    options=cdr_pb2.Options(algorithm=cdr_pb2.CSLVA))
+        self.assertEqual(cslva.diagnostics.algorithm, "cslva")
+        self.assert_matches_json(cslva, cli_json("resolve", scenario("h1-2"), "--algorithm", "cslva"))
+
+    def test_guidance_when_the_encounter_has_a_next_waypoint(self):
+        request = load_json(scenario("h1-1"))
+        self.assertIsNone(self.client.resolve(request).guidance)
+        request["encounter"]["nextWaypoint"] = {"xM": 40000, "yM": 3000, "zM": 0}
+        g = self.client.resolve(request).guidance
+        self.assertIsInstance(g, cdr_client.Guidance)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "waypoint.json")
+            with open(path, "w") as f:
+                json.dump(request, f)
+            self.assert_matches_json(self.client.resolve(path), cli_json("resolve", path))
+
+    def test_maneuver_options_and_pc_bounds_equal_cli_json(self):
+        with_options = load_json(scenario("v-2"))
+        with_options["options"]["maneuverOptions"] = True
+        confidence = load_json(scenario("h1-2"))
+        confidence["options"].update(pcMethod="MONTE_CARLO_CONFIDENCE", samples=3000)
+        r = self.client.resolve(with_options)
+        self.assertTrue(any(o.plan is not None for o in r.maneuver_options))
+        self.assertTrue(any(o.plan is None for o in r.maneuver_options))
+        d = self.client.detect(confidence)
+        self.assertEqual(d.diagnostics.pc_method, cdr_client.PcMethod.MONTE_CARLO_CONFIDENCE)
+        self.assertTrue(d.current_plan.intruders[0].pc_upper_bound)
+        with tempfile.TemporaryDirectory() as tmp:
+            for command, request, result in (("resolve", with_options, r),
+                                             ("detect", confidence, d)):
+                path = os.path.join(tmp, command + ".json")
+                with open(path, "w") as f:
+                    json.dump(request, f)
+                self.assert_matches_json(result, cli_json(command, path))
+
+    def test_detect_equals_cli_json(self):
+        for name in ("h1-2", "v-1", "unavoidable"):
+            with self.subTest(scenario=name):
+                d = self.client.detect(scenario(name))
+                self.assertIsInstance(d, cdr_client.Detection)
+                self.assertTrue(d.conflict)
+                self.assert_matches_json(d, cli_json("detect", scenario(name)))
+
+    def test_invalid_request_raises_invalid_argument_naming_the_field(self):
+        bad = load_json(scenario("h1-2"))
+        bad["encounter"]["intruders"][1]["initialModeProbabilities"] = [0.8, 0.1, 0.0]
+        with self.assertRaises(CdrError) as e:
+            self.client.resolve(bad)
+        self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertEqual(e.exception.field, "encounter.intruders[1].initial_mode_probabilities")
+        self.assertIn("sums to 0.9", e.exception.message)
+        self.assertIn("INVALID_ARGUMENT", str(e.exception))
+
+        with self.assertRaises(CdrError) as e:
+            self.client.detect(scenario("h1-2"), options={"samples": 0})
+        self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertEqual(e.exception.field, "options.samples")
+
+    def test_bad_request_json_raises_invalid_argument(self):
+        bad = load_json(scenario("h1-2"))
+        bad["encounter"]["ownship"]["turnRate"] = 1
+        with self.assertRaises(CdrError) as e:
+            self.client.resolve(bad)
+        self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("turnRate", e.exception.message)
+        with tempfile.TemporaryDirectory() as d:
+            path = os.path.join(d, "bad.json")
+            with open(path, "w") as f:
+                json.dump(bad, f)
+            with self.assertRaises(CdrError) as e:
+                self.client.resolve(path)
+            self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+            self.assertIn(path, e.exception.message)
+            self.assertIn("turnRate", e.exception.message)
+        with self.assertRaises(TypeError):
+            self.client.resolve(42)
+
+    def test_tiny_timeout_is_deadline_exceeded(self):
+        with self.assertRaises(CdrError) as e:
+            self.client.resolve(very_hard_request(), timeout=0.05)
+        self.assertEqual(e.exception.code, grpc.StatusCode.DEADLINE_EXCEEDED)
+        with Client(self.server.target, timeout=0.05) as short:  # the client's default
+            with self.assertRaises(CdrError) as e:
+                short.resolve(very_hard_request())
+            self.assertEqual(e.exception.code, grpc.StatusCode.DEADLINE_EXCEEDED)
+        # The server stopped those searches: a normal call is answered.
+        self.assertEqual(self.client.resolve(scenario("h1-1"), timeout=10).termination,
+                         Termination.RESOLVED)
+
+    def test_no_server_is_unavailable(self):
+        with socket.socket() as s:  # a port nobody listens on
+            s.bind(("127.0.0.1", 0))
+            port = s.getsockname()[1]
+        with Client(f"127.0.0.1:{port}", timeout=5) as nobody:
+            with self.assertRaises(CdrError) as e:
+                nobody.resolve(scenario("h1-1"))
+        self.assertEqual(e.exception.code, grpc.StatusCode.UNAVAILABLE)
+        self.assertIsNone(e.exception.field)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,83 @@
+// cdr-sim end to end: exit codes, the markdown table and the JSON report.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using ::testing::HasSubstr;
+
+struct SimRun {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string ReadAll(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+SimRun Sim(const std::string& args) {
+  const std::string dir = ::testing::TempDir();
+  const std::string out = dir + "/sim.out", err = dir + "/sim.err";
+  const std::string cmd =
+      std::string("'") + CDR_SIM_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
+  const int status = std::system(cmd.c_str());
+  SimRun r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = ReadAll(out);
+  r.err = ReadAll(err);
+  return r;
+}
+
+std::string Scenario(const std::string& stem) {
+  const char* root = std::getenv("CDR_SOURCE_DIR");
+  return std::string(root ? root : ".") + "/clients/scenarios/paper/" + stem + ".json";
+}
+
+TEST(SimCli, PrintsTheTableAndWritesJson) {
+  const std::string json = ::testing::TempDir() + "/sim.json";
+  const SimRun r = Sim("--scenario " + Scenario("h2-1") + " --scenario " + Scenario("v-1") +
+                    " --runs 4 --threads 2 --seed 3 --json " + json);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("| H2:1 | on | 4 |"));
+  EXPECT_THAT(r.out, HasSubstr("| V:1 | off | 4 |"));
+  EXPECT_THAT(r.out, HasSubstr("risk ratio"));
+  const std::string report = ReadAll(json);
+  EXPECT_THAT(report, HasSubstr("\"name\": \"H2:1\""));
+  EXPECT_THAT(report, HasSubstr("\"resolution_on\": {\"runs\": 4, \"losses_of_separation\": "));
+  EXPECT_THAT(report, HasSubstr("\"resolution_off\": {\"runs\": 4"));
+  EXPECT_THAT(report, HasSubstr("\"estimates\": \"truth\""));
+}
+
+TEST(SimCli, SameSeedSameTableWhateverTheThreads) {
+  auto table = [](const std::string& threads) {
+    const SimRun r = Sim("--scenario " + Scenario("h1-1") + " --runs 6 --estimates imm --seed 5 "
+                      "--resolution on --json - --threads " + threads);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    // Drop the wall times and the thread count, the only figures that may differ.
+    static const std::regex volatile_fields(R"re("(\w*time_s|threads)": [-+.e0-9]+)re");
+    return std::regex_replace(r.out, volatile_fields, "");
+  };
+  const std::string one = table("1");
+  EXPECT_THAT(one, HasSubstr("\"estimates\": \"imm\""));
+  EXPECT_EQ(one, table("2"));
+}
+
+TEST(SimCli, BadInputExitsTwo) {
+  EXPECT_EQ(Sim("--estimates oracle").exit_code, 2);
+  const SimRun missing = Sim("--scenario /nonexistent.json --runs 1");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_THAT(missing.err, HasSubstr("/nonexistent.json"));
+}
+
+}  // namespace
