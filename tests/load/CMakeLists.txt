@@ -2,9 +2,14 @@
 # processes on 127.0.0.1 with ephemeral ports (tests/server/server_harness.h),
 # plus the latency histogram alone; fault_test.cc: overload burst, kill and
 # restart under load with a retry policy, mutual TLS.
+# LABELS capacity: these assert throughput-dependent outcomes (a rate the
+# server keeps up with, fair shares, bounded latency under a burst), which an
+# ASan build (tens of times slower) cannot meet; scripts/ci-asan.sh skips them.
 cdr_cc_test(NAME load_test
-  SRCS load_test.cc histogram_test.cc fault_test.cc
-  DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing)
+  SRCS load_test.cc fault_test.cc
+  DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing
+  LABELS capacity)
+cdr_cc_test(NAME load_histogram_test SRCS histogram_test.cc DEPS cdr::testing)
 target_compile_definitions(load_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
   CDR_LOAD_PATH="$<TARGET_FILE:cdr-load>"
