@@ -13,6 +13,10 @@ foreach(_fuzzer json_request_fuzzer proto_request_fuzzer)
   target_link_libraries(${_fuzzer} PRIVATE cdr::fuzz_engine)
   target_link_options(${_fuzzer} PRIVATE -fsanitize=fuzzer)
 endforeach()
+# Coverage only where the fuzzers look: the harnesses, cdr::fuzz_engine and
+# the project libraries under it (api, proto, core); the test binaries of the
+# same build dir stay uninstrumented (cmake/CdrSanitizers.cmake).
+cdr_fuzz_instrument(json_request_fuzzer proto_request_fuzzer)
 
 add_executable(cdr-fuzz-seeds make_seeds.cc)
 target_link_libraries(cdr-fuzz-seeds PRIVATE cdr::api)

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages cdr builds with (as root, or with sudo),
 # configures and builds into ./build. Safe to run again.
+# Usage: scripts/bootstrap.sh [CMAKE_ARG...]   (extra configure arguments,
+# e.g. -DCDR_TEST_COMPILE_OPTIONS=-O1 as .ci/run passes; they stay cached)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -25,5 +27,5 @@ fi
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "$@"
 cmake --build build -j"$(nproc)"

@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates docs/pictures/ from a build: one picture per paper scenario
-# (cdr-cli resolve --svg, paper Figs. 2-4 style) and the chart of cdr-bench's
+# (cdr-cli resolve --svg, paper Figs. 2-4 style), one picture of a closed-loop
+# run per paper scenario (cdr-sim --svg: the first alert of the first run that
+# alerts, and the paths flown; sim-<stem>.svg) and the chart of cdr-bench's
 # Table IV (cdr-bench table --json | cdr-plot bench-chart). PNG copies too
 # when rsvg-convert (Debian package librsvg2-bin) is on PATH; the build never
 # needs it.
@@ -12,8 +14,9 @@ build=${1:-build}
 cli="$build/clients/cli/cdr-cli"
 plot="$build/clients/plot/cdr-plot"
 bench="$build/bench/cdr-bench"
+sim="$build/clients/sim/cdr-sim"
 out=docs/pictures
-for tool in "$cli" "$plot" "$bench"; do
+for tool in "$cli" "$plot" "$bench" "$sim"; do
   [[ -x "$tool" ]] || { echo "make_pictures: $tool not built" >&2; exit 2; }
 done
 png=false
@@ -30,8 +33,19 @@ for f in clients/scenarios/paper/*.json; do
   echo "$out/$name.svg"
 done
 
+# cdr-sim writes <stem>.svg (and <stem>.png when rsvg-convert is on PATH).
+sim_dir=$(mktemp -d)
 table=$(mktemp)
-trap 'rm -f "$table"' EXIT
+trap 'rm -rf "$sim_dir" "$table"' EXIT
+"$sim" --runs 3 --resolution on --svg "$sim_dir" >/dev/null 2>"$sim_dir/log" ||
+  { cat "$sim_dir/log" >&2; exit 1; }
+for f in "$sim_dir"/*.svg; do
+  name=$(basename "$f" .svg)
+  mv "$f" "$out/sim-$name.svg"
+  [[ -f "$sim_dir/$name.png" ]] && mv "$sim_dir/$name.png" "$out/sim-$name.png"
+  echo "$out/sim-$name.svg"
+done
+
 repeats=${REPEATS:-11}
 "$bench" table --json --repeats "$repeats" > "$table"
 args=(bench-chart --input "$table" --svg "$out/table-iv.svg"

@@ -1,9 +1,12 @@
 // cdr-cli: conflict detection and resolution of a request file.
 //
 //   cdr-cli detect  FILE.json [--seed N] [--samples R] [--json]
+//                             [--pc-method monte-carlo|confidence|exact]
+//                             [--confidence-level L]
 //   cdr-cli resolve FILE.json [--algorithm best-first|cslva|slva|brute]
 //                             [--seed N] [--samples R] [--json]
-//                             [--svg OUT.svg] [--png OUT.png]
+//                             [--pc-method ...] [--confidence-level L]
+//                             [--maneuver-options] [--svg OUT.svg] [--png OUT.png]
 //
 // FILE is a ResolveRequest (or DetectRequest: same fields) in protobuf's JSON
 // mapping. Flags override the file's options. Without --server the engine
@@ -21,6 +24,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -45,6 +49,9 @@ struct Flags {
   std::string algorithm;
   std::optional<uint64_t> seed;
   std::optional<uint32_t> samples;
+  std::string pc_method;                   // a key of PcMethods(); empty = the file's
+  std::optional<double> confidence_level;  // options.confidence_level
+  bool maneuver_options = false;           // resolve: set options.maneuver_options
   double timeout_s = 120;  // --server: the call's deadline
   cdr::cli::ClientTls tls;  // --server: --tls-ca, --tls-cert, --tls-key
   std::string svg, png;    // resolve: picture files (embedded engine only)
@@ -57,6 +64,21 @@ const std::map<std::string, cdr::v1::Algorithm>& Algorithms() {
       {"slva", cdr::v1::SLVA},
       {"brute", cdr::v1::BRUTE}};
   return *m;
+}
+
+const std::map<std::string, cdr::v1::PcMethod>& PcMethods() {
+  static const auto* m = new std::map<std::string, cdr::v1::PcMethod>{
+      {"monte-carlo", cdr::v1::MONTE_CARLO},
+      {"confidence", cdr::v1::MONTE_CARLO_CONFIDENCE},
+      {"exact", cdr::v1::EXACT}};
+  return *m;
+}
+
+template <typename Value>
+std::vector<std::string> Keys(const std::map<std::string, Value>& m) {
+  std::vector<std::string> keys;
+  for (const auto& [key, value] : m) keys.push_back(key);
+  return keys;
 }
 
 int Fail(int code, const std::string& message) {
@@ -88,6 +110,9 @@ void ApplyFlags(const Flags& f, cdr::v1::Options* options) {
   if (!f.algorithm.empty()) options->set_algorithm(Algorithms().at(f.algorithm));
   if (f.seed) options->set_seed(*f.seed);
   if (f.samples) options->set_samples(*f.samples);
+  if (!f.pc_method.empty()) options->set_pc_method(PcMethods().at(f.pc_method));
+  if (f.confidence_level) options->set_confidence_level(*f.confidence_level);
+  if (f.maneuver_options) options->set_maneuver_options(true);
 }
 
 template <typename Request>
@@ -137,6 +162,13 @@ void AddCommonFlags(CLI::App* cmd, Flags& f) {
   cmd->add_flag("--json", f.json, "print only the response as JSON (protobuf JSON mapping)");
   cmd->add_option("--seed", f.seed, "seed of all random draws (overrides the file)");
   cmd->add_option("--samples", f.samples, "Monte Carlo samples R per PC (overrides the file)");
+  cmd->add_option("--pc-method", f.pc_method,
+                  "PC estimator (overrides the file): monte-carlo (hits / R), confidence "
+                  "(Clopper-Pearson upper bound of hits / R), exact (deterministic, with an "
+                  "error bound)")
+      ->check(CLI::IsMember(Keys(PcMethods())));
+  cmd->add_option("--confidence-level", f.confidence_level,
+                  "with --pc-method confidence: the bound's level in (0, 1) (default 0.95)");
   cmd->add_option("--server", f.server,
                   "HOST:PORT of a cdr-server: send the request over gRPC instead of running "
                   "the embedded engine (same output)");
@@ -157,10 +189,11 @@ int Main(int argc, char** argv) {
   AddCommonFlags(detect, f);
   CLI::App* resolve = app.add_subcommand("resolve", "detection, then resolution on conflict");
   AddCommonFlags(resolve, f);
-  std::vector<std::string> names;
-  for (const auto& [name, value] : Algorithms()) names.push_back(name);
   resolve->add_option("--algorithm", f.algorithm, "search algorithm (default best-first)")
-      ->check(CLI::IsMember(names));
+      ->check(CLI::IsMember(Keys(Algorithms())));
+  resolve->add_flag("--maneuver-options", f.maneuver_options,
+                    "also find the cheapest safe plan for each first maneuver (the mode at "
+                    "step 1): options.maneuver_options");
   resolve->add_option("--svg", f.svg,
                       "also write a picture of the encounter and its resolution (SVG; "
                       "embedded engine only)");

@@ -78,15 +78,17 @@ std::string OptionsBlock(const v1::ResolveResponse& r) {
   t.AddColumn("plan", Align::kLeft);
   for (const v1::ManeuverOption& o : r.maneuver_options()) {
     const std::string first = absl::StrCat(o.first_mode(), " ", o.first_mode_name());
+    const std::string termination = v1::Termination_Name(o.termination());
     if (o.safe()) {
-      t.AddRow({first, "safe", FormatCost(o.cost()), FormatPc(o.plan().max_pc(), false),
-                AlertName(o.plan().alert_level()), ModeRuns(o.plan())});
+      t.AddRow({first, termination + ": safe", FormatCost(o.cost()),
+                FormatPc(o.plan().max_pc(), false), AlertName(o.plan().alert_level()),
+                ModeRuns(o.plan())});
     } else {
       t.AddRow({first,
                 o.termination() == v1::LIMIT_REACHED
-                    ? absl::StrCat("search limit: none safe below cost ",
+                    ? absl::StrCat(termination, ": none safe below cost ",
                                    absl::StrFormat("%g", o.unsafe_below_cost()))
-                    : "none safe",
+                    : termination + ": none safe",
                 "", "", "", ""});
     }
   }
@@ -94,7 +96,21 @@ std::string OptionsBlock(const v1::ResolveResponse& r) {
                       t.Render("  "), "\n");
 }
 
-// Step x (mode, ownship position, PC of each intruder), steps 0..N.
+// True when the PC method filled the bound columns (MONTE_CARLO_CONFIDENCE,
+// EXACT): then the conflict test is upper bound >= threshold.
+bool HasBounds(const v1::PlanAssessment& plan) {
+  return std::any_of(plan.intruders().begin(), plan.intruders().end(),
+                     [](const v1::IntruderPc& in) { return in.pc_upper_bound_size() > 0; });
+}
+
+// The cell of step n (1..N) of a per-step bound column, in scientific
+// notation with `digits` decimals: "" where the step has none.
+std::string BoundCell(const google::protobuf::RepeatedField<double>& values, int n, int digits) {
+  return n >= 1 && n <= values.size() ? absl::StrFormat("%.*e", digits, values[n - 1]) : "";
+}
+
+// Step x (mode, ownship position, PC of each intruder, and its upper and
+// error bound when the PC method has them), steps 0..N.
 std::string PlanTable(const v1::PlanAssessment& plan, double threshold) {
   TextTable t;
   t.AddColumn("step", Align::kRight);
@@ -103,7 +119,11 @@ std::string PlanTable(const v1::PlanAssessment& plan, double threshold) {
   t.AddColumn("x (m)", Align::kRight);
   t.AddColumn("y (m)", Align::kRight);
   t.AddColumn("z (m)", Align::kRight);
-  for (const v1::IntruderPc& in : plan.intruders()) t.AddColumn(in.intruder_id(), Align::kRight);
+  for (const v1::IntruderPc& in : plan.intruders()) {
+    t.AddColumn(in.intruder_id(), Align::kRight);
+    if (in.pc_upper_bound_size() > 0) t.AddColumn(in.intruder_id() + " upper", Align::kRight);
+    if (in.pc_error_bound_size() > 0) t.AddColumn(in.intruder_id() + " error", Align::kRight);
+  }
   const int steps = std::max(plan.mode_indices_size(), plan.track_size() - 1);
   for (int n = 0; n <= steps; ++n) {
     std::vector<std::string> row{absl::StrCat(n)};
@@ -126,6 +146,12 @@ std::string PlanTable(const v1::PlanAssessment& plan, double threshold) {
         const bool conflict = pc >= threshold;
         row.push_back(FormatPc(pc, conflict) + (conflict ? "" : " "));  // digits aligned
       }
+      if (in.pc_upper_bound_size() > 0) {
+        const std::string cell = BoundCell(in.pc_upper_bound(), n, 2);
+        const bool conflict = !cell.empty() && in.pc_upper_bound(n - 1) >= threshold;
+        row.push_back(cell.empty() ? "" : cell + (conflict ? "*" : " "));
+      }
+      if (in.pc_error_bound_size() > 0) row.push_back(BoundCell(in.pc_error_bound(), n, 1));
     }
     t.AddRow(std::move(row));
   }
@@ -177,6 +203,12 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
   if (d.options_nodes() > 0)
     kv.Add("options PC checks / nodes",
            absl::StrCat(d.options_pc_checks(), " / ", d.options_nodes()));
+  if (d.pc_method() != v1::PC_METHOD_UNSPECIFIED) {
+    std::string method = v1::PcMethod_Name(d.pc_method());
+    if (d.pc_method() == v1::MONTE_CARLO_CONFIDENCE)
+      absl::StrAppend(&method, " at level ", absl::StrFormat("%g", d.confidence_level()));
+    kv.Add("PC method", method);
+  }
   kv.Add("samples R", absl::StrCat(d.samples()));
   kv.Add("PC threshold", absl::StrFormat("%g", d.pc_threshold()));
   kv.Add("seed", absl::StrCat(d.seed()));
@@ -190,8 +222,13 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
   return kv.str();
 }
 
-std::string Legend(double threshold) {
-  return absl::StrFormat("  (* = PC >= %g)\n", threshold);
+std::string Legend(const v1::PlanAssessment& plan, double threshold) {
+  if (!HasBounds(plan)) return absl::StrFormat("  (* = PC >= %g)\n", threshold);
+  const bool errors =
+      std::any_of(plan.intruders().begin(), plan.intruders().end(),
+                  [](const v1::IntruderPc& in) { return in.pc_error_bound_size() > 0; });
+  return absl::StrFormat("  (* = PC or its upper bound >= %g; conflict = upper bound >= %g%s)\n",
+                         threshold, threshold, errors ? "; error: |true PC - PC| <= error" : "");
 }
 
 }  // namespace
@@ -213,7 +250,7 @@ std::string ResolveReport(const v1::ResolveResponse& r) {
                   m.safe() ? "safe" : "NOT SAFE", "\n\n");
 
   absl::StrAppend(&out, "Current plan: ", ModeRuns(r.current_plan()), "\n  ",
-                  PlanSummary(r.current_plan()), "\n", Legend(threshold),
+                  PlanSummary(r.current_plan()), "\n", Legend(r.current_plan(), threshold),
                   PlanTable(r.current_plan(), threshold), "\n");
   const bool same_plan = r.maneuver_plan().mode_indices().size() ==
                              r.current_plan().mode_indices().size() &&
@@ -224,7 +261,7 @@ std::string ResolveReport(const v1::ResolveResponse& r) {
     absl::StrAppend(&out, "New plan: the current plan\n\n");
   } else if (searched) {
     absl::StrAppend(&out, "New plan: ", ModeRuns(r.maneuver_plan()), "\n  ",
-                    PlanSummary(r.maneuver_plan()), "\n", Legend(threshold),
+                    PlanSummary(r.maneuver_plan()), "\n", Legend(r.maneuver_plan(), threshold),
                     PlanTable(r.maneuver_plan(), threshold), "\n");
   }
   if (!r.maneuver_options().empty()) absl::StrAppend(&out, OptionsBlock(r));
@@ -248,7 +285,7 @@ std::string DetectReport(const v1::DetectResponse& r) {
                       : "no conflict on the current plan",
       "\n\n");
   absl::StrAppend(&out, "Current plan: ", ModeRuns(plan), "\n  ", PlanSummary(plan), "\n",
-                  Legend(threshold), PlanTable(plan, threshold), "\n",
+                  Legend(plan, threshold), PlanTable(plan, threshold), "\n",
                   DiagnosticsBlock(r.diagnostics(), /*searched=*/false));
   return out;
 }

@@ -1,6 +1,8 @@
 // The human-readable report of a response, as cdr-cli prints it: outcome,
-// maneuver, per-step PC tables of the current and the new plan, diagnostics
-// and guidance. Pure formatting of the wire messages.
+// maneuver, per-step PC tables of the current and the new plan (with each
+// intruder's PC upper and error bound where the PC method gives them), the
+// maneuver options, diagnostics and guidance. Pure formatting of the wire
+// messages.
 #ifndef CDR_CLIENTS_CLI_REPORT_H_
 #define CDR_CLIENTS_CLI_REPORT_H_
 

@@ -1,7 +1,11 @@
 # cdr-load: load generator for cdr-server over async gRPC (closed and open
 # loop, several targets with client-side round-robin). The README's service
 # throughput figures come from it. TLS channel credentials are cdr-cli's
-# (clients/cli/remote.h).
+# (clients/cli/remote.h). Off with -DCDR_BUILD_LOAD=OFF (and so its
+# capacity tests, tests/load).
+if(NOT CDR_BUILD_LOAD)
+  return()
+endif()
 add_executable(cdr-load main.cc histogram.h)
 target_compile_definitions(cdr-load PRIVATE CDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cdr-load PRIVATE cdr::api cdr::proto cdr::cli_remote gRPC::grpc++ CLI11::CLI11

@@ -3,7 +3,8 @@
 // markdown and JSON.
 //
 //   cdr-sim [--scenario FILE]... [--runs 5000] [--threads 0] [--seed 0]
-//           [--estimates truth|imm] [--resolution on|off|both]
+//           [--estimates truth|imm] [--resolution on|off|both] [--replan on|off]
+//           [--truth-noise-scale 1]
 //           [--markdown PATH] [--json PATH] [--svg DIR]
 //
 // Default scenarios: clients/scenarios/paper/{h1-1,h1-2,h2-1,h2-2,v-1,v-2}.json.
@@ -11,6 +12,7 @@
 // Exit codes: 0 success; 2 bad usage or bad input; 1 any other error.
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -53,6 +55,8 @@ struct Flags {
   std::optional<int> samples;
   uint64_t max_pc_checks = 20000;
   std::string on_unsafe = "candidate";
+  std::string replan = "on";
+  double truth_noise_scale = cdr::simulation::ClosedLoopOptions{}.truth_process_noise_scale;
   int max_steps = cdr::simulation::ClosedLoopOptions{}.max_steps;
   int substeps = cdr::simulation::ClosedLoopOptions{}.substeps;
   double measurement_sd_xy_m = cdr::simulation::ClosedLoopOptions{}.measurement_sd_xy_m;
@@ -123,12 +127,22 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"on", "off", "both"}));
   app.add_option("--markdown", f.markdown, "write the markdown table to PATH (- = stdout)");
   app.add_option("--json", f.json, "write the JSON report to PATH (- = stdout)");
-  app.add_option("--svg", f.svg, "write one picture per scenario (a run with an alert) to DIR");
+  app.add_option("--svg", f.svg,
+                 "write DIR/<stem>.svg per scenario (and .png when rsvg-convert is on PATH): the "
+                 "first run of up to 50 with an alert, its first alert and the paths flown");
   app.add_option("--samples", f.samples, "override the scenario's Monte Carlo samples R")
       ->check(CLI::PositiveNumber);
   app.add_option("--max-pc-checks", f.max_pc_checks,
                  "PC-check limit of each search (0 = none); a search stopped by it is "
                  "LIMIT_REACHED");
+  app.add_option("--replan", f.replan,
+                 "on: detection and resolution every step (SPEC §5); off: the paper's experiment, "
+                 "the first resolved plan flown unchanged over its horizon")
+      ->check(CLI::IsMember({"on", "off"}));
+  app.add_option("--truth-noise-scale", f.truth_noise_scale,
+                 "intruders' true process noise as a fraction of their model's q (1 = the model "
+                 "exactly; 0 = random mode sequences only)")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--on-unsafe", f.on_unsafe,
                  "after NO_SAFE_MANEUVER / LIMIT_REACHED: keep the plan in force, or fly the "
                  "engine's least-risk candidate")
@@ -153,6 +167,12 @@ int main(int argc, char** argv) {
       f.scenarios.push_back(absl::StrCat(CDR_SOURCE_DIR, "/clients/scenarios/paper/", stem, ".json"));
 #ifndef CDR_SIM_WITH_PLOT
   if (!f.svg.empty()) return Fail(kExitBadInput, "--svg: built without cdr::plot");
+#else
+  if (!f.svg.empty()) {
+    std::error_code ec;
+    std::filesystem::create_directories(f.svg, ec);
+    if (ec) return Fail(kExitBadInput, absl::StrCat("--svg ", f.svg, ": ", ec.message()));
+  }
 #endif
 
   std::vector<Scenario> scenarios;
@@ -170,6 +190,8 @@ int main(int argc, char** argv) {
   report.runs = f.runs;
   report.threads = threads;
   report.estimates = f.estimates;
+  report.replan = f.replan == "on";
+  report.truth_noise_scale = f.truth_noise_scale;
   report.measurement_sd_xy_m = f.estimates == "imm" ? f.measurement_sd_xy_m : 0.0;
   report.measurement_sd_z_m = f.estimates == "imm" ? f.measurement_sd_z_m : 0.0;
   const auto start = std::chrono::steady_clock::now();
@@ -184,6 +206,8 @@ int main(int argc, char** argv) {
     o.measurement_sd_z_m = f.measurement_sd_z_m;
     o.resolver = s.options;
     if (f.max_pc_checks > 0) o.resolver.limits.max_pc_checks = f.max_pc_checks;
+    o.replan = f.replan == "on";
+    o.truth_process_noise_scale = f.truth_noise_scale;
     o.unsafe_policy = f.on_unsafe == "candidate" ? cdr::simulation::UnsafePolicy::kFlyCandidate
                                                  : cdr::simulation::UnsafePolicy::kKeepPlan;
     report.samples = s.options.samples;
@@ -212,10 +236,17 @@ int main(int argc, char** argv) {
     }
 #ifdef CDR_SIM_WITH_PLOT
     if (!f.svg.empty()) {
-      o.resolution = true;
-      const absl::Status drawn = cdr::sim::WriteRunPicture(
-          s.encounter, o, absl::StrCat(f.svg, "/", s.file.substr(s.file.find_last_of('/') + 1)));
-      if (!drawn.ok()) return Fail(kExitError, std::string(drawn.message()));
+      cdr::sim::RunPictureOptions picture;
+      picture.title = result.name;
+      const std::string stem =
+          absl::StrCat(f.svg, "/", std::filesystem::path(s.file).stem().string());
+      const auto drawn = cdr::sim::WriteRunPicture(s.encounter, o, stem, picture);
+      if (drawn.ok())
+        std::cerr << "cdr-sim: wrote " << stem << ".svg (run " << drawn->run << ")\n";
+      else if (drawn.status().code() == absl::StatusCode::kNotFound)  // no alert: no picture
+        std::cerr << "cdr-sim: --svg " << result.name << ": " << drawn.status().message() << "\n";
+      else
+        return Fail(kExitError, absl::StrCat(s.file, ": --svg: ", drawn.status().message()));
     }
 #endif
     report.scenarios.push_back(std::move(result));

@@ -100,13 +100,19 @@ std::optional<double> RiskRatio(const ScenarioResult& s) {
 
 std::string ToMarkdown(const Report& report) {
   std::string out = absl::StrFormat(
-      "Closed loop: %d runs per scenario, seed %d, estimates `%s`%s; engine %s, R = %d, "
+      "%s: %d runs per scenario, seed %d, estimates `%s`%s%s; engine %s, R = %d, "
       "delta = %g; %d threads, wall time %.1f s.\n\n",
+      report.replan ? "Closed loop"
+                    : "Paper experiment (first resolved plan flown over its horizon, no re-planning)",
       report.runs, report.seed, report.estimates,
       report.estimates == "imm"
           ? absl::StrFormat(" (measurement sd %g m horizontal, %g m vertical)",
                             report.measurement_sd_xy_m, report.measurement_sd_z_m)
           : "",
+      report.truth_noise_scale == 1.0
+          ? ""
+          : absl::StrFormat(", intruders' true process noise %g x their model's q",
+                            report.truth_noise_scale),
       report.algorithm, report.samples, report.pc_threshold, report.threads, report.wall_time_s);
   out +=
       "| scenario | resolution | runs | runs alerted | RESOLVED | NO_SAFE_MANEUVER | "
@@ -146,6 +152,8 @@ std::string ToJson(const Report& report) {
   }
   return absl::StrCat(
       "{\n  \"runs\": ", report.runs, ",\n  \"seed\": ", report.seed,
+      ",\n  \"replan\": ", report.replan ? "true" : "false",
+      ",\n  \"truth_noise_scale\": ", JsonNumber(report.truth_noise_scale),
       ",\n  \"estimates\": ", JsonString(report.estimates),
       ",\n  \"measurement_sd_xy_m\": ", JsonNumber(report.measurement_sd_xy_m),
       ",\n  \"measurement_sd_z_m\": ", JsonNumber(report.measurement_sd_z_m),

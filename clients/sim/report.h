@@ -24,6 +24,8 @@ struct Report {
   uint64_t seed = 0;
   int runs = 0;
   int threads = 0;
+  bool replan = true;     // false: the paper's experiment (ClosedLoopOptions::replan)
+  double truth_noise_scale = 1.0;  // ClosedLoopOptions::truth_process_noise_scale
   std::string estimates;  // "truth" or "imm"
   int samples = 0;        // the engine's R
   double pc_threshold = 0.0;

@@ -100,6 +100,11 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
     out.stats = search.stats;
     out.safe = search.safe;
     CDR_ASSIGN_OR_RETURN(out.maneuver, EvaluateWithAlerts(prepared, search.path, options));
+    // No safe plan: the plan in force, when it is a trellis path with a lower
+    // max PC, is the less risky one to fly.
+    if (!out.safe && std::isfinite(out.current_plan.cost) &&
+        out.current_plan.pc.max_pc < out.maneuver.pc.max_pc)
+      out.maneuver = out.current_plan;
   }
   if (options.maneuver_options) {
     const absl::Time options_start = absl::Now();

@@ -52,7 +52,9 @@ struct Resolution {
   StopReason stop_reason = StopReason::kNone;
   Algorithm algorithm = Algorithm::kBestFirst;
   // The maneuver: for kResolved the answer, for kNoConflict the current plan,
-  // otherwise the least-risk candidate, marked unsafe (safe = false).
+  // otherwise the least-risk candidate of the search (search.h), or the
+  // current plan when that is a trellis path with a lower max PC; marked
+  // unsafe (safe = false).
   PlanEvaluation maneuver;
   bool safe = false;
   PlanEvaluation current_plan;

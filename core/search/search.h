@@ -64,11 +64,13 @@ struct SearchStats {
 struct SearchResult {
   Termination termination = Termination::kNoSafeManeuver;
   StopReason stop_reason = StopReason::kNone;
-  // kResolved: the answer. Otherwise the least-risk candidate seen, not safe:
-  // of the 8 conflicting paths seen with the lowest PC at their first conflict
-  // (ties: later conflict step, then search order), the one with the lowest
-  // max PC over all intruders and steps (ties: the earlier of the 8). Every
-  // algorithm sees the same first-conflict prefixes in the same order, so for
+  // kResolved: the answer. Otherwise the least-risk candidate, not safe: of
+  // the 8 conflicting paths seen with the lowest PC at their first conflict
+  // (ties: later conflict step, then search order) and the hold plans (each
+  // mode held for 1..N steps, then cheapest to the end mode), the one with
+  // the lowest max PC over all intruders and steps (ties: lowest sum of PC,
+  // lowest cost, then that listing order; step_checker.h). Every algorithm
+  // sees the same first-conflict prefixes in the same order, so for
   // NO_SAFE_MANEUVER all return the same candidate. Modes m_1..m_N.
   std::vector<int> path;
   Cost cost = 0;

@@ -73,20 +73,40 @@ bool StepChecker::ClockOrCancelStops() {
 }
 
 std::vector<int> StepChecker::LeastRiskCandidate() const {
-  const std::vector<int>* best = nullptr;
-  double best_max_pc = 2.0;
-  for (const Candidate& c : candidates_) {
-    double max_pc = 0.0;
-    Gaussian g = *problem_.ownship;
-    for (std::size_t n = 1; n <= c.path.size(); ++n) {
-      g = Step(g, c.path[n - 1]);
-      const OwnshipPosition own = OwnshipPositionOf(g);
-      for (int b = 0; b < problem_.pc->num_intruders(); ++b)
-        max_pc = std::max(max_pc, problem_.pc->Evaluate(b, static_cast<int>(n), own).pc);
+  const Trellis& trellis = *problem_.trellis;
+  const int horizon = trellis.horizon();
+  std::vector<std::vector<int>> paths;
+  for (const Candidate& c : candidates_) paths.push_back(c.path);
+  for (int m = 0; m < trellis.num_modes(); ++m)
+    for (int j = 1; j <= horizon; ++j) {
+      std::vector<int> hold = trellis.CheapestCompletion(std::vector<int>(j, m));
+      if (!hold.empty()) paths.push_back(std::move(hold));
     }
-    if (max_pc < best_max_pc) {
-      best_max_pc = max_pc;
-      best = &c.path;
+  // Lowest (max PC, sum of PC, cost), the first listed on ties. A path stops
+  // being evaluated once its running max PC exceeds the best max PC.
+  const std::vector<int>* best = nullptr;
+  double best_max = 2.0, best_sum = 0.0;
+  Cost best_cost = 0;
+  for (const std::vector<int>& path : paths) {
+    double max_pc = 0.0, sum_pc = 0.0;
+    Gaussian g = *problem_.ownship;
+    for (int n = 1; n <= horizon && max_pc <= best_max; ++n) {
+      g = Step(g, path[n - 1]);
+      const OwnshipPosition own = OwnshipPositionOf(g);
+      for (int b = 0; b < problem_.pc->num_intruders(); ++b) {
+        const double pc = problem_.pc->Evaluate(b, n, own).pc;
+        max_pc = std::max(max_pc, pc);
+        sum_pc += pc;
+      }
+    }
+    if (max_pc > best_max) continue;
+    const Cost cost = trellis.PathCost(path);
+    if (best == nullptr || max_pc < best_max ||
+        (max_pc == best_max && (sum_pc < best_sum || (sum_pc == best_sum && cost < best_cost)))) {
+      best = &path;
+      best_max = max_pc;
+      best_sum = sum_pc;
+      best_cost = cost;
     }
   }
   return best != nullptr ? *best : std::vector<int>{};

@@ -61,10 +61,14 @@ class StepChecker {
     candidates_.insert(candidates_.begin() + i, Candidate{outcome.pc, step, std::move(modes)});
     if (candidates_.size() > kCandidates) candidates_.pop_back();
   }
-  // The least-risk candidate: of the kept conflicting paths, the one with the
-  // lowest max PC over all intruders and steps (ties: the better-ranked kept
-  // path). Empty when no conflict was seen. The full PC evaluations made here
-  // are evidence, not counted as PC checks.
+  // The least-risk candidate (SPEC: the lowest max PC) among the kept
+  // conflicting paths (best-ranked first) and the hold plans: for each mode m
+  // (ascending) and j = 1..N, the cheapest completion of m repeated j times
+  // (a turn or climb held for j steps, then the cheapest way to the end
+  // mode) — the escapes that the first-conflict ranking alone misses. Lowest
+  // max PC over all intruders and steps, then lowest sum of PC, then lowest
+  // cost, then the first listed. Empty when no conflict was seen. The full PC
+  // evaluations made here are evidence, not counted as PC checks.
   std::vector<int> LeastRiskCandidate() const;
 
   static constexpr std::size_t kCandidates = 8;

@@ -1,5 +1,6 @@
 #include "core/simulation/closed_loop.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -76,6 +77,8 @@ const char* EstimateSourceName(EstimateSource s) {
 absl::Status ValidateClosedLoopOptions(const ClosedLoopOptions& o) {
   if (o.max_steps < 1) return absl::InvalidArgumentError("max_steps: must be >= 1");
   if (o.substeps < 1) return absl::InvalidArgumentError("substeps: must be >= 1");
+  if (!(o.truth_process_noise_scale >= 0.0 && o.truth_process_noise_scale <= 1.0))
+    return absl::InvalidArgumentError("truth_process_noise_scale: must be in [0, 1]");
   if (!(o.measurement_sd_xy_m > 0) || !(o.measurement_sd_z_m > 0))
     return absl::InvalidArgumentError("measurement_sd: must be > 0");
   return ValidateOptions(o.resolver);
@@ -114,7 +117,9 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
   std::vector<IntruderTruthState> intruders(b_count);
   for (size_t b = 0; b < b_count; ++b) {
     const Intruder& in = scenario.intruders[b];
-    intruder_dynamics.emplace_back(in.modes, step_s, in.noise, substeps);
+    const ProcessNoise truth_noise{in.noise.horizontal_mps2 * options.truth_process_noise_scale,
+                                   in.noise.vertical_mps2 * options.truth_process_noise_scale};
+    intruder_dynamics.emplace_back(in.modes, step_s, truth_noise, substeps);
     std::vector<double> weights;
     for (const FilterComponent& c : in.filter) {
       weights.push_back(c.weight);
@@ -158,8 +163,10 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
   std::vector<int> plan = own.plan;
   int current_mode = own.start_mode;
   double flown_cost = 0.0;
-  for (int k = 0; k < options.max_steps; ++k) {
-    if (options.resolution) {
+  int last_step = options.max_steps;  // replan = false: the resolved plan's end
+  for (int k = 0; k < last_step; ++k) {
+    const bool resolved_once = record.resolutions[static_cast<int>(Termination::kResolved)] > 0;
+    if (options.resolution && (options.replan || !resolved_once)) {
       // The estimates at time k and one engine call (Table III steps 1-2).
       Encounter enc = scenario;
       {
@@ -205,6 +212,8 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
         if (res->termination == Termination::kResolved ||
             options.unsafe_policy == UnsafePolicy::kFlyCandidate)
           plan = res->maneuver.modes;
+        if (!options.replan && res->termination == Termination::kResolved)
+          last_step = std::min(last_step, k + horizon);
         if (record.trace && record.trace->first_alert_step < 0) {
           record.trace->first_alert_step = k;
           record.trace->first_alert_encounter = std::move(enc);

@@ -6,7 +6,7 @@
 // ownship's true state ~ N(mean, covariance) of Ownship::state; each
 // intruder's true mode m_0 and state ~ its filter mixture (eq. 8: component by
 // weight — the scenario's mu_0 — then its Gaussian). Every step T each
-// intruder switches mode by its own pi (eq. 6) and moves by eq. 4 with its q;
+// intruder switches mode by its own pi (eq. 6) and moves by eq. 4 with its q (scaled by truth_process_noise_scale);
 // the ownship flies the first mode of its plan with its own q. Both are
 // propagated by core/motion's dynamics (TruthDynamics), sampled at S sub-steps
 // per step for the true minimum of ||Lambda rho|| (eq. 1) over the run; a run
@@ -39,6 +39,12 @@
 // A run ends after step k when every intruder's separation is opening
 // (SeparationOpening: the encounter is over, each pair past its closest
 // approach), or after max_steps steps.
+//
+// replan = false is the paper's own experiment (§IV: "no conflict occurred
+// with the own-ship minimum maneuver cost trajectory"): the engine is called
+// each step only until a search resolves; that plan is then flown unchanged
+// for its N steps and the run ends there (or earlier, as above), so the LoS
+// count measures the resolved trajectory over the horizon it was checked on.
 //
 // Randomness: every draw is CounterRng(seed, kSimulation, channel, step, run),
 // so a run is a pure function of (scenario, options, run index), never of
@@ -89,6 +95,16 @@ struct ClosedLoopOptions {
   // replaced by each run's engine seed.
   ResolverOptions resolver;
   UnsafePolicy unsafe_policy = UnsafePolicy::kFlyCandidate;
+  // The intruders' true process noise as a fraction of their model's q (in
+  // [0, 1]). 1: the truth flies exactly the model the engine predicts with.
+  // Below 1: the model's q also covers maneuvers the truth does not make, as a
+  // tracker's tuning does (the paper's q = 5 m/s^2 is a 25 m/s velocity random
+  // walk per step); 0: random mode sequences only. The engine, the estimates
+  // and the IMM keep the model's q.
+  double truth_process_noise_scale = 1.0;
+  // true: detection and, on an alert, resolution at every step (SPEC §5).
+  // false: the paper's experiment, see above.
+  bool replan = true;
   // Keep a RunTrace (true positions, the first alert) in the record.
   bool record_trace = false;
 };

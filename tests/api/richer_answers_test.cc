@@ -175,10 +175,13 @@ TEST(Combined3dPreset, IsFifteenTurnAndVerticalRatePairsWithWeightedCosts) {
   EXPECT_DOUBLE_EQ(got->ownship.transition_cost[0 * 15 + 11], 3.0);
 }
 
-// The scenario clients/scenarios/combined-3d.json, resolved as the file says
-// and restricted (allowed_transitions) to its pure-horizontal modes (vertical
-// rate 0) or its pure-vertical modes (turn rate 0).
-TEST(Combined3dScenario, ResolvesWithACombinedManeuverNeitherPureSetMatches) {
+// The scenario clients/scenarios/combined-3d.json at every seed 0-9: the full
+// 15-mode set resolves with a plan that has a combined mode (turn rate and
+// vertical rate both non-zero), while the same encounter restricted
+// (allowed_transitions) to its pure-horizontal modes (vertical rate 0) or
+// its pure-vertical modes (turn rate 0) has no safe plan, or only one that
+// is clearly costlier (by at least 2 cost units, a 1 deg/s turn in and out).
+TEST(Combined3dScenario, EverySeedNeedsACombinedManeuverNeitherPureSetMatches) {
   const char* root = std::getenv("CDR_SOURCE_DIR");
   ASSERT_NE(root, nullptr);
   std::ifstream in(std::string(root) + "/clients/scenarios/combined-3d.json");
@@ -187,40 +190,53 @@ TEST(Combined3dScenario, ResolvesWithACombinedManeuverNeitherPureSetMatches) {
   text << in.rdbuf();
   auto request = ParseResolveRequestJson(text.str());
   ASSERT_THAT(request, IsOk());
-  auto combined = ResolveRequestProto(*request);
-  ASSERT_THAT(combined, IsOk());
-  ASSERT_EQ(combined->termination(), v1::RESOLVED);
   auto modes = PresetModes(v1::COMBINED_3D, v1::PAPER_HORIZONTAL, "p");
   ASSERT_THAT(modes, IsOk());
-  bool uses_combined_mode = false;
-  for (uint32_t m : combined->maneuver().mode_indices())
-    uses_combined_mode |= (*modes)[m].turn_rate_deg_s != 0 && (*modes)[m].vertical_rate_mps != 0;
-  EXPECT_TRUE(uses_combined_mode) << MessageToJson(combined->maneuver(), false);
-
-  for (const bool horizontal : {true, false}) {
+  auto restricted = [&](bool horizontal) {
     v1::ResolveRequest pure = *request;
+    auto in_set = [&](int k) {
+      return horizontal ? (*modes)[k].vertical_rate_mps == 0 : (*modes)[k].turn_rate_deg_s == 0;
+    };
     auto* allowed = pure.mutable_encounter()->mutable_ownship()->mutable_allowed_transitions();
     for (int i = 0; i < 15; ++i)
-      for (int j = 0; j < 15; ++j) {
-        auto in_set = [&](int k) {
-          return horizontal ? (*modes)[k].vertical_rate_mps == 0 : (*modes)[k].turn_rate_deg_s == 0;
-        };
-        allowed->Add(in_set(i) && in_set(j));
+      for (int j = 0; j < 15; ++j) allowed->Add(in_set(i) && in_set(j));
+    return pure;
+  };
+  for (uint64_t seed = 0; seed < 10; ++seed) {
+    SCOPED_TRACE(::testing::Message() << "seed " << seed);
+    request->mutable_options()->set_seed(seed);
+    auto combined = ResolveRequestProto(*request);
+    ASSERT_THAT(combined, IsOk());
+    ASSERT_EQ(combined->termination(), v1::RESOLVED);
+    EXPECT_TRUE(combined->maneuver().safe());
+    EXPECT_FALSE(combined->maneuver_plan().conflict());
+    bool uses_combined_mode = false;
+    for (uint32_t m : combined->maneuver().mode_indices())
+      uses_combined_mode |= (*modes)[m].turn_rate_deg_s != 0 && (*modes)[m].vertical_rate_mps != 0;
+    EXPECT_TRUE(uses_combined_mode) << MessageToJson(combined->maneuver(), false);
+    // Best-first settles it quickly (a deterministic count, not a timing).
+    EXPECT_LT(combined->diagnostics().pc_checks(), 100000u);
+
+    for (const bool horizontal : {true, false}) {
+      SCOPED_TRACE(horizontal ? "pure turn" : "pure vertical");
+      auto pure = ResolveRequestProto(restricted(horizontal));
+      ASSERT_THAT(pure, IsOk());
+      if (pure->termination() == v1::RESOLVED) {
+        EXPECT_GE(pure->maneuver().cost(), combined->maneuver().cost() + 2)
+            << MessageToJson(pure->maneuver(), false);
+      } else {
+        EXPECT_EQ(pure->termination(), v1::NO_SAFE_MANEUVER);
       }
-    auto r = ResolveRequestProto(pure);
-    ASSERT_THAT(r, IsOk());
-    // Cheaper than the pure answer where one exists (none does at this seed).
-    if (r->termination() == v1::RESOLVED) {
-      EXPECT_LT(combined->maneuver().cost(), r->maneuver().cost()) << horizontal;
-    } else {
-      EXPECT_EQ(r->termination(), v1::NO_SAFE_MANEUVER) << horizontal;
     }
   }
   // Deterministic.
+  request->mutable_options()->set_seed(0);
+  auto first = ResolveRequestProto(*request);
   auto again = ResolveRequestProto(*request);
+  ASSERT_THAT(first, IsOk());
   ASSERT_THAT(again, IsOk());
-  EXPECT_EQ(MessageToJson(again->maneuver(), false), MessageToJson(combined->maneuver(), false));
-  EXPECT_EQ(again->diagnostics().pc_checks(), combined->diagnostics().pc_checks());
+  EXPECT_EQ(MessageToJson(again->maneuver(), false), MessageToJson(first->maneuver(), false));
+  EXPECT_EQ(again->diagnostics().pc_checks(), first->diagnostics().pc_checks());
 }
 
 // ------------------------------------------------------------ maneuver options

@@ -4,3 +4,15 @@ cdr_cc_test(NAME cli_test
   DEPS cdr::api cdr::testing)
 target_compile_definitions(cli_test PRIVATE CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>")
 add_dependencies(cli_test cdr-cli)
+
+# --pc-method, --confidence-level, --maneuver-options: the text report against
+# the --json output of the same run, and --server against the embedded engine
+# (a real cdr-server on 127.0.0.1, tests/server/server_harness.h).
+cdr_cc_test(NAME cli_options_test
+  SRCS cli_options_test.cc
+  DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing absl::strings)
+target_compile_definitions(cli_options_test PRIVATE
+  CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>"
+  CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
+  CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_options_test cdr-cli cdr-server)

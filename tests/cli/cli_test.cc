@@ -1,10 +1,8 @@
 // Runs the built cdr-cli on request files written by the test.
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include <gmock/gmock.h>
@@ -12,26 +10,16 @@
 
 #include "api/json.h"
 #include "tests/api/test_requests.h"
+#include "tests/cli/cli_runner.h"
 #include "tests/testing/status_matchers.h"
 
 namespace {
 
+using ::cdr::cli_test::CliRun;
 using ::cdr::testing::IsOk;
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
 using ::testing::Not;
-
-struct CliRun {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string ReadAll(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 class CliEndToEnd : public ::testing::Test {
  protected:
@@ -48,18 +36,7 @@ class CliEndToEnd : public ::testing::Test {
     return path;
   }
 
-  // Runs `cdr-cli <args>`, capturing stdout, stderr and the exit code.
-  CliRun Cli(const std::string& args) {
-    const std::string out = dir_ + "/stdout", err = dir_ + "/stderr";
-    const std::string cmd =
-        std::string("'") + CDR_CLI_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
-    const int status = std::system(cmd.c_str());
-    CliRun r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadAll(out);
-    r.err = ReadAll(err);
-    return r;
-  }
+  CliRun Cli(const std::string& args) { return cdr::cli_test::RunCli(args); }
 
   std::string GoodRequestFile() {
     return Write("good.json", cdr::api::MessageToJson(cdr::testing::SmallHeadOnRequest(), true));

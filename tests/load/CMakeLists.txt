@@ -5,13 +5,16 @@
 # LABELS capacity: these assert throughput-dependent outcomes (a rate the
 # server keeps up with, fair shares, bounded latency under a burst), which an
 # ASan build (tens of times slower) cannot meet; scripts/ci-asan.sh skips them.
+# Without cdr-load (-DCDR_BUILD_LOAD=OFF, the ASan CI build) only the histogram.
+cdr_cc_test(NAME load_histogram_test SRCS histogram_test.cc DEPS cdr::testing)
+if(TARGET cdr-load)
 cdr_cc_test(NAME load_test
   SRCS load_test.cc fault_test.cc
   DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing
   LABELS capacity)
-cdr_cc_test(NAME load_histogram_test SRCS histogram_test.cc DEPS cdr::testing)
 target_compile_definitions(load_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
   CDR_LOAD_PATH="$<TARGET_FILE:cdr-load>"
   CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 add_dependencies(load_test cdr-server cdr-load)
+endif()

@@ -7,3 +7,13 @@ cdr_cc_test(NAME sim_cli_test
   DEPS cdr::testing)
 target_compile_definitions(sim_cli_test PRIVATE CDR_SIM_PATH="$<TARGET_FILE:cdr-sim>")
 add_dependencies(sim_cli_test cdr-sim)
+
+# cdr-sim --svg on the paper scenarios, the SVGs parsed and counted
+# (tests/plot/svg_xml.h). Only when cdr-sim is built with cdr::plot.
+if(TARGET cdr::sim_picture)
+  cdr_cc_test(NAME sim_svg_test
+    SRCS sim_svg_test.cc
+    DEPS cdr::api cdr::testing)
+  target_compile_definitions(sim_svg_test PRIVATE CDR_SIM_PATH="$<TARGET_FILE:cdr-sim>")
+  add_dependencies(sim_svg_test cdr-sim)
+endif()

@@ -1,5 +1,6 @@
 // The reduced closed loop of issue #4: 200 runs per paper scenario, fixed
-// seed, truth-based estimates, resolution on and off on the same runs.
+// seed, truth-based estimates, resolution on and off on the same runs; the
+// closed loop of SPEC 5 and the paper's own experiment (no re-planning).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -23,16 +24,19 @@ constexpr uint64_t kSeed = 2026;
 
 struct Case {
   const char* stem;
-  // Largest accepted LoS-with / LoS-without ratio on these paired runs.
-  // Measured at this seed (truth estimates, 200 runs): H1:1 12/174, H1:2
-  // 14/170, H2:1 1/131, H2:2 2/143, V:1 1/200, V:2 131/200 — not the paper's
-  // zero: our geometries (tuned for SPEC 5's one-shot search) leave only
-  // edge-of-delta escapes at step 0 and often none at later re-detections.
-  // V:2 sandwiches the ownship between intruders ~450 m above and below,
-  // both closest approaches beyond the 50 s horizon; escaping either by
-  // lambda_z = 1000 m needs ~19-25 m/s sustained, at or past the 20 m/s mode,
-  // so resolution only has to help there.
-  double max_risk_ratio;
+  // Largest accepted LoS-with / LoS-without ratio on these paired runs, for
+  // the closed loop of SPEC 5 (replanning every step) and for the paper's
+  // experiment (the first resolved plan flown over its horizon). Measured at
+  // this seed (truth estimates, 200 runs; without resolution H1:1 174, H1:2
+  // 170, H2:1 131, H2:2 143, V:1 200, V:2 200 LoS): closed loop H1:1 6,
+  // H1:2 6, H2:1 0, H2:2 2, V:1 0, V:2 31; paper experiment 1, 0, 0, 0, 0, 7.
+  // Not the paper's zero everywhere (README, "Closed-loop validation"): the
+  // intruders' q = 5 m/s^2 random walk (25 m/s of velocity per step) against
+  // a 2 deg/s ownship, resolutions at the edge of delta with R = 1000, and in
+  // V:2 a sandwich between intruders ~450 m above and below that needs the
+  // 20 m/s mode sustained.
+  double max_risk_ratio_closed_loop;
+  double max_risk_ratio_paper_experiment;
 };
 
 class PaperClosedLoop : public ::testing::TestWithParam<Case> {};
@@ -51,36 +55,77 @@ absl::StatusOr<std::pair<Encounter, ResolverOptions>> Load(const std::string& st
   return std::make_pair(*encounter, *options);
 }
 
-TEST_P(PaperClosedLoop, ResolutionCutsLossesOfSeparation) {
-  auto scenario = Load(GetParam().stem);
-  ASSERT_THAT(scenario, IsOk());
+struct OnOff {
+  RunSummary with, without;
+};
+
+OnOff RunPaired(const std::string& stem, bool replan, double truth_noise_scale = 1.0) {
+  OnOff out;
+  auto scenario = Load(stem);
+  EXPECT_THAT(scenario, IsOk());
+  if (!scenario.ok()) return out;
   ClosedLoopOptions o;
   o.seed = kSeed;
+  o.replan = replan;
+  o.truth_process_noise_scale = truth_noise_scale;
   o.resolver = scenario->second;
   o.resolver.limits.max_pc_checks = 20000;  // cdr-sim's default
   auto on = SimulateRuns(scenario->first, o, kRuns, 2);
   o.resolution = false;
   auto off = SimulateRuns(scenario->first, o, kRuns, 2);
-  ASSERT_THAT(on, IsOk());
-  ASSERT_THAT(off, IsOk());
-  const RunSummary with = Summarise(*on), without = Summarise(*off);
-  std::printf("%s: LoS %d with resolution, %d without (of %d); min %.3f vs %.3f\n",
-              GetParam().stem, with.losses_of_separation, without.losses_of_separation, kRuns,
-              with.min_separation, without.min_separation);
+  EXPECT_THAT(on, IsOk());
+  EXPECT_THAT(off, IsOk());
+  if (!on.ok() || !off.ok()) return out;
+  out.with = Summarise(*on);
+  out.without = Summarise(*off);
+  std::printf("%s (%s, truth q x %g): LoS %d with resolution, %d without (of %d); min %.3f vs %.3f\n",
+              stem.c_str(), replan ? "closed loop" : "paper experiment", truth_noise_scale,
+              out.with.losses_of_separation, out.without.losses_of_separation, kRuns,
+              out.with.min_separation, out.without.min_separation);
+  return out;
+}
+
+void ExpectResolutionCutsLosses(const OnOff& r, double max_ratio) {
   // The nominal plans conflict: without resolution separation is lost.
-  EXPECT_GT(without.losses_of_separation, 0);
-  EXPECT_GT(with.runs_alerted, 0);
+  EXPECT_GT(r.without.losses_of_separation, 0);
+  EXPECT_GT(r.with.runs_alerted, 0);
   // Resolution lowers the risk (it can fail: a resolver that does nothing
   // useful gives equal counts on these paired runs).
-  EXPECT_LT(with.losses_of_separation, without.losses_of_separation);
-  EXPECT_LE(with.losses_of_separation,
-            GetParam().max_risk_ratio * without.losses_of_separation);
+  EXPECT_LT(r.with.losses_of_separation, r.without.losses_of_separation);
+  EXPECT_LE(r.with.losses_of_separation, max_ratio * r.without.losses_of_separation);
+}
+
+TEST_P(PaperClosedLoop, ResolutionCutsLossesOfSeparation) {
+  ExpectResolutionCutsLosses(RunPaired(GetParam().stem, true),
+                             GetParam().max_risk_ratio_closed_loop);
+}
+
+TEST_P(PaperClosedLoop, PaperExperimentResolvedTrajectoriesRarelyLoseSeparation) {
+  ExpectResolutionCutsLosses(RunPaired(GetParam().stem, false),
+                             GetParam().max_risk_ratio_paper_experiment);
+}
+
+// The model's q covering more than the truth does (a tracker's usual tuning):
+// the intruders' true process noise at half their model's. Then the closed
+// loop of SPEC 5 keeps separation in every run of H1:1, H1:2, H2:1, H2:2 and
+// V:1 (measured: 0 of 200 each, min ||Lambda rho|| 1.13-1.78; without
+// resolution 173-200 of 200). V:2 is
+// held to a ratio: its sandwich needs a climb sustained past the horizon
+// (measured 27 of 200 with, 200 without).
+TEST_P(PaperClosedLoop, NoLossOfSeparationWhenTheModelNoiseCoversTheTruth) {
+  const OnOff r = RunPaired(GetParam().stem, true, 0.5);
+  EXPECT_GT(r.without.losses_of_separation, 0);
+  if (std::string(GetParam().stem) == "v-2") {
+    EXPECT_LE(r.with.losses_of_separation, 0.25 * r.without.losses_of_separation);
+  } else {
+    EXPECT_EQ(r.with.losses_of_separation, 0);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, PaperClosedLoop,
-                         ::testing::Values(Case{"h1-1", 0.1}, Case{"h1-2", 0.1},
-                                           Case{"h2-1", 0.1}, Case{"h2-2", 0.1},
-                                           Case{"v-1", 0.1}, Case{"v-2", 1.0}),
+                         ::testing::Values(Case{"h1-1", 0.05, 0.02}, Case{"h1-2", 0.05, 0.02},
+                                           Case{"h2-1", 0.05, 0.02}, Case{"h2-2", 0.05, 0.02},
+                                           Case{"v-1", 0.05, 0.02}, Case{"v-2", 0.25, 0.05}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            std::string name = info.param.stem;
                            for (char& c : name)

@@ -91,7 +91,9 @@ TEST(SearchLimits, MaxSearchDepthOneStopsListAlgorithmsAfterOnePath) {
     EXPECT_EQ(r->stats.paths_enumerated, 1u) << AlgorithmName(a);
     EXPECT_EQ(r->stats.search_depth, 1u) << AlgorithmName(a);
     ExpectUnsafeCandidate(prepared->trellis(), *r);
-    EXPECT_EQ(r->path, prepared->trellis().BestPath()) << "the only path seen";
+    // The candidate is the only path seen or a hold plan with no higher max PC.
+    const double seen = prepared->Evaluate(prepared->trellis().BestPath()).value().pc.max_pc;
+    EXPECT_LE(prepared->Evaluate(r->path).value().pc.max_pc, seen) << AlgorithmName(a);
   }
   // Best-first lists no paths behind infeasible prefixes and ignores it.
   auto r = Search(prepared->problem(), Algorithm::kBestFirst, limits);

@@ -47,12 +47,12 @@ inline OracleAnswer RunOracle(const std::vector<RankedPath>& order, int intruder
   // Prefix (as a mode vector) -> feasible? for prefixes already checked.
   std::map<std::vector<int>, bool> known;
   // The 8 best conflicting paths by (PC at the first conflict asc, step desc,
-  // rank), then the lowest full max PC among them (search.h).
+  // rank); the least-risk candidate is chosen among them and the hold plans
+  // after the walk (search.h).
   struct Cand {
     double pc;
     int step;
     size_t k;
-    double max_pc;
   };
   std::vector<Cand> cands;
   for (size_t k = 0; k < order.size(); ++k) {
@@ -97,9 +97,6 @@ inline OracleAnswer RunOracle(const std::vector<RankedPath>& order, int intruder
     if (rejected) ++out.rejected_without_pc;
     out.conflicting_ranks.push_back(k + 1);
     const double pc = t.pc[fc_b][fc_step - 1];
-    double max_pc = 0;
-    for (const auto& row : t.pc)
-      for (double v : row) max_pc = std::max(max_pc, v);
     size_t i = 0;
     while (i < cands.size() &&
            !(pc < cands[i].pc || (pc == cands[i].pc && fc_step > cands[i].step)))
@@ -109,16 +106,51 @@ inline OracleAnswer RunOracle(const std::vector<RankedPath>& order, int intruder
       seen_prefix |= cands[j].step == fc_step &&
                      std::equal(p.begin(), p.begin() + fc_step, order[cands[j].k].modes.begin());
     if (i < 8 && !seen_prefix) {
-      cands.insert(cands.begin() + i, Cand{pc, fc_step, k, max_pc});
+      cands.insert(cands.begin() + i, Cand{pc, fc_step, k});
       if (cands.size() > 8) cands.pop_back();
     }
   }
-  const Cand* best = nullptr;
-  for (const Cand& c : cands)
-    if (best == nullptr || c.max_pc < best->max_pc) best = &c;
-  if (best != nullptr) {
-    out.path = order[best->k].modes;
-    out.cost = order[best->k].cost;
+  // The least-risk candidate: the 8 above, then the hold plans (mode m held
+  // for j = 1..N steps, completed the cheapest way: the first path in the
+  // order with that prefix), by lowest (max PC, sum PC, cost), first listed
+  // on ties.
+  std::vector<size_t> listed;
+  for (const Cand& c : cands) listed.push_back(c.k);
+  if (!order.empty()) {
+    const int n_steps = static_cast<int>(order.front().modes.size());
+    int modes = 0;
+    for (const RankedPath& r : order)
+      for (int m : r.modes) modes = std::max(modes, m + 1);
+    for (int m = 0; m < modes; ++m)
+      for (int j = 1; j <= n_steps; ++j)
+        for (size_t k = 0; k < order.size(); ++k)
+          if (std::all_of(order[k].modes.begin(), order[k].modes.begin() + j,
+                          [m](int x) { return x == m; })) {
+            listed.push_back(k);
+            break;
+          }
+  }
+  bool found = false;
+  double best_max = 0, best_sum = 0;
+  int64_t best_cost = 0;
+  for (size_t k : listed) {
+    const PathTable t = table(order[k].modes);
+    double max_pc = 0, sum_pc = 0;  // summed step by step, intruders in order, as the search does
+    for (size_t n = 0; n < order[k].modes.size(); ++n)
+      for (const auto& row : t.pc) {
+        max_pc = std::max(max_pc, row[n]);
+        sum_pc += row[n];
+      }
+    if (!found || max_pc < best_max ||
+        (max_pc == best_max &&
+         (sum_pc < best_sum || (sum_pc == best_sum && order[k].cost < best_cost)))) {
+      found = true;
+      best_max = max_pc;
+      best_sum = sum_pc;
+      best_cost = order[k].cost;
+      out.path = order[k].modes;
+      out.cost = order[k].cost;
+    }
   }
   out.depth = order.size();
   return out;

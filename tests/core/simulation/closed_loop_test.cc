@@ -187,6 +187,37 @@ TEST(ClosedLoop, IntruderTruthIsPairedAcrossResolutionAndEstimates) {
   }
 }
 
+TEST(ClosedLoop, WithoutReplanningTheFirstResolvedPlanIsFlownOverItsHorizon) {
+  const Encounter e = BasicEncounter(6);
+  ClosedLoopOptions replan = Small(EstimateSource::kTruth);
+  replan.record_trace = true;
+  ClosedLoopOptions paper = replan;
+  paper.replan = false;
+  int checked = 0;
+  for (int run = 0; run < 12; ++run) {
+    auto a = SimulateRun(e, paper, run), b = SimulateRun(e, replan, run);
+    ASSERT_THAT(a, IsOk());
+    ASSERT_THAT(b, IsOk());
+    const RunTrace& t = *a->trace;
+    if (t.first_alert_step < 0 || t.first_resolution->termination != Termination::kResolved)
+      continue;
+    ++checked;
+    const int k0 = t.first_alert_step;
+    const std::vector<int>& plan = t.first_resolution->maneuver.modes;
+    // One engine call alerted; the resolved plan is flown as answered and the
+    // run ends with it (or when the encounter is over).
+    EXPECT_EQ(a->alert_steps, 1) << "run " << run;
+    EXPECT_LE(a->steps, k0 + e.horizon_steps) << "run " << run;
+    for (int k = k0; k < a->steps; ++k)
+      EXPECT_EQ(a->flown_modes[k], plan[k - k0]) << "run " << run << " step " << k;
+    // Up to and including the first resolution both loops are the same run.
+    ASSERT_GT(b->steps, k0);
+    for (int k = 0; k <= k0; ++k)
+      EXPECT_EQ(a->flown_modes[k], b->flown_modes[k]) << "run " << run << " step " << k;
+  }
+  EXPECT_GT(checked, 0) << "no run resolved at its first alert";
+}
+
 TEST(ClosedLoop, RejectsBadOptionsAndPredictedIntruders) {
   const Encounter e = BasicEncounter(6);
   ClosedLoopOptions o;
