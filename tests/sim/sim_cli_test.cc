@@ -2,6 +2,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -26,9 +27,15 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
+// A path in TempDir() of this process and test only: ctest -j runs the cases of
+// this binary as concurrent processes sharing TempDir().
+std::string TempPath(const std::string& suffix) {
+  return ::testing::TempDir() + "/sim-" + std::to_string(::getpid()) + "-" +
+         ::testing::UnitTest::GetInstance()->current_test_info()->name() + suffix;
+}
+
 SimRun Sim(const std::string& args) {
-  const std::string dir = ::testing::TempDir();
-  const std::string out = dir + "/sim.out", err = dir + "/sim.err";
+  const std::string out = TempPath(".out"), err = TempPath(".err");
   const std::string cmd =
       std::string("'") + CDR_SIM_PATH + "' " + args + " >'" + out + "' 2>'" + err + "'";
   const int status = std::system(cmd.c_str());
@@ -45,7 +52,7 @@ std::string Scenario(const std::string& stem) {
 }
 
 TEST(SimCli, PrintsTheTableAndWritesJson) {
-  const std::string json = ::testing::TempDir() + "/sim.json";
+  const std::string json = TempPath(".json");
   const SimRun r = Sim("--scenario " + Scenario("h2-1") + " --scenario " + Scenario("v-1") +
                     " --runs 4 --threads 2 --seed 3 --json " + json);
   ASSERT_EQ(r.exit_code, 0) << r.err;
