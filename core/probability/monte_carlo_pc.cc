@@ -88,8 +88,11 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
       std::vector<int> bin_of(e->samples_);
       block.bin_start.fill(0);
       for (int r = 0; r < e->samples_; ++r) {
-        const int k = std::clamp(
-            static_cast<int>((samples[r].p[axis] - block.bin_origin) / block.bin_width), 0, kBins - 1);
+        // Clamped before the cast: a non-finite offset (a request whose
+        // predicted positions overflow) lands in an end slab instead of being
+        // undefined behaviour; NaN compares false and goes to slab 0.
+        const double x = (samples[r].p[axis] - block.bin_origin) / block.bin_width;
+        const int k = x >= 0.0 ? (x < kBins ? static_cast<int>(x) : kBins - 1) : 0;
         bin_of[r] = k;
         ++block.bin_start[k + 1];
       }
@@ -161,9 +164,9 @@ int MonteCarloPcEstimator::CountHitsAt(int intruder, int step, const OwnshipPosi
                       (a == 0   ? std::abs(l00) * mu[0]
                        : a == 1 ? std::abs(l10) * mu[0] + std::abs(l11) * mu[1]
                                 : std::abs(l20) * mu[0] + std::abs(l21) * mu[1] + std::abs(l22) * mu[2]);
-  const auto bin_at = [&](double v) {
-    return static_cast<int>(std::clamp(std::floor((v - block.bin_origin) / block.bin_width), 0.0,
-                                       double{kBins - 1}));
+  const auto bin_at = [&](double v) {  // clamped before the cast; NaN -> slab 0
+    const double x = std::floor((v - block.bin_origin) / block.bin_width);
+    return x >= 0.0 ? (x < kBins - 1 ? static_cast<int>(x) : kBins - 1) : 0;
   };
   const std::size_t begin = static_cast<std::size_t>(block.bin_start[bin_at(ca - slab)]) / 16 * 16;
   const std::size_t end = std::min(
