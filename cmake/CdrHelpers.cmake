@@ -18,7 +18,7 @@ endfunction()
 
 # cdr_cc_test(NAME <name> SRCS ... DEPS ... [LABELS ...]) — one GoogleTest binary, one
 # ctest entry per test case (gtest_discover_tests), so failures name the behaviour.
-# LABELS go on every case: `tsan-safe` marks tests free of gRPC and protobuf that
+# LABELS go on every case (`capacity` ones also get RUN_SERIAL): `tsan-safe` marks tests free of gRPC and protobuf that
 # the TSan build runs (`ctest -L tsan-safe`, cmake/CdrSanitizers.cmake); the
 # target `tsan_safe_tests` builds every binary so labelled.
 function(cdr_cc_test)
@@ -28,6 +28,11 @@ function(cdr_cc_test)
   set(_labels "")
   if(ARG_LABELS)
     set(_labels LABELS "${ARG_LABELS}")
+  endif()
+  # `capacity` tests measure throughput: they run alone (RUN_SERIAL), not
+  # beside the minute-long closed loops of ctest -j.
+  if("capacity" IN_LIST ARG_LABELS)
+    list(APPEND _labels RUN_SERIAL TRUE)
   endif()
   if("tsan-safe" IN_LIST ARG_LABELS)
     set_property(GLOBAL APPEND PROPERTY CDR_TSAN_SAFE_TESTS ${ARG_NAME})
