@@ -46,8 +46,7 @@ absl::StatusOr<Gaussian> GaussianFromProto(const v1::StateEstimate& s, const std
       const Vector5d sd = VectorFromKinematics(s.std_dev());
       for (int i = 0; i < kStateDim; ++i) {
         const std::string p = absl::StrCat(path, ".std_dev.", kKinematicsFields[i]);
-        CDR_RETURN_IF_ERROR(ValidateFinite(sd[i], p));
-        if (sd[i] < 0) return Invalid(p, "negative standard deviation");
+        CDR_RETURN_IF_ERROR(ValidateStdDev(sd[i], i, p));  // finite, >= 0, within its cap
       }
       g.covariance = sd.array().square().matrix().asDiagonal();
       break;

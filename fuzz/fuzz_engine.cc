@@ -39,6 +39,11 @@ void CheckPlan(const v1::PlanAssessment& plan, const char* name) {
   for (const v1::IntruderPc& intruder : plan.intruders())
     for (const double pc : intruder.pc())
       if (!(pc >= 0.0 && pc <= 1.0)) Fail("PC outside [0, 1]", name);
+  // Validation's magnitude caps keep the prediction finite (core/validation/validate.h).
+  for (const v1::TrackPoint& point : plan.track())
+    for (const v1::Kinematics* k : {&point.mean(), &point.std_dev()})
+      for (const double v : {k->x_m(), k->vx_mps(), k->y_m(), k->vy_mps(), k->z_m()})
+        if (!std::isfinite(v)) Fail("track not finite", name);
 }
 
 bool BruteTooLarge(const v1::ResolveRequest& request) {

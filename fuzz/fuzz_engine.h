@@ -21,8 +21,8 @@ ResolverOptions FuzzBaseOptions();
 // and aborts (a crash for libFuzzer) when a promise breaks: an error that is
 // not kInvalidArgument or whose message names no field ("<path>: <reason>"),
 // or an answer without a termination, whose `safe` flag disagrees with its
-// termination, whose maneuver and current plan differ in length, or whose
-// PC lies outside [0, 1].
+// termination, whose maneuver and current plan differ in length, whose PC
+// lies outside [0, 1] or whose ownship track is not finite.
 void CheckRequest(const v1::ResolveRequest& request);
 
 }  // namespace cdr::fuzz

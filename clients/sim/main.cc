@@ -53,6 +53,8 @@ struct Flags {
   std::string resolution = "both";
   std::string markdown, json, svg;
   std::optional<int> samples;
+  std::string pc_method = "monte-carlo";
+  double confidence_level = cdr::ResolverOptions{}.confidence_level;
   uint64_t max_pc_checks = 20000;
   std::string on_unsafe = "candidate";
   std::string replan = "on";
@@ -132,6 +134,13 @@ int main(int argc, char** argv) {
                  "first run of up to 50 with an alert, its first alert and the paths flown");
   app.add_option("--samples", f.samples, "override the scenario's Monte Carlo samples R")
       ->check(CLI::PositiveNumber);
+  app.add_option("--pc-method", f.pc_method,
+                 "engine PC: monte-carlo (hits / R, the paper's), confidence (Clopper-Pearson "
+                 "upper bound of hits / R; R defaults to 10000), exact (deterministic, slow)")
+      ->check(CLI::IsMember({"monte-carlo", "confidence", "exact"}));
+  app.add_option("--confidence-level", f.confidence_level,
+                 "with --pc-method confidence: the bound's level")
+      ->check(CLI::Range(0.5, 0.999999));
   app.add_option("--max-pc-checks", f.max_pc_checks,
                  "PC-check limit of each search (0 = none); a search stopped by it is "
                  "LIMIT_REACHED");
@@ -179,6 +188,13 @@ int main(int argc, char** argv) {
   for (const std::string& path : f.scenarios) {
     auto s = LoadScenario(path);
     if (!s.ok()) return Fail(kExitBadInput, std::string(s.status().message()));
+    if (f.pc_method == "confidence") {
+      s->options.pc_method = cdr::PcMethod::kMonteCarloConfidence;
+      s->options.confidence_level = f.confidence_level;
+      s->options.samples = f.samples.value_or(cdr::kConfidenceDefaultSamples);
+    } else if (f.pc_method == "exact") {
+      s->options.pc_method = cdr::PcMethod::kExact;
+    }
     if (f.samples) s->options.samples = *f.samples;
     scenarios.push_back(*std::move(s));
   }
@@ -192,6 +208,8 @@ int main(int argc, char** argv) {
   report.estimates = f.estimates;
   report.replan = f.replan == "on";
   report.truth_noise_scale = f.truth_noise_scale;
+  report.pc_method = f.pc_method;
+  report.confidence_level = f.pc_method == "confidence" ? f.confidence_level : 0.0;
   report.measurement_sd_xy_m = f.estimates == "imm" ? f.measurement_sd_xy_m : 0.0;
   report.measurement_sd_z_m = f.estimates == "imm" ? f.measurement_sd_z_m : 0.0;
   const auto start = std::chrono::steady_clock::now();

@@ -101,7 +101,7 @@ std::optional<double> RiskRatio(const ScenarioResult& s) {
 std::string ToMarkdown(const Report& report) {
   std::string out = absl::StrFormat(
       "%s: %d runs per scenario, seed %d, estimates `%s`%s%s; engine %s, R = %d, "
-      "delta = %g; %d threads, wall time %.1f s.\n\n",
+      "delta = %g%s; %d threads, wall time %.1f s.\n\n",
       report.replan ? "Closed loop"
                     : "Paper experiment (first resolved plan flown over its horizon, no re-planning)",
       report.runs, report.seed, report.estimates,
@@ -113,7 +113,13 @@ std::string ToMarkdown(const Report& report) {
           ? ""
           : absl::StrFormat(", intruders' true process noise %g x their model's q",
                             report.truth_noise_scale),
-      report.algorithm, report.samples, report.pc_threshold, report.threads, report.wall_time_s);
+      report.algorithm, report.samples, report.pc_threshold,
+      report.pc_method == "monte-carlo"
+          ? std::string()
+          : report.pc_method == "confidence"
+                ? absl::StrFormat(", PC: %g%% Clopper–Pearson bound", 100 * report.confidence_level)
+                : std::string(", PC: exact"),
+      report.threads, report.wall_time_s);
   out +=
       "| scenario | resolution | runs | runs alerted | RESOLVED | NO_SAFE_MANEUVER | "
       "LIMIT_REACHED | LoS | min ‖Λρ‖ | 1st pct | median | mean cost | mean res. ms | "
@@ -159,6 +165,8 @@ std::string ToJson(const Report& report) {
       ",\n  \"measurement_sd_z_m\": ", JsonNumber(report.measurement_sd_z_m),
       ",\n  \"algorithm\": ", JsonString(report.algorithm), ",\n  \"samples\": ", report.samples,
       ",\n  \"pc_threshold\": ", JsonNumber(report.pc_threshold),
+      ",\n  \"pc_method\": ", JsonString(report.pc_method),
+      ",\n  \"confidence_level\": ", JsonNumber(report.confidence_level),
       ",\n  \"threads\": ", report.threads, ",\n  \"wall_time_s\": ", JsonNumber(report.wall_time_s),
       ",\n  \"scenarios\": [\n", absl::StrJoin(scenarios, ",\n"), "\n  ]\n}\n");
 }

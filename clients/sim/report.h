@@ -30,6 +30,10 @@ struct Report {
   int samples = 0;        // the engine's R
   double pc_threshold = 0.0;
   std::string algorithm;
+  // The engine's PC method ("monte-carlo", "confidence", "exact") and, for
+  // "confidence", its level.
+  std::string pc_method = "monte-carlo";
+  double confidence_level = 0.0;
   double measurement_sd_xy_m = 0.0, measurement_sd_z_m = 0.0;  // imm only
   std::vector<ScenarioResult> scenarios;
   double wall_time_s = 0.0;

@@ -1,6 +1,8 @@
 #include "core/resolver/prepared_encounter.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 #include "absl/strings/str_cat.h"
@@ -22,6 +24,8 @@ absl::Status ValidateOptions(const ResolverOptions& o) {
   if (!(o.exact_min_component_weight >= 0 && o.exact_min_component_weight < 1) ||
       !(o.exact_skip_below >= 0 && o.exact_skip_below < 1))
     return absl::InvalidArgumentError("exact PC pruning levels must be in [0, 1)");
+  if (o.exact_max_components < 1)
+    return absl::InvalidArgumentError("exact_max_components: must be >= 1");
   return absl::OkStatus();
 }
 
@@ -49,6 +53,9 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
     std::vector<std::vector<PredictedMixture>> mixtures;
     MixturePredictionOptions prune;
     prune.min_weight = options.exact_min_component_weight;
+    prune.max_components = std::max<std::size_t>(
+        1, options.exact_max_components /
+               (static_cast<std::size_t>(n) * std::max<std::size_t>(1, encounter.intruders.size())));
     for (size_t b = 0; b < encounter.intruders.size(); ++b) {
       auto mixture = PredictMixture(encounter.intruders[b], encounter.step_s, n, prune);
       if (!mixture.ok())

@@ -6,6 +6,7 @@
 #ifndef CDR_CORE_RESOLVER_PREPARED_ENCOUNTER_H_
 #define CDR_CORE_RESOLVER_PREPARED_ENCOUNTER_H_
 
+#include <cstddef>
 #include <memory>
 #include <vector>
 
@@ -58,6 +59,13 @@ struct ResolverOptions {
   // exact_skip_below are not computed (each adds at most that to the bound).
   double exact_min_component_weight = 1e-8;
   double exact_skip_below = 1e-9;
+  // kExact: at most this many mixture components over all intruders and steps
+  // (each step keeps its heaviest exact_max_components / (N * B), at least 1;
+  // the weight cut goes to the error bound, like the pruned weight). Bounds the
+  // method's memory (~350 B a component: 2^19 is ~180 MB) and time whatever
+  // the horizon and intruder count. The paper scenarios keep <= 17.8k per
+  // step at N = 10, within it for B <= 2 intruders.
+  std::size_t exact_max_components = std::size_t{1} << 19;
   // Also search the cheapest safe plan for each first maneuver (the mode at
   // step 1; Resolution::maneuver_options). Off by default: the default
   // answer's latency is unchanged.

@@ -1,6 +1,8 @@
 #include "core/validation/validate.h"
 
+#include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -14,6 +16,34 @@ absl::Status Invalid(const std::string& path, const std::string& reason) {
   return absl::InvalidArgumentError(absl::StrCat(path, ": ", reason));
 }
 
+// Wire names and units of the kinematic state entries (cdr.v1.Kinematics).
+constexpr const char* kEntryNames[kStateDim] = {"x_m", "vx_mps", "y_m", "vy_mps", "z_m"};
+bool IsVelocity(int index) { return index == kVx || index == kVy; }
+double StdDevCap(int index) {
+  return IsVelocity(index) ? kMaxVelocityStdDevMps : kMaxPositionStdDevM;
+}
+
+// "<what> <value> <unit> exceeds the cap of <cap> <unit>" when |value| > cap.
+absl::Status CheckCap(double value, double cap, const char* unit, const std::string& path,
+                      const std::string& what = "") {
+  if (std::abs(value) <= cap) return absl::OkStatus();
+  return Invalid(path, absl::StrCat(what, value, " ", unit, " exceeds the cap of ", cap, " ", unit));
+}
+
+// Velocity means within kMaxSpeedMps; covariance entries within the product
+// of the standard-deviation caps of their row and column.
+absl::Status ValidateMagnitudes(const Gaussian& g, const std::string& path) {
+  for (int i : {kVx, kVy})
+    CDR_RETURN_IF_ERROR(CheckCap(g.mean[i], kMaxSpeedMps, "m/s", path + ".mean",
+                                 absl::StrCat("entry ", i, " (", kEntryNames[i], "): ")));
+  static constexpr const char* kUnits[3] = {"m^2", "m^2/s", "m^2/s^2"};
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = 0; j < kStateDim; ++j)
+      CDR_RETURN_IF_ERROR(CheckCap(g.covariance(i, j), StdDevCap(i) * StdDevCap(j),
+                                   kUnits[IsVelocity(i) + IsVelocity(j)], path + ".covariance",
+                                   absl::StrCat("entry (", i, ",", j, "): ")));
+  return absl::OkStatus();
+}
 
 absl::Status ValidateModes(const std::vector<FlightMode>& modes, const std::string& path,
                            const EncounterCaps& caps) {
@@ -24,8 +54,10 @@ absl::Status ValidateModes(const std::vector<FlightMode>& modes, const std::stri
     const std::string p = absl::StrCat(path, "[", i, "]");
     CDR_RETURN_IF_ERROR(ValidateFinite(modes[i].turn_rate_deg_s, p + ".turn_rate_deg_s"));
     CDR_RETURN_IF_ERROR(ValidateFinite(modes[i].vertical_rate_mps, p + ".vertical_rate_mps"));
-    if (std::abs(modes[i].turn_rate_deg_s) > 180)
-      return Invalid(p + ".turn_rate_deg_s", "magnitude above 180 deg/s");
+    CDR_RETURN_IF_ERROR(CheckCap(modes[i].turn_rate_deg_s, kMaxTurnRateDegS, "deg/s",
+                                 p + ".turn_rate_deg_s", "magnitude "));
+    CDR_RETURN_IF_ERROR(CheckCap(modes[i].vertical_rate_mps, kMaxVerticalRateMps, "m/s",
+                                 p + ".vertical_rate_mps", "magnitude "));
   }
   return absl::OkStatus();
 }
@@ -35,6 +67,10 @@ absl::Status ValidateNoise(const ProcessNoise& q, const std::string& path) {
   CDR_RETURN_IF_ERROR(ValidateFinite(q.vertical_mps2, path + ".vertical_mps2"));
   if (q.horizontal_mps2 < 0) return Invalid(path + ".horizontal_mps2", "negative");
   if (q.vertical_mps2 < 0) return Invalid(path + ".vertical_mps2", "negative");
+  CDR_RETURN_IF_ERROR(
+      CheckCap(q.horizontal_mps2, kMaxProcessNoiseMps2, "m/s^2", path + ".horizontal_mps2"));
+  CDR_RETURN_IF_ERROR(
+      CheckCap(q.vertical_mps2, kMaxProcessNoiseMps2, "m/s^2", path + ".vertical_mps2"));
   return absl::OkStatus();
 }
 
@@ -46,9 +82,11 @@ absl::Status ValidateMode(int mode, int num_modes, const std::string& path) {
 
 absl::Status ValidatePosition(const Gaussian& g, const std::string& path,
                               const EncounterCaps& caps) {
+  const double cap = std::min(caps.max_abs_coordinate_m, kMaxAbsCoordinateM);
   for (int k : {kX, kY, kZ})
-    if (std::abs(g.mean[k]) > caps.max_abs_coordinate_m)
-      return Invalid(path + ".mean", absl::StrCat("position beyond ", caps.max_abs_coordinate_m,
+    if (std::abs(g.mean[k]) > cap)
+      return Invalid(path + ".mean", absl::StrCat("entry ", k, " (", kEntryNames[k],
+                                                  "): position beyond the cap of ", cap,
                                                   " m from the origin"));
   return absl::OkStatus();
 }
@@ -68,7 +106,9 @@ absl::Status ValidateOwnship(const Ownship& own, int horizon, const EncounterCap
     const std::string p = absl::StrCat(path, ".transition_cost.matrix[", k, "]");
     CDR_RETURN_IF_ERROR(ValidateFinite(own.transition_cost[k], p));
     if (own.transition_cost[k] < 0) return Invalid(p, "negative cost");
-    if (own.transition_cost[k] > 1e9) return Invalid(p, "cost above 1e9");
+    if (own.transition_cost[k] > kMaxTransitionCost)
+      return Invalid(p, absl::StrCat("cost ", own.transition_cost[k], " exceeds the cap of ",
+                                     kMaxTransitionCost));
   }
   if (!own.allowed_transitions.empty() && own.allowed_transitions.size() != mm)
     return Invalid(path + ".allowed_transitions",
@@ -142,6 +182,12 @@ absl::Status ValidateFinite(double v, const std::string& path) {
   return absl::OkStatus();
 }
 
+absl::Status ValidateStdDev(double sd, int index, const std::string& path) {
+  CDR_RETURN_IF_ERROR(ValidateFinite(sd, path));
+  if (sd < 0) return Invalid(path, "negative standard deviation");
+  return CheckCap(sd, StdDevCap(index), IsVelocity(index) ? "m/s" : "m", path);
+}
+
 absl::Status ValidateProbabilities(const std::vector<double>& p, const std::string& path) {
   double sum = 0.0;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -164,6 +210,7 @@ absl::Status ValidateGaussian(const Gaussian& g, const std::string& path) {
     for (int j = 0; j < kStateDim; ++j)
       if (!std::isfinite(p(i, j)))
         return Invalid(cp, absl::StrCat("entry (", i, ",", j, ") is not finite"));
+  CDR_RETURN_IF_ERROR(ValidateMagnitudes(g, path));
   const double scale = std::max(1.0, p.cwiseAbs().maxCoeff());
   for (int i = 0; i < kStateDim; ++i)
     for (int j = i + 1; j < kStateDim; ++j)
@@ -178,16 +225,26 @@ absl::Status ValidateGaussian(const Gaussian& g, const std::string& path) {
 
 absl::Status ValidateEncounter(const Encounter& e, const EncounterCaps& caps) {
   CDR_RETURN_IF_ERROR(ValidateFinite(e.step_s, "encounter.step_s"));
-  if (e.step_s <= 0 || e.step_s > 600)
-    return Invalid("encounter.step_s", "must be in (0, 600] seconds");
+  if (e.step_s <= 0 || e.step_s > kMaxStepS)
+    return Invalid("encounter.step_s", absl::StrCat(e.step_s, " must be in (0, ", kMaxStepS,
+                                                    "] seconds (the cap)"));
   if (e.horizon_steps < 1) return Invalid("encounter.horizon_steps", "must be at least 1");
   if (e.horizon_steps > caps.max_horizon_steps)
     return Invalid("encounter.horizon_steps", absl::StrCat(e.horizon_steps, " exceeds the cap of ",
                                                           caps.max_horizon_steps));
-  CDR_RETURN_IF_ERROR(ValidateFinite(e.zone.horizontal_m, "encounter.zone.horizontal_m"));
-  CDR_RETURN_IF_ERROR(ValidateFinite(e.zone.vertical_m, "encounter.zone.vertical_m"));
-  if (e.zone.horizontal_m <= 0) return Invalid("encounter.zone.horizontal_m", "must be positive");
-  if (e.zone.vertical_m <= 0) return Invalid("encounter.zone.vertical_m", "must be positive");
+  if (e.horizon_steps * e.step_s > kMaxLookAheadS)
+    return Invalid("encounter.horizon_steps",
+                   absl::StrCat(e.horizon_steps, " steps of ", e.step_s, " s look ",
+                                e.horizon_steps * e.step_s, " s ahead, over the cap of ",
+                                kMaxLookAheadS, " s"));
+  for (const auto& [radius, name] : {std::pair{e.zone.horizontal_m, "encounter.zone.horizontal_m"},
+                                     std::pair{e.zone.vertical_m, "encounter.zone.vertical_m"}}) {
+    CDR_RETURN_IF_ERROR(ValidateFinite(radius, name));
+    if (radius <= 0) return Invalid(name, "must be positive");
+    if (radius < kMinZoneRadiusM || radius > kMaxZoneRadiusM)
+      return Invalid(name, absl::StrCat(radius, " m is not in [", kMinZoneRadiusM, ", ",
+                                        kMaxZoneRadiusM, "] m (the caps)"));
+  }
   CDR_RETURN_IF_ERROR(ValidateOwnship(e.ownship, e.horizon_steps, caps));
   if (static_cast<int>(e.intruders.size()) > caps.max_intruders)
     return Invalid("encounter.intruders", absl::StrCat(e.intruders.size(), " intruders exceed the cap of ",
@@ -197,8 +254,10 @@ absl::Status ValidateEncounter(const Encounter& e, const EncounterCaps& caps) {
   if (e.next_waypoint) {
     for (int k = 0; k < 3; ++k) {
       CDR_RETURN_IF_ERROR(ValidateFinite((*e.next_waypoint)[k], "encounter.next_waypoint"));
-      if (std::abs((*e.next_waypoint)[k]) > caps.max_abs_coordinate_m)
-        return Invalid("encounter.next_waypoint", "beyond the coordinate cap");
+      const double cap = std::min(caps.max_abs_coordinate_m, kMaxAbsCoordinateM);
+      if (std::abs((*e.next_waypoint)[k]) > cap)
+        return Invalid("encounter.next_waypoint",
+                       absl::StrCat("entry ", k, ": beyond the coordinate cap of ", cap, " m"));
     }
   }
   return absl::OkStatus();

@@ -26,17 +26,20 @@ struct Case {
   const char* stem;
   // Largest accepted LoS-with / LoS-without ratio on these paired runs, for
   // the closed loop of SPEC 5 (replanning every step) and for the paper's
-  // experiment (the first resolved plan flown over its horizon). Measured at
-  // this seed (truth estimates, 200 runs; without resolution H1:1 174, H1:2
-  // 170, H2:1 131, H2:2 143, V:1 200, V:2 200 LoS): closed loop H1:1 6,
-  // H1:2 6, H2:1 0, H2:2 2, V:1 0, V:2 31; paper experiment 1, 0, 0, 0, 0, 7.
-  // Not the paper's zero everywhere (README, "Closed-loop validation"): the
-  // intruders' q = 5 m/s^2 random walk (25 m/s of velocity per step) against
-  // a 2 deg/s ownship, resolutions at the edge of delta with R = 1000, and in
-  // V:2 a sandwich between intruders ~450 m above and below that needs the
-  // 20 m/s mode sustained.
+  // experiment (the first resolved plan flown over its horizon), with the
+  // truth flying exactly the model (q x 1). Measured at this seed (truth
+  // estimates, 200 runs; without resolution H1:1 174, H1:2 170, H2:1 131,
+  // H2:2 143, V:1 200, V:2 200 LoS): closed loop H1:1 6, H1:2 6, H2:1 0,
+  // H2:2 2, V:1 0, V:2 0; paper experiment 1, 0, 0, 0, 0, 0. The horizontal
+  // scenarios are not at the paper's zero (README, "Closed-loop validation"):
+  // the intruders' q = 5 m/s^2 random walk (25 m/s of velocity per step) is
+  // as agile as a 2 deg/s ownship, and R = 1000 resolutions sit at the edge
+  // of delta.
   double max_risk_ratio_closed_loop;
   double max_risk_ratio_paper_experiment;
+  // The vertical scenarios (q = 1 m/s^2) keep separation in every run even
+  // with the truth at the model's full q: asserted as zero.
+  bool zero_at_full_noise;
 };
 
 class PaperClosedLoop : public ::testing::TestWithParam<Case> {};
@@ -96,8 +99,9 @@ void ExpectResolutionCutsLosses(const OnOff& r, double max_ratio) {
 }
 
 TEST_P(PaperClosedLoop, ResolutionCutsLossesOfSeparation) {
-  ExpectResolutionCutsLosses(RunPaired(GetParam().stem, true),
-                             GetParam().max_risk_ratio_closed_loop);
+  const OnOff r = RunPaired(GetParam().stem, true);
+  ExpectResolutionCutsLosses(r, GetParam().max_risk_ratio_closed_loop);
+  if (GetParam().zero_at_full_noise) EXPECT_EQ(r.with.losses_of_separation, 0);
 }
 
 TEST_P(PaperClosedLoop, PaperExperimentResolvedTrajectoriesRarelyLoseSeparation) {
@@ -107,25 +111,22 @@ TEST_P(PaperClosedLoop, PaperExperimentResolvedTrajectoriesRarelyLoseSeparation)
 
 // The model's q covering more than the truth does (a tracker's usual tuning):
 // the intruders' true process noise at half their model's. Then the closed
-// loop of SPEC 5 keeps separation in every run of H1:1, H1:2, H2:1, H2:2 and
-// V:1 (measured: 0 of 200 each, min ||Lambda rho|| 1.13-1.78; without
-// resolution 173-200 of 200). V:2 is
-// held to a ratio: its sandwich needs a climb sustained past the horizon
-// (measured 27 of 200 with, 200 without).
+// loop of SPEC 5 keeps separation in every run of every paper scenario
+// (measured: 0 of 200 each, min ||Lambda rho|| 1.11-1.78; without resolution
+// 173-200 of 200).
 TEST_P(PaperClosedLoop, NoLossOfSeparationWhenTheModelNoiseCoversTheTruth) {
   const OnOff r = RunPaired(GetParam().stem, true, 0.5);
   EXPECT_GT(r.without.losses_of_separation, 0);
-  if (std::string(GetParam().stem) == "v-2") {
-    EXPECT_LE(r.with.losses_of_separation, 0.25 * r.without.losses_of_separation);
-  } else {
-    EXPECT_EQ(r.with.losses_of_separation, 0);
-  }
+  EXPECT_EQ(r.with.losses_of_separation, 0);
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, PaperClosedLoop,
-                         ::testing::Values(Case{"h1-1", 0.05, 0.02}, Case{"h1-2", 0.05, 0.02},
-                                           Case{"h2-1", 0.05, 0.02}, Case{"h2-2", 0.05, 0.02},
-                                           Case{"v-1", 0.05, 0.02}, Case{"v-2", 0.25, 0.05}),
+                         ::testing::Values(Case{"h1-1", 0.05, 0.02, false},
+                                           Case{"h1-2", 0.05, 0.02, false},
+                                           Case{"h2-1", 0.05, 0.02, false},
+                                           Case{"h2-2", 0.05, 0.02, false},
+                                           Case{"v-1", 0.05, 0.02, true},
+                                           Case{"v-2", 0.05, 0.02, true}),
                          [](const ::testing::TestParamInfo<Case>& info) {
                            std::string name = info.param.stem;
                            for (char& c : name)

@@ -80,8 +80,35 @@ TEST(SimCli, SameSeedSameTableWhateverTheThreads) {
   EXPECT_EQ(one, table("2"));
 }
 
+// --pc-method reaches the engine: on V:1 the confidence bound (R = 10000)
+// resolves with a different plan than the paper's test (the README's PC-method
+// table), so the same runs alert and search differently.
+TEST(SimCli, PcMethodConfidenceChangesTheEnginesAnswers) {
+  auto run = [](const std::string& method) {
+    const SimRun r = Sim("--scenario " + Scenario("v-1") +
+                         " --runs 2 --threads 2 --seed 0 --resolution on --json - --pc-method " +
+                         method);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return r.out;
+  };
+  const std::string mc = run("monte-carlo"), bound = run("confidence");
+  EXPECT_THAT(mc, HasSubstr("\"pc_method\": \"monte-carlo\""));
+  EXPECT_THAT(mc, HasSubstr("\"samples\": 1000,"));
+  EXPECT_THAT(bound, HasSubstr("\"pc_method\": \"confidence\""));
+  EXPECT_THAT(bound, HasSubstr("\"confidence_level\": 0.95"));
+  EXPECT_THAT(bound, HasSubstr("\"samples\": 10000,"));
+  // The runs' outcomes (searches by termination, separations, costs), wall times dropped.
+  static const std::regex outcome(R"re("resolution_on": (\{[^}]*\}[^}]*\}))re");
+  static const std::regex times(R"re("\w*time_s": [-+.e0-9]+)re");
+  std::smatch a, b;
+  ASSERT_TRUE(std::regex_search(mc, a, outcome)) << mc;
+  ASSERT_TRUE(std::regex_search(bound, b, outcome)) << bound;
+  EXPECT_NE(std::regex_replace(a[1].str(), times, ""), std::regex_replace(b[1].str(), times, ""));
+}
+
 TEST(SimCli, BadInputExitsTwo) {
   EXPECT_EQ(Sim("--estimates oracle").exit_code, 2);
+  EXPECT_EQ(Sim("--pc-method guess").exit_code, 2);
   const SimRun missing = Sim("--scenario /nonexistent.json --runs 1");
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_THAT(missing.err, HasSubstr("/nonexistent.json"));

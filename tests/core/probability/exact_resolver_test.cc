@@ -3,6 +3,7 @@
 // conflicts, and the maneuver is safe with certainty about the numerics
 // (every PC + error bound below delta). Also the confidence option end to end.
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -13,6 +14,8 @@
 #include "api/convert.h"
 #include "api/engine.h"
 #include "api/json.h"
+#include "core/probability/exact_pc.h"
+#include "core/resolver/prepared_encounter.h"
 #include "core/resolver/resolver.h"
 #include "tests/testing/status_matchers.h"
 
@@ -84,6 +87,50 @@ TEST(ExactResolver, FindsNoSafeManeuverWhereNoneExists) {
   ASSERT_THAT(r, testing::IsOk());
   EXPECT_EQ(r->termination, Termination::kNoSafeManeuver);
   EXPECT_FALSE(r->safe);
+}
+
+// The component budget (ResolverOptions::exact_max_components) trades
+// tightness for memory, never safety: what it cuts goes to the error bound, so
+// the interval [pc, pc + bound] still holds the PC of the full expansion.
+TEST(ExactResolver, ComponentBudgetWidensTheBoundAroundTheSamePc) {
+  Loaded s = Load("h1-1.json");
+  s.options.pc_method = PcMethod::kExact;
+  auto full = Detect(s.encounter, s.options);
+  ASSERT_THAT(full, testing::IsOk());
+  s.options.exact_max_components = 2000;  // 200 a step at N = 10, B = 1
+  auto cut = Detect(s.encounter, s.options);
+  ASSERT_THAT(cut, testing::IsOk());
+  const PcTable& f = full->current_plan.pc;
+  const PcTable& c = cut->current_plan.pc;
+  bool wider = false;
+  for (size_t n = 0; n < f.pc[0].size(); ++n) {
+    EXPECT_GE(c.pc_error_bound[0][n], f.pc_error_bound[0][n]) << n;
+    EXPECT_LE(c.pc[0][n], f.pc[0][n] + 1e-12) << n;
+    EXPECT_GE(c.pc[0][n] + c.pc_error_bound[0][n], f.pc[0][n] - 1e-12) << n;
+    wider = wider || c.pc_error_bound[0][n] > 10 * f.pc_error_bound[0][n];
+  }
+  EXPECT_TRUE(wider);  // 200 of the ~18k components at the last steps cut real weight
+  EXPECT_TRUE(c.conflict);  // the nominal plan still conflicts
+}
+
+// The longest horizon the default caps allow (N = 40, where the full
+// expansion would be 3^41 components and the weight pruning alone keeps
+// gigabytes of them) stays within the budget at every step.
+TEST(ExactResolver, LongHorizonStaysWithinTheComponentBudget) {
+  Loaded s = Load("h2-1.json");
+  s.options.pc_method = PcMethod::kExact;
+  s.encounter.horizon_steps = 40;
+  s.encounter.ownship.plan.assign(40, 0);
+  auto prepared = PreparedEncounter::Create(s.encounter, s.options);
+  ASSERT_THAT(prepared, testing::IsOk());
+  const auto* exact = dynamic_cast<const ExactPcEstimator*>(&prepared->pc());
+  ASSERT_NE(exact, nullptr);
+  const std::size_t per_step = s.options.exact_max_components / 40;
+  for (int n = 1; n <= 40; ++n) EXPECT_LE(static_cast<std::size_t>(exact->components(0, n)), per_step) << n;
+  EXPECT_EQ(static_cast<std::size_t>(exact->components(0, 40)), per_step);  // the budget binds
+  auto r = Detect(s.encounter, s.options);
+  ASSERT_THAT(r, testing::IsOk());
+  for (double pc : r->current_plan.pc.pc_upper_bound[0]) EXPECT_TRUE(std::isfinite(pc));
 }
 
 TEST(ConfidenceResolver, NeedsEnoughSamplesAndReportsItsBound) {

@@ -293,6 +293,157 @@ TEST(PreparedEncounter, UnreachableEndModeErrorNamesTheFullFieldPath) {
               StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("encounter.ownship.end_mode")));
 }
 
+// The physical magnitude caps of validate.h, one row per capped field: the
+// value at the cap is accepted, the next double above it and a huge finite
+// value of the kind proto_request_fuzzer found (1e300, 1e200, 1e150: every
+// number finite, the predicted positions overflowing to inf/NaN) are rejected
+// naming the field and the cap.
+struct CapCase {
+  std::string what;
+  std::function<void(Encounter&, double)> set;
+  double cap;
+  double huge;
+  std::string field;
+};
+
+// Symmetric entry (i, j) of a covariance, with both diagonals at their caps so
+// that an off-diagonal at its cap is still positive semi-definite.
+void SetOffDiagonal(Matrix5d& p, int i, int j, double v) {
+  p(i, i) = std::pow(i == kVx || i == kVy ? kMaxVelocityStdDevMps : kMaxPositionStdDevM, 2);
+  p(j, j) = std::pow(j == kVx || j == kVy ? kMaxVelocityStdDevMps : kMaxPositionStdDevM, 2);
+  p(i, j) = p(j, i) = v;
+}
+
+std::vector<CapCase> CapCases() {
+  const double pos_var = kMaxPositionStdDevM * kMaxPositionStdDevM;
+  const double vel_var = kMaxVelocityStdDevMps * kMaxVelocityStdDevMps;
+  return {
+      {"ownship position", [](Encounter& e, double v) { e.ownship.state.mean[kX] = v; },
+       kMaxAbsCoordinateM, 1e300, "encounter.ownship.state.mean"},
+      {"ownship velocity", [](Encounter& e, double v) { e.ownship.state.mean[kVx] = v; },
+       kMaxSpeedMps, 1e200, "encounter.ownship.state.mean"},
+      {"filter velocity", [](Encounter& e, double v) { e.intruders[0].filter[1].state.mean[kVy] = -v; },
+       kMaxSpeedMps, 1e200, "encounter.intruders[0].filter.components[1].state.mean"},
+      {"predicted velocity",
+       [](Encounter& e, double v) { e.intruders[1].predicted[2][0].state.mean[kVx] = v; },
+       kMaxSpeedMps, 1e200, "encounter.intruders[1].predicted.steps[2].components[0].state.mean"},
+      {"ownship position variance", [](Encounter& e, double v) { e.ownship.state.covariance(kX, kX) = v; },
+       pos_var, 1e300, "encounter.ownship.state.covariance"},
+      {"ownship velocity variance", [](Encounter& e, double v) { e.ownship.state.covariance(kVy, kVy) = v; },
+       vel_var, 1e300, "encounter.ownship.state.covariance"},
+      {"filter velocity variance",
+       [](Encounter& e, double v) { e.intruders[0].filter[2].state.covariance(kVx, kVx) = v; },
+       vel_var, 1e300, "encounter.intruders[0].filter.components[2].state.covariance"},
+      {"predicted z variance",
+       [](Encounter& e, double v) { e.intruders[1].predicted[5][1].state.covariance(kZ, kZ) = v; },
+       pos_var, 1e300, "encounter.intruders[1].predicted.steps[5].components[1].state.covariance"},
+      {"position-velocity covariance",
+       [](Encounter& e, double v) { SetOffDiagonal(e.ownship.state.covariance, kX, kVx, v); },
+       kMaxPositionStdDevM * kMaxVelocityStdDevMps, 1e300, "encounter.ownship.state.covariance"},
+      {"filter x-y covariance",
+       [](Encounter& e, double v) { SetOffDiagonal(e.intruders[0].filter[0].state.covariance, kX, kY, -v); },
+       pos_var, 1e300, "encounter.intruders[0].filter.components[0].state.covariance"},
+      {"ownship q horizontal", [](Encounter& e, double v) { e.ownship.noise.horizontal_mps2 = v; },
+       kMaxProcessNoiseMps2, 1e150, "encounter.ownship.process_noise.horizontal_mps2"},
+      {"intruder q vertical", [](Encounter& e, double v) { e.intruders[0].noise.vertical_mps2 = v; },
+       kMaxProcessNoiseMps2, 1e150, "encounter.intruders[0].process_noise.vertical_mps2"},
+      {"predicted intruder q", [](Encounter& e, double v) { e.intruders[1].noise.horizontal_mps2 = v; },
+       kMaxProcessNoiseMps2, 1e150, "encounter.intruders[1].process_noise.horizontal_mps2"},
+      {"ownship vertical rate", [](Encounter& e, double v) { e.ownship.modes[3].vertical_rate_mps = v; },
+       kMaxVerticalRateMps, 1e200, "encounter.ownship.modes[3].vertical_rate_mps"},
+      {"intruder vertical rate", [](Encounter& e, double v) { e.intruders[0].modes[2].vertical_rate_mps = -v; },
+       kMaxVerticalRateMps, 1e200, "encounter.intruders[0].modes[2].vertical_rate_mps"},
+      {"intruder turn rate", [](Encounter& e, double v) { e.intruders[0].modes[1].turn_rate_deg_s = v; },
+       kMaxTurnRateDegS, 1e300, "encounter.intruders[0].modes[1].turn_rate_deg_s"},
+      {"step", [](Encounter& e, double v) { e.step_s = v; }, kMaxStepS, 1e300, "encounter.step_s"},
+      {"zone horizontal", [](Encounter& e, double v) { e.zone.horizontal_m = v; }, kMaxZoneRadiusM,
+       1e300, "encounter.zone.horizontal_m"},
+      {"zone vertical", [](Encounter& e, double v) { e.zone.vertical_m = v; }, kMaxZoneRadiusM, 1e300,
+       "encounter.zone.vertical_m"},
+      {"transition cost", [](Encounter& e, double v) { e.ownship.transition_cost[7] = v; },
+       kMaxTransitionCost, 1e300, "encounter.ownship.transition_cost.matrix[7]"},
+      {"waypoint", [](Encounter& e, double v) { e.next_waypoint = Vector3d(0, -v, 0); },
+       kMaxAbsCoordinateM, 1e300, "encounter.next_waypoint"},
+  };
+}
+
+TEST(ValidateEncounter, HugeFiniteMagnitudesAreRejectedAtTheirCaps) {
+  for (const CapCase& c : CapCases()) {
+    Encounter at_cap = Valid();
+    c.set(at_cap, c.cap);
+    EXPECT_THAT(ValidateEncounter(at_cap), IsOk()) << c.what << " at the cap " << c.cap;
+    for (const double v : {std::nextafter(c.cap, kInf), c.huge}) {
+      Encounter e = Valid();
+      c.set(e, v);
+      EXPECT_THAT(ValidateEncounter(e), StatusIs(absl::StatusCode::kInvalidArgument,
+                                                 AllOf(HasSubstr(c.field + ": "), HasSubstr("cap"))))
+          << c.what << " = " << v;
+      EXPECT_THAT(PreparedEncounter::Create(e, {}),
+                  StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr(c.field + ": ")))
+          << c.what << " = " << v;
+    }
+  }
+}
+
+TEST(ValidateEncounter, TinyZoneRadiiAreRejected) {
+  for (const double v : {std::nextafter(kMinZoneRadiusM, 0.0), 1e-300}) {
+    Encounter e = Valid();
+    e.zone.horizontal_m = v;
+    EXPECT_THAT(ValidateEncounter(e), StatusIs(absl::StatusCode::kInvalidArgument,
+                                               AllOf(HasSubstr("encounter.zone.horizontal_m: "),
+                                                     HasSubstr("cap"))));
+    e = Valid();
+    e.zone.vertical_m = v;
+    EXPECT_THAT(ValidateEncounter(e), StatusIs(absl::StatusCode::kInvalidArgument,
+                                               HasSubstr("encounter.zone.vertical_m: ")));
+  }
+  Encounter e = Valid();
+  e.zone = {kMinZoneRadiusM, kMinZoneRadiusM};
+  EXPECT_THAT(ValidateEncounter(e), IsOk());
+}
+
+TEST(ValidateEncounter, LookAheadIsCappedEvenWhenTheHorizonCapIsRaised) {
+  EncounterCaps caps;
+  caps.max_horizon_steps = 1000;
+  Encounter e = Valid();
+  e.intruders.pop_back();  // the given prediction has only 6 steps
+  e.step_s = kMaxStepS;
+  e.horizon_steps = static_cast<int>(kMaxLookAheadS / kMaxStepS);
+  e.ownship.plan.assign(e.horizon_steps, 0);
+  EXPECT_THAT(ValidateEncounter(e, caps), IsOk());
+  e.horizon_steps += 1;
+  e.ownship.plan.assign(e.horizon_steps, 0);
+  EXPECT_THAT(ValidateEncounter(e, caps),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       AllOf(HasSubstr("encounter.horizon_steps: "), HasSubstr("cap of 24000 s"))));
+}
+
+TEST(ValidateEncounter, CoordinateCapMayBeLoweredButNotRaised) {
+  EncounterCaps caps;
+  caps.max_abs_coordinate_m = 1e300;
+  Encounter e = Valid();
+  e.ownship.state.mean[kY] = 2 * kMaxAbsCoordinateM;
+  EXPECT_THAT(ValidateEncounter(e, caps),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("encounter.ownship.state.mean: ")));
+  caps.max_abs_coordinate_m = 1e3;
+  EXPECT_THAT(ValidateEncounter(Valid(), caps),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("cap of 1000 m")));
+}
+
+TEST(ValidateBuildingBlocks, StandardDeviationsAreCappedPerEntry) {
+  EXPECT_THAT(ValidateStdDev(kMaxPositionStdDevM, kX, "s.x_m"), IsOk());
+  EXPECT_THAT(ValidateStdDev(kMaxVelocityStdDevMps, kVy, "s.vy_mps"), IsOk());
+  EXPECT_THAT(ValidateStdDev(0.0, kZ, "s.z_m"), IsOk());
+  EXPECT_THAT(ValidateStdDev(kMaxPositionStdDevM, kVx, "s.vx_mps"),
+              StatusIs(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("s.vx_mps: "), HasSubstr("cap"))));
+  EXPECT_THAT(ValidateStdDev(1e150, kZ, "s.z_m"),
+              StatusIs(absl::StatusCode::kInvalidArgument, AllOf(HasSubstr("s.z_m: "), HasSubstr("cap"))));
+  EXPECT_THAT(ValidateStdDev(-1.0, kX, "s.x_m"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("negative")));
+  EXPECT_THAT(ValidateStdDev(kInf, kX, "s.x_m"),
+              StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("finite")));
+}
+
 TEST(ValidateBuildingBlocks, NameThePathTheyAreGiven) {
   EXPECT_THAT(ValidateFinite(kNaN, "a.b"), StatusIs(absl::StatusCode::kInvalidArgument, HasSubstr("a.b")));
   EXPECT_THAT(ValidateFinite(1.0, "a.b"), IsOk());
