@@ -6,6 +6,7 @@
 #include <limits>
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
@@ -95,10 +96,24 @@ absl::StatusOr<std::vector<double>> TransitionCostFromProto(const v1::Transition
   const double turn_weight = c.has_turn_weight() ? c.turn_weight() : kDefaultTurnWeight;
   const double vertical_weight =
       c.has_vertical_weight() ? c.vertical_weight() : kDefaultVerticalWeight;
-  for (const auto& [w, name] : {std::pair{turn_weight, ".turn_weight"},
-                                std::pair{vertical_weight, ".vertical_weight"}}) {
+  // The largest rate differences a weight multiplies (eq. 20 / 22 terms).
+  double max_turn_change = 0.0, max_vertical_change = 0.0;
+  for (const FlightMode& a : modes) {
+    for (const FlightMode& b : modes) {
+      max_turn_change = std::max(max_turn_change, std::abs(a.turn_rate_deg_s - b.turn_rate_deg_s));
+      max_vertical_change =
+          std::max(max_vertical_change, std::abs(a.vertical_rate_mps - b.vertical_rate_mps));
+    }
+  }
+  for (const auto& [w, change, name] :
+       {std::tuple{turn_weight, max_turn_change, ".turn_weight"},
+        std::tuple{vertical_weight, max_vertical_change, ".vertical_weight"}}) {
     CDR_RETURN_IF_ERROR(ValidateFinite(w, path + name));
     if (w < 0) return Invalid(path + name, "negative weight");
+    if (w * change > kMaxTransitionCost)
+      return Invalid(path + name,
+                     absl::StrCat(w, " makes a transition cost of ", w * change,
+                                  ", over the cap of ", kMaxTransitionCost));
   }
   return WeightedTransitionCost(modes, turn_weight, vertical_weight);
 }

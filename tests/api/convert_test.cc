@@ -75,6 +75,23 @@ TEST(ApiConvert, DefaultCostMatrixIsEq20AndExplicitMatrixIsKept) {
   EXPECT_EQ(e->ownship.transition_cost[1 * 5 + 4], 9.0);
 }
 
+// A weight whose costs would pass the cap (kMaxTransitionCost) is named, not
+// the matrix entry it would make. The paper's turn rates differ by up to
+// 4 deg/s, so 2.5e8 is at the cap and just above it is over.
+TEST(ApiConvert, TransitionWeightOverTheCostCapIsNamed) {
+  v1::ResolveRequest request = SmallHeadOnRequest();
+  v1::TransitionCost* tc =
+      request.mutable_encounter()->mutable_ownship()->mutable_transition_cost();
+  tc->set_turn_weight(kMaxTransitionCost / 4);
+  EXPECT_THAT(EncounterFromProto(request.encounter()), IsOk());
+  tc->set_turn_weight(1e200);
+  auto e = EncounterFromProto(request.encounter());
+  EXPECT_THAT(e, StatusIs(absl::StatusCode::kInvalidArgument));
+  EXPECT_THAT(std::string(e.status().message()),
+              HasSubstr("encounter.ownship.transition_cost.turn_weight"));
+  EXPECT_THAT(std::string(e.status().message()), HasSubstr("over the cap"));
+}
+
 TEST(ApiConvert, IntruderStateExpandsToOneComponentPerModeWeightedByMu0) {
   auto e = EncounterFromProto(SmallHeadOnRequest().encounter());
   ASSERT_THAT(e, IsOk());

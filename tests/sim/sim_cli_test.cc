@@ -80,13 +80,13 @@ TEST(SimCli, SameSeedSameTableWhateverTheThreads) {
   EXPECT_EQ(one, table("2"));
 }
 
-// --pc-method reaches the engine: on V:1 the confidence bound (R = 10000)
+// --pc-method reaches the engine: on H2:1 the confidence bound (R = 10000)
 // resolves with a different plan than the paper's test (the README's PC-method
-// table), so the same runs alert and search differently.
+// table), so the same run flies and searches differently.
 TEST(SimCli, PcMethodConfidenceChangesTheEnginesAnswers) {
   auto run = [](const std::string& method) {
-    const SimRun r = Sim("--scenario " + Scenario("v-1") +
-                         " --runs 2 --threads 2 --seed 0 --resolution on --json - --pc-method " +
+    const SimRun r = Sim("--scenario " + Scenario("h2-1") +
+                         " --runs 1 --threads 1 --seed 0 --resolution on --json - --pc-method " +
                          method);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.out;

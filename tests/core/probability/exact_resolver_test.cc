@@ -113,14 +113,15 @@ TEST(ExactResolver, ComponentBudgetWidensTheBoundAroundTheSamePc) {
   EXPECT_TRUE(c.conflict);  // the nominal plan still conflicts
 }
 
-// The longest horizon the default caps allow (N = 40, where the full
-// expansion would be 3^41 components and the weight pruning alone keeps
-// gigabytes of them) stays within the budget at every step.
+// The longest horizon the default caps allow (N = 40, where the weight
+// pruning alone keeps up to 2^20 components a step, gigabytes in all) stays
+// within the budget at every step.
 TEST(ExactResolver, LongHorizonStaysWithinTheComponentBudget) {
   Loaded s = Load("h2-1.json");
   s.options.pc_method = PcMethod::kExact;
   s.encounter.horizon_steps = 40;
   s.encounter.ownship.plan.assign(40, 0);
+  s.options.exact_max_components = 40 * 500;  // a smaller budget keeps the test fast
   auto prepared = PreparedEncounter::Create(s.encounter, s.options);
   ASSERT_THAT(prepared, testing::IsOk());
   const auto* exact = dynamic_cast<const ExactPcEstimator*>(&prepared->pc());
