@@ -11,6 +11,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "api/defaults.h"
+#include "core/common/format.h"
 #include "core/common/status_macros.h"
 #include "core/search/search.h"
 #include "core/validation/validate.h"
@@ -112,8 +113,9 @@ absl::StatusOr<std::vector<double>> TransitionCostFromProto(const v1::Transition
     if (w < 0) return Invalid(path + name, "negative weight");
     if (w * change > kMaxTransitionCost)
       return Invalid(path + name,
-                     absl::StrCat(w, " makes a transition cost of ", w * change,
-                                  ", over the cap of ", kMaxTransitionCost));
+                     absl::StrCat(ExactNumber(w), " makes a transition cost of ",
+                                  ExactNumber(w * change), ", over the cap of ",
+                                  ExactNumber(kMaxTransitionCost)));
   }
   return WeightedTransitionCost(modes, turn_weight, vertical_weight);
 }
@@ -160,7 +162,8 @@ absl::Status IntruderModelFromProto(const v1::Intruder& p, const std::string& pa
   return absl::OkStatus();
 }
 
-absl::StatusOr<Intruder> IntruderFromProto(const v1::Intruder& p, int index) {
+absl::StatusOr<Intruder> IntruderFromProto(const v1::Intruder& p, int index,
+                                           const EncounterCaps& caps) {
   const std::string path = absl::StrCat("encounter.intruders[", index, "]");
   Intruder in;
   in.id = p.id();
@@ -181,6 +184,9 @@ absl::StatusOr<Intruder> IntruderFromProto(const v1::Intruder& p, int index) {
       CDR_RETURN_IF_ERROR(ValidateProbabilities(mu0, mu_path));
       CDR_ASSIGN_OR_RETURN(Gaussian g, GaussianFromProto(p.state(), path + ".state"));
       CDR_RETURN_IF_ERROR(ValidateGaussian(g, path + ".state"));
+      // Here, while the path is still the request's: expanded, it would be
+      // reported as filter.components[i].state.
+      CDR_RETURN_IF_ERROR(ValidatePosition(g, path + ".state", caps));
       for (int i = 0; i < m; ++i) in.filter.push_back(FilterComponent{i, mu0[i], g});
       break;
     }
@@ -346,7 +352,7 @@ absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
                                                        caps.max_intruders));
   e.intruders.reserve(proto.intruders_size());
   for (int b = 0; b < proto.intruders_size(); ++b) {
-    CDR_ASSIGN_OR_RETURN(Intruder in, IntruderFromProto(proto.intruders(b), b));
+    CDR_ASSIGN_OR_RETURN(Intruder in, IntruderFromProto(proto.intruders(b), b, caps));
     e.intruders.push_back(std::move(in));
   }
   if (proto.has_next_waypoint()) {
@@ -392,7 +398,7 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
   if (proto.has_confidence_level()) {
     if (!(proto.confidence_level() > 0 && proto.confidence_level() < 1))
       return Invalid("options.confidence_level",
-                     absl::StrCat(proto.confidence_level(), " is not in (0, 1)"));
+                     absl::StrCat(ExactNumber(proto.confidence_level()), " is not in (0, 1)"));
     o.confidence_level = proto.confidence_level();
   }
   o.seed = proto.seed();

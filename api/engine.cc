@@ -12,26 +12,47 @@ absl::Status RequireEncounter(bool has_encounter) {
   return absl::OkStatus();
 }
 
+template <typename Request>
+absl::StatusOr<ConvertedRequest> Convert(const Request& request, const ResolverOptions& base) {
+  CDR_RETURN_IF_ERROR(RequireEncounter(request.has_encounter()));
+  ConvertedRequest out;
+  CDR_ASSIGN_OR_RETURN(out.options, OptionsFromProto(request.options(), base));
+  CDR_ASSIGN_OR_RETURN(out.encounter, EncounterFromProto(request.encounter(), out.options.caps));
+  return out;
+}
+
 }  // namespace
+
+absl::StatusOr<ConvertedRequest> ConvertResolveRequest(const v1::ResolveRequest& request,
+                                                       const ResolverOptions& base) {
+  return Convert(request, base);
+}
+
+absl::StatusOr<ConvertedRequest> ConvertDetectRequest(const v1::DetectRequest& request,
+                                                      const ResolverOptions& base) {
+  return Convert(request, base);
+}
+
+absl::StatusOr<v1::ResolveResponse> RunResolve(const ConvertedRequest& request) {
+  CDR_ASSIGN_OR_RETURN(const Resolution resolution, Resolve(request.encounter, request.options));
+  return ResolutionToProto(resolution, request.encounter, request.options);
+}
+
+absl::StatusOr<v1::DetectResponse> RunDetect(const ConvertedRequest& request) {
+  CDR_ASSIGN_OR_RETURN(const DetectionResult detection, Detect(request.encounter, request.options));
+  return DetectionToProto(detection, request.encounter, request.options);
+}
 
 absl::StatusOr<v1::ResolveResponse> ResolveRequestProto(const v1::ResolveRequest& request,
                                                         const ResolverOptions& base) {
-  CDR_RETURN_IF_ERROR(RequireEncounter(request.has_encounter()));
-  CDR_ASSIGN_OR_RETURN(const ResolverOptions options, OptionsFromProto(request.options(), base));
-  CDR_ASSIGN_OR_RETURN(const Encounter encounter,
-                       EncounterFromProto(request.encounter(), options.caps));
-  CDR_ASSIGN_OR_RETURN(const Resolution resolution, Resolve(encounter, options));
-  return ResolutionToProto(resolution, encounter, options);
+  CDR_ASSIGN_OR_RETURN(const ConvertedRequest converted, ConvertResolveRequest(request, base));
+  return RunResolve(converted);
 }
 
 absl::StatusOr<v1::DetectResponse> DetectRequestProto(const v1::DetectRequest& request,
                                                       const ResolverOptions& base) {
-  CDR_RETURN_IF_ERROR(RequireEncounter(request.has_encounter()));
-  CDR_ASSIGN_OR_RETURN(const ResolverOptions options, OptionsFromProto(request.options(), base));
-  CDR_ASSIGN_OR_RETURN(const Encounter encounter,
-                       EncounterFromProto(request.encounter(), options.caps));
-  CDR_ASSIGN_OR_RETURN(const DetectionResult detection, Detect(encounter, options));
-  return DetectionToProto(detection, encounter, options);
+  CDR_ASSIGN_OR_RETURN(const ConvertedRequest converted, ConvertDetectRequest(request, base));
+  return RunDetect(converted);
 }
 
 }  // namespace cdr::api

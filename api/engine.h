@@ -25,6 +25,20 @@ absl::StatusOr<v1::ResolveResponse> ResolveRequestProto(const v1::ResolveRequest
 absl::StatusOr<v1::DetectResponse> DetectRequestProto(const v1::DetectRequest& request,
                                                       const ResolverOptions& base = {});
 
+// The same in two halves, for a server that checks a request's cost between
+// them: the request converted (defaults applied, `base` as above; cheap, no
+// engine work), then run. Convert + Run = *RequestProto, same errors.
+struct ConvertedRequest {
+  Encounter encounter;
+  ResolverOptions options;
+};
+absl::StatusOr<ConvertedRequest> ConvertResolveRequest(const v1::ResolveRequest& request,
+                                                       const ResolverOptions& base = {});
+absl::StatusOr<ConvertedRequest> ConvertDetectRequest(const v1::DetectRequest& request,
+                                                      const ResolverOptions& base = {});
+absl::StatusOr<v1::ResolveResponse> RunResolve(const ConvertedRequest& request);
+absl::StatusOr<v1::DetectResponse> RunDetect(const ConvertedRequest& request);
+
 }  // namespace cdr::api
 
 #endif  // CDR_API_ENGINE_H_

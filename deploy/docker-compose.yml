@@ -18,6 +18,9 @@ services:
       - "50051:50051"
       - "8080:8080"
       - "9090:9090"
+    # The server's worst case at its default --memory-budget-mb (640 MiB) is
+    # 896 MiB (tests/deploy/deploy_memory_test.cc checks it fits).
+    mem_limit: 1g
     # SIGTERM, then the server's 10 s grace, plus a margin before SIGKILL.
     stop_signal: SIGTERM
     stop_grace_period: 15s

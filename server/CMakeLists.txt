@@ -2,13 +2,13 @@
 # One small library per job; the pool knows no gRPC (unit-tested alone).
 cdr_cc_library(NAME server_pool
   SRCS worker_pool.cc
-  HDRS worker_pool.h
+  HDRS worker_pool.h memory_budget.h
   DEPS absl::status absl::time Threads::Threads)
 
 cdr_cc_library(NAME server_options
   SRCS options.cc
   HDRS options.h
-  DEPS cdr::server_pool cdr::resolver absl::statusor absl::strings absl::time)
+  DEPS cdr::server_pool cdr::resolver cdr::random absl::statusor absl::strings absl::time)
 
 cdr_cc_library(NAME server_metrics
   SRCS metrics.cc
@@ -23,7 +23,7 @@ cdr_cc_library(NAME server_dispatcher
 cdr_cc_library(NAME server_grpc
   SRCS grpc_service.cc
   HDRS grpc_service.h
-  DEPS cdr::server_dispatcher cdr::proto gRPC::grpc++)
+  DEPS cdr::server_dispatcher cdr::server_metrics cdr::proto gRPC::grpc++)
 
 find_package(OpenSSL REQUIRED)
 cdr_cc_library(NAME server_tls

@@ -1,25 +1,20 @@
 #include "server/dispatcher.h"
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdio>
 #include <memory>
 #include <mutex>
+#include <new>
 #include <optional>
+#include <thread>
 
 #include "absl/strings/str_format.h"
 #include "api/engine.h"
+#include "core/resolver/request_cost.h"
 
 namespace cdr::server {
 namespace {
-
-template <typename Response>
-struct CallState {
-  std::atomic<bool> cancelled{false};
-  std::mutex mu;
-  std::condition_variable cv;
-  std::optional<absl::StatusOr<Response>> result;
-  absl::Duration queue_wait;
-};
 
 // Fills the record fields that come from an answer.
 void Describe(const v1::ResolveResponse& r, RequestRecord* rec) {
@@ -33,20 +28,11 @@ void Describe(const v1::DetectResponse& r, RequestRecord* rec) {
   rec->conflict = r.current_plan().conflict();
 }
 
-// A search stopped by the call's own deadline or cancellation is the call's
-// failure, not a LIMIT_REACHED answer.
-absl::Status StopStatus(const v1::ResolveResponse& r, absl::Time deadline) {
-  if (r.termination() != v1::LIMIT_REACHED) return absl::OkStatus();
-  const bool late = absl::Now() >= deadline;
-  if (r.diagnostics().stop_reason() == "CANCELLED")
-    return late ? absl::DeadlineExceededError("deadline exceeded; search stopped")
-                : absl::CancelledError("cancelled by the client; search stopped");
-  if (r.diagnostics().stop_reason() == "DEADLINE" && late)
-    return absl::DeadlineExceededError(absl::StrFormat(
-        "deadline exceeded; search stopped after %d paths", r.diagnostics().search_depth()));
-  return absl::OkStatus();
+// Which limit stopped a LIMIT_REACHED search ("" otherwise).
+std::string SearchStop(const v1::ResolveResponse& r) {
+  return r.termination() == v1::LIMIT_REACHED ? r.diagnostics().stop_reason() : "";
 }
-absl::Status StopStatus(const v1::DetectResponse&, absl::Time) { return absl::OkStatus(); }
+std::string SearchStop(const v1::DetectResponse&) { return ""; }
 
 template <typename Request>
 absl::Status CheckCaps(const Request& request, const LimitOptions& limits) {
@@ -63,7 +49,16 @@ absl::Status CheckCaps(const Request& request, const LimitOptions& limits) {
   return absl::OkStatus();
 }
 
+double Mib(uint64_t bytes) { return static_cast<double>(bytes) / (1 << 20); }
+
 }  // namespace
+
+absl::Time EngineDeadline(absl::Time start, absl::Time deadline) {
+  if (deadline == absl::InfiniteFuture()) return deadline;
+  const absl::Duration margin =
+      std::clamp((deadline - start) / 10, absl::Milliseconds(2), absl::Milliseconds(250));
+  return deadline - margin;
+}
 
 LogSink StderrLogSink() {
   static std::mutex mu;
@@ -74,124 +69,278 @@ LogSink StderrLogSink() {
   };
 }
 
+// One admitted (or refused) call.
+struct Dispatcher::Call {
+  std::string method, peer;
+  absl::Time start, deadline;  // deadline: the caller's, or the default
+  std::shared_ptr<std::atomic<bool>> cancelled;
+  std::atomic<bool> shutdown{false};  // cancelled by CancelAll
+  uint64_t reserved = 0;              // bytes held in the memory budget
+  uint64_t cost_bytes = 0;            // the request's estimate
+  absl::Duration queue_wait;
+  bool ran = false;
+
+  // A cancel this close to the deadline is the deadline's doing: the client's
+  // own deadline timer fires first (it started before the server received
+  // the call) and cancels the stream just before the server's.
+  bool Late() const {
+    if (deadline == absl::InfiniteFuture()) return false;
+    const absl::Duration slack =
+        std::max(absl::Milliseconds(20), (deadline - start) / 50);
+    return absl::Now() >= deadline - slack;
+  }
+  // Why a stopped engine stopped, as the call's status.
+  absl::Status StopError(const std::string& what) const {
+    if (shutdown.load()) return absl::UnavailableError("server shutting down: call cancelled (" + what + ")");
+    if (Late()) return absl::DeadlineExceededError("deadline exceeded (" + what + ")");
+    if (cancelled->load()) return absl::CancelledError("cancelled by the client (" + what + ")");
+    return absl::DeadlineExceededError("deadline: no time left to answer (" + what + ")");
+  }
+};
+
 Dispatcher::Dispatcher(WorkerPool* pool, Metrics* metrics, const LimitOptions& limits, LogSink log)
     : pool_(pool),
       metrics_(metrics),
       limits_(limits),
       base_(BaseResolverOptions(limits)),
-      log_(std::move(log)) {}
+      log_(std::move(log)),
+      budget_((limits.memory_budget_mb - std::min<uint64_t>(
+                                             limits.memory_budget_mb,
+                                             limits.search_memory_mb * pool->workers()))
+              << 20) {}
 
-template <typename Response, typename Request, typename Fn>
-absl::StatusOr<Response> Dispatcher::Run(const std::string& method, const Request& request,
-                                         const CallContext& ctx, Fn engine) {
-  const absl::Time start = absl::Now();
+Dispatcher::~Dispatcher() {
+  CancelAll();
+  for (int i = 0; i < 1000; ++i) {
+    {
+      std::lock_guard<std::mutex> lock(calls_mu_);
+      if (calls_.empty()) return;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+}
+
+void Dispatcher::CancelAll() {
+  std::lock_guard<std::mutex> lock(calls_mu_);
+  for (Call* c : calls_) {
+    c->shutdown.store(true);
+    c->cancelled->store(true);
+  }
+}
+
+void Dispatcher::RecordRefusal(const std::string& method, const absl::Status& status,
+                               const std::string& peer) {
+  Call call;
+  call.method = method;
+  call.peer = peer;
+  call.start = absl::Now();
   RequestRecord rec;
-  rec.method = method;
-  absl::StatusOr<Response> out = absl::UnknownError("not run");
-  inflight_.fetch_add(1);
-  metrics_->SetInflight(inflight_.load());
+  Finish(call, status, &rec);
+}
 
-  absl::Time deadline = ctx.deadline;
-  if (deadline == absl::InfiniteFuture() && limits_.default_timeout > absl::ZeroDuration())
-    deadline = start + limits_.default_timeout;
+void Dispatcher::Finish(const Call& call, const absl::Status& status, RequestRecord* rec) {
+  rec->method = call.method;
+  rec->code = absl::StatusCodeToString(status.code());
+  rec->ran = call.ran;
+  rec->queue_wait = call.queue_wait;
+  rec->latency = absl::Now() - call.start;
+  metrics_->Record(*rec);
+  if (!log_) return;
+  log_(absl::StrFormat(
+      "cdr-server: request method=%s code=%s latency_ms=%.3f queue_ms=%.3f termination=%s "
+      "search_depth=%d pc_checks=%d cost_mib=%.1f peer=%s%s",
+      call.method, rec->code, absl::ToDoubleMilliseconds(rec->latency),
+      absl::ToDoubleMilliseconds(rec->queue_wait),
+      rec->termination.empty() ? "-" : rec->termination, rec->search_depth, rec->pc_checks,
+      Mib(call.cost_bytes), call.peer.empty() ? "-" : call.peer,
+      status.ok() ? "" : " error=\"" + std::string(status.message()) + "\""));
+}
 
-  auto state = std::make_shared<CallState<Response>>();
-  absl::Status admitted = draining() ? absl::UnavailableError("server is draining (shutting down)")
-                                     : CheckCaps(request, limits_);
-  if (admitted.ok()) {
-    auto owned = std::make_shared<const Request>(request);
+template <typename Response, typename Request, typename Convert, typename Run>
+void Dispatcher::Submit(const std::string& method, const Request& request, const CallContext& ctx,
+                        Convert convert, Run run, bool search, Done<Response> done) {
+  auto call = std::make_shared<Call>();
+  call->method = method;
+  call->peer = ctx.peer;
+  call->start = absl::Now();
+  call->cancelled = ctx.cancelled ? ctx.cancelled : std::make_shared<std::atomic<bool>>(false);
+  call->deadline = ctx.deadline;
+  if (call->deadline == absl::InfiniteFuture() && limits_.default_timeout > absl::ZeroDuration())
+    call->deadline = call->start + limits_.default_timeout;
+  metrics_->SetInflight(inflight_.fetch_add(1) + 1);
+
+  auto refuse = [&](const absl::Status& status) {
+    RequestRecord rec;
+    Finish(*call, status, &rec);
+    metrics_->SetInflight(inflight_.fetch_sub(1) - 1);
+    done(status);
+  };
+  try {
+    if (draining()) return refuse(absl::UnavailableError("server is draining (shutting down)"));
+    // The cheap refusal first: under overload most calls end here.
+    if (!pool_->WouldAccept())
+      return refuse(absl::ResourceExhaustedError(absl::StrFormat(
+          "work queue full (%d waiting, every worker busy); retry later",
+          pool_->queue_capacity())));
+    if (absl::Status s = CheckCaps(request, limits_); !s.ok()) return refuse(s);
     ResolverOptions base = base_;
-    base.limits.deadline = deadline;
-    base.limits.cancelled = &state->cancelled;
-    // The job captures no `this`: it may outlive the dispatcher (not the pool
-    // or the metrics) when a grace period expires.
-    WorkerPool* pool = pool_;
-    Metrics* metrics = metrics_;
-    admitted = pool_->TrySubmit([pool, metrics, state, owned, base, deadline, start, engine] {
+    base.limits.deadline = EngineDeadline(call->start, call->deadline);
+    base.limits.cancelled = call->cancelled.get();
+    absl::StatusOr<api::ConvertedRequest> converted = convert(request, base);
+    if (!converted.ok()) return refuse(converted.status());
+
+    RequestCost cost = EstimateRequestCost(converted->encounter, converted->options);
+    if (!search) cost.search_bytes = 0;
+    call->cost_bytes = cost.bytes();
+    const uint64_t request_budget = limits_.request_memory_mb << 20;
+    if (cost.bytes() > request_budget)
+      return refuse(absl::InvalidArgumentError(absl::StrFormat(
+          "request needs ~%s (%s: %s; search: %s), over the per-request memory budget of %s "
+          "(--request-memory-mb); lower those fields",
+          FormatBytes(cost.bytes()), cost.prediction_fields, FormatBytes(cost.prediction_bytes),
+          FormatBytes(cost.search_bytes), FormatBytes(request_budget))));
+    const uint64_t reserve = cost.input_bytes + cost.prediction_bytes + 2 * request.ByteSizeLong();
+    if (!budget_.TryReserve(reserve))
+      return refuse(absl::ResourceExhaustedError(absl::StrFormat(
+          "memory budget in use: %s of %s reserved by admitted requests, this one needs %s; "
+          "retry later",
+          FormatBytes(budget_.in_use()), FormatBytes(budget_.capacity()), FormatBytes(reserve))));
+    call->reserved = reserve;
+    {
+      std::lock_guard<std::mutex> lock(calls_mu_);
+      calls_.insert(call.get());
+    }
+
+    auto input = std::make_shared<api::ConvertedRequest>(std::move(*converted));
+    auto result = std::make_shared<std::optional<absl::StatusOr<Response>>>();
+    auto job = [call, input, result, run, pool = pool_, metrics = metrics_]() mutable {
       const absl::Time begun = absl::Now();
+      call->queue_wait = begun - call->start;
       metrics->SetQueueDepth(static_cast<double>(pool->queued()));
       absl::StatusOr<Response> r = absl::UnknownError("not run");
-      if (state->cancelled.load()) {
-        r = absl::CancelledError("cancelled by the client before it started");
-      } else if (begun >= deadline) {
-        r = absl::DeadlineExceededError("deadline passed while queued");
-      } else {
-        r = engine(*owned, base);
-        if (r.ok()) {
-          if (absl::Status s = StopStatus(*r, deadline); !s.ok()) r = s;
+      try {
+        if (call->cancelled->load()) {
+          r = call->StopError("before it started");
+        } else if (begun >= call->deadline) {
+          r = absl::DeadlineExceededError("deadline passed while queued");
+        } else {
+          call->ran = true;
+          r = run(*input);
+          if (!r.ok() && (r.status().code() == absl::StatusCode::kCancelled ||
+                          r.status().code() == absl::StatusCode::kDeadlineExceeded)) {
+            r = call->StopError(std::string(r.status().message()));
+          } else if (r.ok()) {
+            const std::string stop = SearchStop(*r);
+            if (stop == "CANCELLED") r = call->StopError("search stopped");
+            else if (stop == "DEADLINE" && absl::Now() >= call->deadline)
+              r = absl::DeadlineExceededError("deadline exceeded; the answer was not ready in time");
+          }
         }
+      } catch (const std::bad_alloc&) {
+        r = absl::ResourceExhaustedError("out of memory while running this request; retry later");
       }
-      std::lock_guard<std::mutex> lock(state->mu);
-      state->queue_wait = begun - start;
-      state->result = std::move(r);
-      state->cv.notify_all();
-    });
+      input.reset();  // free the request before its caller hears of the result
+      *result = std::move(r);
+    };
+    auto deliver = [this, call, result, done] {
+      absl::StatusOr<Response> r = std::move(**result);
+      budget_.Release(call->reserved);
+      metrics_->SetMemoryReserved(static_cast<double>(budget_.in_use()));
+      RequestRecord rec;
+      if (r.ok() && call->ran) Describe(*r, &rec);
+      Finish(*call, r.status(), &rec);
+      {
+        std::lock_guard<std::mutex> lock(calls_mu_);
+        calls_.erase(call.get());
+      }
+      metrics_->SetInflight(inflight_.fetch_sub(1) - 1);
+      metrics_->SetQueueDepth(static_cast<double>(pool_->queued()));
+      done(std::move(r));
+    };
+    absl::Status submitted = pool_->TrySubmit(std::move(job), std::move(deliver));
+    metrics_->SetMemoryReserved(static_cast<double>(budget_.in_use()));
     metrics_->SetQueueDepth(static_cast<double>(pool_->queued()));
-  }
-
-  if (!admitted.ok()) {
-    out = admitted;
-  } else {
-    std::unique_lock<std::mutex> lock(state->mu);
-    for (;;) {
-      if (state->cv.wait_for(lock, std::chrono::milliseconds(5),
-                             [&] { return state->result.has_value(); })) {
-        out = std::move(*state->result);
-        rec.ran = true;
-        rec.queue_wait = state->queue_wait;
-        break;
+    if (!submitted.ok()) {
+      {
+        std::lock_guard<std::mutex> lock(calls_mu_);
+        calls_.erase(call.get());
       }
-      if (ctx.is_cancelled && ctx.is_cancelled()) {
-        // gRPC also reports a call past its deadline as cancelled.
-        state->cancelled.store(true);
-        out = absl::Now() >= deadline ? absl::DeadlineExceededError("deadline exceeded")
-                                      : absl::CancelledError("cancelled by the client");
-        break;
-      }
-      if (absl::Now() >= deadline + absl::Milliseconds(50)) {
-        // The engine did not stop on the deadline (e.g. still preparing):
-        // tell it to stop and free this thread.
-        state->cancelled.store(true);
-        out = absl::DeadlineExceededError("deadline exceeded");
-        break;
-      }
+      budget_.Release(call->reserved);
+      return refuse(submitted);
     }
+  } catch (const std::bad_alloc&) {
+    refuse(absl::ResourceExhaustedError("out of memory while admitting this request"));
   }
+}
 
-  rec.code = absl::StatusCodeToString(out.status().code());
-  if (out.ok()) Describe(*out, &rec);
-  rec.latency = absl::Now() - start;
-  metrics_->Record(rec);
-  inflight_.fetch_sub(1);
-  metrics_->SetInflight(inflight_.load());
-  if (log_) {
-    log_(absl::StrFormat(
-        "cdr-server: request method=%s code=%s latency_ms=%.3f queue_ms=%.3f termination=%s "
-        "search_depth=%d pc_checks=%d peer=%s%s",
-        method, rec.code, absl::ToDoubleMilliseconds(rec.latency),
-        absl::ToDoubleMilliseconds(rec.queue_wait),
-        rec.termination.empty() ? "-" : rec.termination, rec.search_depth, rec.pc_checks,
-        ctx.peer.empty() ? "-" : ctx.peer,
-        out.ok() ? "" : " error=\"" + std::string(out.status().message()) + "\""));
+void Dispatcher::ResolveAsync(const v1::ResolveRequest& request, const CallContext& ctx,
+                              const std::string& method, Done<v1::ResolveResponse> done) {
+  Submit<v1::ResolveResponse>(
+      method, request, ctx,
+      [](const v1::ResolveRequest& r, const ResolverOptions& base) {
+        return api::ConvertResolveRequest(r, base);
+      },
+      [](const api::ConvertedRequest& in) { return api::RunResolve(in); }, /*search=*/true,
+      std::move(done));
+}
+
+void Dispatcher::DetectAsync(const v1::DetectRequest& request, const CallContext& ctx,
+                             Done<v1::DetectResponse> done) {
+  Submit<v1::DetectResponse>(
+      "Detect", request, ctx,
+      [](const v1::DetectRequest& r, const ResolverOptions& base) {
+        return api::ConvertDetectRequest(r, base);
+      },
+      [](const api::ConvertedRequest& in) { return api::RunDetect(in); }, /*search=*/false,
+      std::move(done));
+}
+
+template <typename Response>
+absl::StatusOr<Response> Dispatcher::Wait(
+    const CallContext& ctx, const std::function<void(const CallContext&, Done<Response>)>& start) {
+  struct Sync {
+    std::mutex mu;
+    std::condition_variable cv;
+    std::optional<absl::StatusOr<Response>> result;
+  };
+  auto sync = std::make_shared<Sync>();
+  CallContext c = ctx;
+  if (!c.cancelled) c.cancelled = std::make_shared<std::atomic<bool>>(false);
+  const absl::Time deadline =
+      ctx.deadline != absl::InfiniteFuture() || limits_.default_timeout <= absl::ZeroDuration()
+          ? ctx.deadline
+          : absl::Now() + limits_.default_timeout;
+  start(c, [sync](absl::StatusOr<Response> r) {
+    std::lock_guard<std::mutex> lock(sync->mu);
+    sync->result = std::move(r);
+    sync->cv.notify_all();
+  });
+  std::unique_lock<std::mutex> lock(sync->mu);
+  while (!sync->result.has_value()) {
+    sync->cv.wait_for(lock, std::chrono::milliseconds(5));
+    if (sync->result.has_value()) break;
+    // Past the deadline (with a margin for the answer in flight) or with the
+    // client gone, tell the engine to stop; it answers within milliseconds.
+    if ((ctx.is_cancelled && ctx.is_cancelled()) || absl::Now() >= deadline + absl::Milliseconds(50))
+      c.cancelled->store(true);
   }
-  return out;
+  return std::move(*sync->result);
 }
 
 absl::StatusOr<v1::ResolveResponse> Dispatcher::Resolve(const v1::ResolveRequest& request,
                                                         const CallContext& ctx,
                                                         const std::string& method) {
-  return Run<v1::ResolveResponse>(method, request, ctx,
-                                  [](const v1::ResolveRequest& r, const ResolverOptions& base) {
-                                    return api::ResolveRequestProto(r, base);
-                                  });
+  return Wait<v1::ResolveResponse>(
+      ctx, [&](const CallContext& c, Done<v1::ResolveResponse> done) {
+        ResolveAsync(request, c, method, std::move(done));
+      });
 }
 
 absl::StatusOr<v1::DetectResponse> Dispatcher::Detect(const v1::DetectRequest& request,
                                                       const CallContext& ctx) {
-  return Run<v1::DetectResponse>("Detect", request, ctx,
-                                 [](const v1::DetectRequest& r, const ResolverOptions& base) {
-                                   return api::DetectRequestProto(r, base);
-                                 });
+  return Wait<v1::DetectResponse>(ctx, [&](const CallContext& c, Done<v1::DetectResponse> done) {
+    DetectAsync(request, c, std::move(done));
+  });
 }
 
 }  // namespace cdr::server

@@ -3,9 +3,12 @@
 // worker pool. See --help and README.md ("Server").
 //
 // Startup prints one line per port; SIGTERM/SIGINT drains: readiness and
-// health go false, new calls get UNAVAILABLE, in-flight calls finish within
-// --grace-period-s, then exit 0. Exit 1 when a port cannot be bound, 2 on bad
-// flags or unreadable / invalid TLS files (--tls-cert, --tls-key, --tls-client-ca).
+// health go false, new calls get UNAVAILABLE, in-flight calls may finish
+// within --grace-period-s; then what is left is cancelled (UNAVAILABLE) and
+// the process exits 0 within the grace period + 1 s. Exit 2 on bad flags,
+// unreadable / invalid TLS files (--tls-cert, --tls-key, --tls-client-ca), or
+// a gRPC or metrics port that cannot be bound (e.g. in use: no port sharing);
+// exit 1 when the REST port cannot be bound.
 #include <malloc.h>
 #include <signal.h>
 
@@ -15,6 +18,7 @@
 #include <fstream>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
@@ -79,33 +83,55 @@ int Run(int argc, char** argv) {
 
   Metrics metrics(CDR_VERSION);
   WorkerPool pool(o.pool);
+  absl::StatusOr<LimitOptions> limits = EffectiveLimits(o.limits, pool.workers());
+  if (!limits.ok()) {
+    Say(std::string(limits.status().message()));
+    return 2;
+  }
+  if (limits->search_memory_mb != o.limits.search_memory_mb)
+    Say("search memory per request lowered to " + std::to_string(limits->search_memory_mb) +
+        " MiB so that " + std::to_string(pool.workers()) + " workers fit --memory-budget-mb " +
+        std::to_string(limits->memory_budget_mb));
   metrics.SetWorkers(pool.workers());
   metrics.SetQueueDepth(0);
   metrics.SetInflight(0);
-  Dispatcher dispatcher(&pool, &metrics, o.limits, StderrLogSink());
-  GrpcService service(&dispatcher);
+  metrics.SetMemoryBudget(static_cast<double>(limits->memory_budget_mb << 20));
+  Dispatcher dispatcher(&pool, &metrics, *limits, StderrLogSink());
+  GrpcService service(&dispatcher, &metrics, o.grpc.max_streams);
+  UnknownMethods unknown_methods(&dispatcher);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int grpc_port = 0;
-  builder.AddListeningPort(o.grpc.host + ":" + std::to_string(o.grpc.port),
-                           GrpcServerCredentials(*tls), &grpc_port);
+  const std::string grpc_address = HostPort(o.grpc.host, o.grpc.port);
+  builder.AddListeningPort(grpc_address, GrpcServerCredentials(*tls), &grpc_port);
+  // No port sharing: a second server on a port in use must fail, not split
+  // the traffic with the first.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
+  builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, o.grpc.max_concurrent_streams);
+  // gRPC's own buffers and threads are bounded (the sync health and
+  // reflection services use threads; the cdr service runs on callbacks).
+  grpc::ResourceQuota quota("cdr-server");
+  quota.Resize(kGrpcBufferQuotaBytes);
+  quota.SetMaxThreads(8);
+  builder.SetResourceQuota(quota);
   // gRPC itself refuses (RESOURCE_EXHAUSTED) only beyond twice the cap, so that
   // a message over the cap gets the dispatcher's INVALID_ARGUMENT naming it.
   builder.SetMaxReceiveMessageSize(
       static_cast<int>(std::min<int64_t>(2LL * o.limits.max_message_bytes, INT32_MAX)));
   builder.RegisterService(&service);
+  builder.RegisterCallbackGenericService(&unknown_methods);
   std::unique_ptr<grpc::Server> grpc_server = builder.BuildAndStart();
   if (grpc_server == nullptr || grpc_port == 0) {
-    Say("cannot listen for gRPC on " + o.grpc.host + ":" + std::to_string(o.grpc.port));
-    return 1;
+    Say("cannot listen for gRPC on " + grpc_address + " (port in use, or no such address)");
+    return 2;
   }
   grpc::HealthCheckServiceInterface* health = grpc_server->GetHealthCheckService();
   health->SetServingStatus(true);
   health->SetServingStatus(kServiceName, true);
   Say("gRPC (cdr.v1.ConflictResolution, grpc.health.v1, reflection) listening on " +
-      o.grpc.host + ":" + std::to_string(grpc_port) + " (" + security + ")");
+      HostPort(o.grpc.host, grpc_port) + " (" + security + ")");
 
   int rest_port = -1;
   std::unique_ptr<RestGateway> rest;
@@ -120,8 +146,8 @@ int Run(int argc, char** argv) {
     }
     rest_port = *port;
     Say(std::string("REST (POST /v1/detect /v1/resolve, GET /healthz /readyz) listening on ") +
-        (o.tls.enabled() ? "https://" : "http://") + o.rest.host + ":" +
-        std::to_string(rest_port) + " (" + security + ")");
+        (o.tls.enabled() ? "https://" : "http://") + HostPort(o.rest.host, rest_port) + " (" +
+        security + ")");
   }
 
   int metrics_port = -1;
@@ -130,14 +156,17 @@ int Run(int argc, char** argv) {
     if (!port.ok()) {
       Say(std::string(port.status().message()));
       grpc_server->Shutdown();
-      return 1;
+      return 2;
     }
     metrics_port = *port;
-    Say("metrics listening on http://" + o.metrics.host + ":" + std::to_string(metrics_port) +
+    Say("metrics listening on http://" + HostPort(o.metrics.host, metrics_port) +
         "/metrics (plaintext)");
   }
   Say("ready: " + std::to_string(pool.workers()) + " workers, queue capacity " +
-      std::to_string(pool.queue_capacity()) + ", version " + CDR_VERSION);
+      std::to_string(pool.queue_capacity()) + ", memory budget " +
+      std::to_string(limits->memory_budget_mb) + " MiB (" +
+      std::to_string(limits->request_memory_mb) + " MiB a request, " +
+      std::to_string(limits->search_memory_mb) + " MiB a search), version " + CDR_VERSION);
   if (!o.port_file.empty() && !WritePortFile(o.port_file, grpc_port, rest_port, metrics_port)) {
     Say("cannot write --port-file " + o.port_file);
     grpc_server->Shutdown();
@@ -152,14 +181,29 @@ int Run(int argc, char** argv) {
   health->SetServingStatus(false);
   health->SetServingStatus(kServiceName, false);
   const absl::Time give_up = absl::Now() + o.grace_period;
+  // Whatever happens below, the process is gone 1 s after the grace period.
+  std::thread([give_up] {
+    absl::SleepFor(give_up + absl::Milliseconds(900) - absl::Now());
+    Say("stopped (forced: shutdown did not finish within the grace period + 0.9 s)");
+    std::_Exit(0);
+  }).detach();
   const bool idle = pool.WaitIdle(o.grace_period);
-  Say(idle ? "in-flight work finished" : "grace period over; cancelling what is left");
-  // Calls still open past the grace period are cancelled by gRPC.
-  grpc_server->Shutdown(absl::ToChronoTime(std::max(give_up, absl::Now() + absl::Milliseconds(200))));
+  if (!idle) {
+    Say("grace period over; cancelling what is left");
+    dispatcher.CancelAll();  // every stage of the engine stops within milliseconds
+    pool.WaitIdle(absl::Milliseconds(300));
+  } else {
+    Say("in-flight work finished");
+  }
+  // Calls still open (idle streams) are cancelled by gRPC.
+  grpc_server->Shutdown(absl::ToChronoTime(absl::Now() + absl::Milliseconds(100)));
   if (rest) rest->Stop();
   pool.Shutdown();
   Say("stopped");
-  return 0;
+  // Not returning: destroying the metrics endpoint blocks up to 2 s (civetweb
+  // polls), and nothing else is left to release.
+  std::fflush(stderr);
+  std::_Exit(0);
 }
 
 }  // namespace
@@ -171,6 +215,9 @@ int main(int argc, char** argv) {
   // every request; fixed, generous thresholds keep them on the heap for reuse.
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  // Few malloc arenas: each reserves 64 MiB of address space, which counts
+  // against an address-space limit (prlimit --as, RLIMIT_AS) as much as use.
+  mallopt(M_ARENA_MAX, 2);
   try {
     return cdr::server::Run(argc, argv);
   } catch (const std::exception& e) {

@@ -44,7 +44,8 @@ Metrics::Metrics(const std::string& version) : registry_(std::make_shared<promet
                      .Add({}, SecondsBuckets());
   search_depth_ = &prometheus::BuildHistogram()
                        .Name("cdr_search_depth")
-                       .Help("Search depth of answered resolutions (rank of the answer)")
+                       .Help("Search depth of RESOLVED answers: the rank of the answer in "
+                             "the search order")
                        .Register(r)
                        .Add({}, CountBuckets());
   pc_checks_ = &prometheus::BuildHistogram()
@@ -72,6 +73,21 @@ Metrics::Metrics(const std::string& version) : registry_(std::make_shared<promet
                   .Help("Worker threads running the numerics")
                   .Register(r)
                   .Add({});
+  memory_reserved_ = &prometheus::BuildGauge()
+                          .Name("cdr_memory_reserved_bytes")
+                          .Help("Memory admitted requests hold in the memory budget, bytes")
+                          .Register(r)
+                          .Add({});
+  memory_budget_ = &prometheus::BuildGauge()
+                        .Name("cdr_memory_budget_bytes")
+                        .Help("The memory budget admitted requests share, bytes")
+                        .Register(r)
+                        .Add({});
+  open_streams_ = &prometheus::BuildGauge()
+                       .Name("cdr_open_streams")
+                       .Help("ResolveStream calls open")
+                       .Register(r)
+                       .Add({});
   prometheus::BuildGauge()
       .Name("cdr_build_info")
       .Help("Build information; the value is always 1")
@@ -91,7 +107,9 @@ void Metrics::Record(const RequestRecord& rec) {
   if (rec.conflict) conflicts_->Increment();
   if (!rec.termination.empty()) {
     resolutions_->Add({{"termination", rec.termination}}).Increment();
-    search_depth_->Observe(static_cast<double>(rec.search_depth));
+    // Only an answer has a rank; NO_SAFE_MANEUVER's count of every path
+    // (up to 2^64) would swamp the histogram's sum.
+    if (rec.termination == "RESOLVED") search_depth_->Observe(static_cast<double>(rec.search_depth));
     pc_checks_->Observe(static_cast<double>(rec.pc_checks));
   }
 }
@@ -99,9 +117,19 @@ void Metrics::Record(const RequestRecord& rec) {
 void Metrics::SetQueueDepth(double n) { queue_depth_->Set(n); }
 void Metrics::SetInflight(double n) { inflight_->Set(n); }
 void Metrics::SetWorkers(double n) { workers_->Set(n); }
+void Metrics::SetMemoryReserved(double bytes) { memory_reserved_->Set(bytes); }
+void Metrics::SetMemoryBudget(double bytes) { memory_budget_->Set(bytes); }
+void Metrics::SetOpenStreams(double n) { open_streams_->Set(n); }
 
 absl::StatusOr<int> Metrics::Serve(const std::string& host, int port) {
   try {
+    // Debian's civetweb (behind prometheus-cpp's Exposer) is built without
+    // IPv6: say so rather than fail obscurely.
+    if (host.find(':') != std::string::npos)
+      return absl::InvalidArgumentError(
+          "metrics: cannot listen on " + host +
+          ": the metrics endpoint (civetweb) has no IPv6 support in this build; give "
+          "--metrics-host an IPv4 address (e.g. 127.0.0.1) or --metrics-port -1");
     exposer_ = std::make_unique<prometheus::Exposer>(host + ":" + std::to_string(port));
     exposer_->RegisterCollectable(registry_);
     const std::vector<int> ports = exposer_->GetListeningPorts();

@@ -44,10 +44,14 @@ class Metrics {
   void SetQueueDepth(double n);
   void SetInflight(double n);
   void SetWorkers(double n);
+  void SetMemoryReserved(double bytes);  // bytes admitted requests hold in the budget
+  void SetMemoryBudget(double bytes);    // the budget's capacity
+  void SetOpenStreams(double n);         // ResolveStream calls open
 
   // Serves /metrics on host:port (0 = ephemeral) until destruction (which may
   // block ~2 s: civetweb's poll interval). Returns the bound port.
-  // Errors: kUnavailable when the port cannot be bound.
+  // Errors: kUnavailable when the port cannot be bound; kInvalidArgument for
+  // an IPv6 host (civetweb, as packaged, has no IPv6).
   absl::StatusOr<int> Serve(const std::string& host, int port);
 
  private:
@@ -63,6 +67,9 @@ class Metrics {
   prometheus::Gauge* queue_depth_;
   prometheus::Gauge* inflight_;
   prometheus::Gauge* workers_;
+  prometheus::Gauge* memory_reserved_;
+  prometheus::Gauge* memory_budget_;
+  prometheus::Gauge* open_streams_;
 };
 
 }  // namespace cdr::server

@@ -1,11 +1,14 @@
 #include "server/options.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <functional>
 #include <limits>
 #include <sstream>
 
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "core/random/standard_draws.h"
 
 namespace cdr::server {
 namespace {
@@ -32,6 +35,22 @@ bool SetU64(const std::string& v, uint64_t& out) {
   return true;
 }
 
+bool SetMb(const std::string& v, uint64_t& out) {
+  uint64_t x = 0;
+  if (!absl::SimpleAtoi(v, &x) || x == 0 || x > (uint64_t{1} << 30)) return false;
+  out = x;
+  return true;
+}
+
+// A bind address: "::1" and "[::1]" both give "::1".
+bool SetHost(const std::string& v, std::string& out) {
+  std::string h = v;
+  if (h.size() >= 2 && h.front() == '[' && h.back() == ']') h = h.substr(1, h.size() - 2);
+  if (h.empty() || h.find_first_of("[]/ ") != std::string::npos) return false;
+  out = h;
+  return true;
+}
+
 bool SetSeconds(const std::string& v, absl::Duration& out) {
   double s = 0;
   if (!absl::SimpleAtod(v, &s) || !(s >= 0) || s > 1e9) return false;
@@ -50,10 +69,11 @@ std::string Str(absl::Duration d) {
 const std::vector<Flag>& Flags() {
   static const ServerOptions d;
   static const auto* flags = new std::vector<Flag>{
-      {"host", "CDR_HOST", d.grpc.host, "bind address of every port (container: 0.0.0.0)",
+      {"host", "CDR_HOST", d.grpc.host,
+       "bind address of every port (container: 0.0.0.0; IPv6 as ::1 or [::1])",
        [](const std::string& v, ServerOptions& o) {
-         if (v.empty()) return false;
-         o.grpc.host = o.rest.host = o.metrics.host = v;
+         if (!SetHost(v, o.grpc.host)) return false;
+         o.rest.host = o.metrics.host = o.grpc.host;
          return true;
        }},
       {"grpc-port", "CDR_GRPC_PORT", Str(d.grpc.port), "gRPC port (0 = ephemeral)",
@@ -73,11 +93,7 @@ const std::vector<Flag>& Flags() {
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.metrics.port, -1); }},
       {"metrics-host", "CDR_METRICS_HOST", "",
        "bind address of the (always plaintext) metrics port; default: --host",
-       [](const std::string& v, ServerOptions& o) {
-         if (v.empty()) return false;
-         o.metrics.host = v;
-         return true;
-       }},
+       [](const std::string& v, ServerOptions& o) { return SetHost(v, o.metrics.host); }},
       {"tls-cert", "CDR_TLS_CERT", d.tls.cert_file,
        "PEM server certificate chain: TLS on the gRPC and REST ports (with --tls-key)",
        [](const std::string& v, ServerOptions& o) {
@@ -141,6 +157,30 @@ const std::vector<Flag>& Flags() {
        [](const std::string& v, ServerOptions& o) {
          return SetInt(v, o.limits.max_message_bytes, 1024);
        }},
+      {"memory-budget-mb", "CDR_MEMORY_BUDGET_MB", Str(d.limits.memory_budget_mb),
+       "MiB that admitted requests may allocate together (searches of the workers included); "
+       "over it: RESOURCE_EXHAUSTED",
+       [](const std::string& v, ServerOptions& o) {
+         return SetMb(v, o.limits.memory_budget_mb);
+       }},
+      {"request-memory-mb", "CDR_REQUEST_MEMORY_MB", Str(d.limits.request_memory_mb),
+       "MiB one request may need (estimated before it runs); over it: INVALID_ARGUMENT",
+       [](const std::string& v, ServerOptions& o) {
+         return SetMb(v, o.limits.request_memory_mb);
+       }},
+      {"search-memory-mb", "CDR_SEARCH_MEMORY_MB", Str(d.limits.search_memory_mb),
+       "MiB of one search's prefix tree; over it the search stops (LIMIT_REACHED, NODES)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetMb(v, o.limits.search_memory_mb);
+       }},
+      {"max-streams", "CDR_MAX_STREAMS", Str(d.grpc.max_streams),
+       "open ResolveStream calls, server-wide; beyond: RESOURCE_EXHAUSTED",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.grpc.max_streams, 1); }},
+      {"max-concurrent-streams", "CDR_MAX_CONCURRENT_STREAMS", Str(d.grpc.max_concurrent_streams),
+       "gRPC calls at once per HTTP/2 connection",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.grpc.max_concurrent_streams, 1);
+       }},
       {"port-file", "CDR_PORT_FILE", d.port_file,
        "write \"grpc=P rest=P metrics=P\" lines here once listening",
        [](const std::string& v, ServerOptions& o) {
@@ -164,7 +204,39 @@ ResolverOptions BaseResolverOptions(const LimitOptions& limits) {
   base.caps = limits.caps;
   base.max_samples = limits.max_samples;
   base.limits.max_search_depth = limits.max_search_depth;
+  base.limits.max_memory_bytes = limits.search_memory_mb << 20;
   return base;
+}
+
+absl::StatusOr<LimitOptions> EffectiveLimits(const LimitOptions& limits, int workers) {
+  LimitOptions out = limits;
+  if (out.request_memory_mb > out.memory_budget_mb)
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--request-memory-mb ", out.request_memory_mb, " is over --memory-budget-mb ",
+        out.memory_budget_mb));
+  if (out.search_memory_mb >= out.request_memory_mb)
+    return absl::InvalidArgumentError(absl::StrCat(
+        "--search-memory-mb ", out.search_memory_mb, " must be below --request-memory-mb ",
+        out.request_memory_mb, " (a search is part of its request)"));
+  if (workers > 1) {
+    const uint64_t most = (out.memory_budget_mb - out.request_memory_mb) / (workers - 1);
+    if (most < 1)
+      return absl::InvalidArgumentError(absl::StrCat(
+          "--memory-budget-mb ", out.memory_budget_mb, " leaves no search memory for ", workers,
+          " workers beside --request-memory-mb ", out.request_memory_mb));
+    out.search_memory_mb = std::min(out.search_memory_mb, most);
+  }
+  return out;
+}
+
+uint64_t WorstCaseMemoryBytes(const ServerOptions& options) {
+  return (options.limits.memory_budget_mb << 20) + kStandardDrawsCacheBytes +
+         kGrpcBufferQuotaBytes + kServerBaselineBytes;
+}
+
+std::string HostPort(const std::string& host, int port) {
+  const bool v6 = host.find(':') != std::string::npos;
+  return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
 }
 
 absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {

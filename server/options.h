@@ -18,6 +18,12 @@ namespace cdr::server {
 struct GrpcOptions {
   std::string host = "127.0.0.1";  // bind address; the container sets 0.0.0.0
   int port = 50051;                // 0 = an ephemeral port (reported at startup)
+  // Open ResolveStream calls, server-wide; one more is refused at once with
+  // RESOURCE_EXHAUSTED. An idle stream holds no thread, only its buffers.
+  int max_streams = 1000;
+  // Concurrent calls per HTTP/2 connection (GRPC_ARG_MAX_CONCURRENT_STREAMS);
+  // a client opening more waits for one to end.
+  int max_concurrent_streams = 100;
 };
 
 struct RestOptions {
@@ -64,6 +70,20 @@ struct LimitOptions {
   int max_message_bytes = 4 << 20;
   // Deadline applied when the caller sets none; zero = no default deadline.
   absl::Duration default_timeout = absl::Seconds(30);
+  // Memory, in MiB (request costs: core/resolver/request_cost.h). The process
+  // budget is what every admitted request may allocate together: each worker
+  // holds search_memory_mb for its search, the rest is shared by the admitted
+  // requests' data and predictions, reserved at admission (over it:
+  // RESOURCE_EXHAUSTED at once) and released when the job ends. One request
+  // may need at most request_memory_mb (over it: INVALID_ARGUMENT naming the
+  // fields). The defaults fit a 1 GiB container with 2 workers
+  // (WorstCaseMemoryBytes).
+  uint64_t memory_budget_mb = 640;
+  uint64_t request_memory_mb = 320;
+  // A search stops (LIMIT_REACHED, stop reason NODES) once its prefix tree
+  // and cached states hold this much. Lowered at startup when the workers'
+  // searches would not leave request_memory_mb of the budget (EffectiveLimits).
+  uint64_t search_memory_mb = 128;
 };
 
 struct ServerOptions {
@@ -77,9 +97,30 @@ struct ServerOptions {
   std::string port_file;  // written once every port is listening: "grpc=P\nrest=P\nmetrics=P\n"
 };
 
-// The engine options every request starts from: caps, max_samples and the
-// search-depth limit from `limits` (deadline and cancellation are per call).
+// The engine options every request starts from: caps, max_samples, the
+// search-depth and search-memory limits from `limits` (deadline and
+// cancellation are per call).
 ResolverOptions BaseResolverOptions(const LimitOptions& limits);
+
+// `limits` with search_memory_mb lowered, if needed, so that `workers`
+// searches leave request_memory_mb - search_memory_mb of the budget to share:
+// at most (memory_budget_mb - request_memory_mb) / (workers - 1).
+// Errors: kInvalidArgument naming the flags when request_memory_mb exceeds
+// memory_budget_mb, search_memory_mb is not below request_memory_mb, or less
+// than 1 MiB per search would be left.
+absl::StatusOr<LimitOptions> EffectiveLimits(const LimitOptions& limits, int workers);
+
+// Memory the server process may use at most with `options` (after
+// EffectiveLimits): the memory budget, the process-wide draws cache, gRPC's
+// buffer quota (kGrpcBufferQuotaBytes) and a fixed baseline (code, threads,
+// allocator), kServerBaselineBytes. Container memory limits must be above it.
+inline constexpr uint64_t kGrpcBufferQuotaBytes = uint64_t{128} << 20;
+inline constexpr uint64_t kServerBaselineBytes = uint64_t{64} << 20;
+uint64_t WorstCaseMemoryBytes(const ServerOptions& options);
+
+// "host:port", with the host in brackets when it is an IPv6 address
+// ("[::1]:50051"). Hosts are kept without brackets ("--host [::1]" = "::1").
+std::string HostPort(const std::string& host, int port);
 
 struct ParsedFlags {
   ServerOptions options;

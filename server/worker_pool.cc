@@ -23,17 +23,22 @@ WorkerPool::~WorkerPool() {
   for (std::thread& t : threads_) t.join();
 }
 
-absl::Status WorkerPool::TrySubmit(Job job) {
+absl::Status WorkerPool::TrySubmit(Job job, Job deliver) {
   {
     std::lock_guard<std::mutex> lock(mu_);
     if (stopping_) return absl::UnavailableError("server is shutting down");
     if (queue_.size() >= static_cast<size_t>(capacity_) + idle_)
       return absl::ResourceExhaustedError("work queue full (" + std::to_string(capacity_) +
                                           " waiting, every worker busy)");
-    queue_.push_back(std::move(job));
+    queue_.push_back({std::move(job), std::move(deliver)});
   }
   work_cv_.notify_one();
   return absl::OkStatus();
+}
+
+bool WorkerPool::WouldAccept() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return !stopping_ && queue_.size() < static_cast<size_t>(capacity_) + idle_;
 }
 
 bool WorkerPool::WaitIdle(absl::Duration timeout) {
@@ -62,21 +67,30 @@ size_t WorkerPool::running() const {
 
 void WorkerPool::WorkerLoop() {
   std::unique_lock<std::mutex> lock(mu_);
+  ++idle_;
   for (;;) {
-    ++idle_;
     idle_cv_.notify_all();
     work_cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
-    --idle_;
-    if (queue_.empty()) return;  // stopping and nothing left to run
-    Job job = std::move(queue_.front());
+    if (queue_.empty()) {  // stopping and nothing left to run
+      --idle_;
+      return;
+    }
+    Entry e = std::move(queue_.front());
     queue_.pop_front();
+    --idle_;
     ++running_;
     lock.unlock();
-    job();
-    job = nullptr;  // release captures outside the lock
+    e.job();
+    e.job = nullptr;  // release captures outside the lock
     lock.lock();
     --running_;
-    idle_cv_.notify_all();
+    ++idle_;  // idle before the caller hears of the result
+    if (e.deliver) {
+      lock.unlock();
+      e.deliver();
+      e.deliver = nullptr;
+      lock.lock();
+    }
   }
 }
 

@@ -35,9 +35,16 @@ class WorkerPool {
 
   // Queues `job` unless that would leave more than queue_capacity jobs waiting
   // with no idle worker to take them. Jobs start in submission order. Never
-  // blocks. A job must not throw.
+  // blocks. A job must not throw. `deliver` (may be empty) runs on the same
+  // worker right after `job`, once the worker already counts as idle: hand
+  // the job's result to its caller there, so that a caller who submits again
+  // as soon as it has the result finds the worker idle (keep it short).
   // Errors: kResourceExhausted when the queue is full; kUnavailable after Shutdown().
-  absl::Status TrySubmit(Job job);
+  absl::Status TrySubmit(Job job, Job deliver = nullptr);
+
+  // False when TrySubmit would now refuse (full queue, or shut down): a cheap
+  // check before a caller prepares a job. Advisory: TrySubmit decides.
+  bool WouldAccept() const;
 
   // Waits until no job is queued or running, or `timeout` passes.
   // Returns true when idle.
@@ -58,7 +65,10 @@ class WorkerPool {
   mutable std::mutex mu_;
   std::condition_variable work_cv_;  // a job or shutdown arrived
   std::condition_variable idle_cv_;  // a job finished
-  std::deque<Job> queue_;
+  struct Entry {
+    Job job, deliver;
+  };
+  std::deque<Entry> queue_;
   size_t idle_ = 0;
   size_t running_ = 0;
   bool stopping_ = false;

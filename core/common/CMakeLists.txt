@@ -1,3 +1,3 @@
 cdr_cc_library(NAME common
-  HDRS status_macros.h linalg.h chunked_vector.h
-  DEPS absl::status absl::statusor Eigen3::Eigen)
+  HDRS status_macros.h linalg.h chunked_vector.h interrupt.h format.h
+  DEPS absl::status absl::statusor absl::time Eigen3::Eigen)

@@ -31,7 +31,8 @@ void Allocate(SampleCloud* cloud, int samples, int steps) {
 }  // namespace
 
 absl::StatusOr<SampleCloud> SampleTrajectories(const Intruder& intruder, double step_s,
-                                               int horizon, const StandardDraws& draws) {
+                                               int horizon, const StandardDraws& draws,
+                                               const Interrupt& stop) {
   const int m = static_cast<int>(intruder.modes.size());
   if (intruder.filter.empty() || m == 0 || draws.steps < horizon)
     return absl::InvalidArgumentError("intruder has no filter components or modes");
@@ -59,6 +60,9 @@ absl::StatusOr<SampleCloud> SampleTrajectories(const Intruder& intruder, double 
   const int samples = draws.samples;
   Allocate(&cloud, samples, horizon);
   for (int r = 0; r < samples; ++r) {
+    if ((r & 1023) == 0) {
+      if (absl::Status s = stop.Check("intruder sampling"); !s.ok()) return s;
+    }
     const int c = Choose(component_cdf, draws.initial_uniform[r]);  // eq. 8
     Vector5d z0;
     for (int k = 0; k < kStateDim; ++k) z0[k] = draws.initial_normal[k][r];
@@ -80,12 +84,12 @@ absl::StatusOr<SampleCloud> SampleTrajectories(const Intruder& intruder, double 
 }
 
 SampleCloud SampleMixtures(const std::vector<PredictedMixture>& mixtures,
-                           const StandardDraws& draws) {
+                           const StandardDraws& draws, const Interrupt& stop) {
   SampleCloud cloud;
   const int steps = static_cast<int>(mixtures.size());
   const int samples = draws.samples;
   Allocate(&cloud, samples, steps);
-  for (int n = 1; n <= steps; ++n) {
+  for (int n = 1; n <= steps && !stop.Stopped(); ++n) {
     const PredictedMixture& mix = mixtures[n - 1];
     std::vector<double> cdf;
     std::vector<Vector3d> means;
@@ -112,13 +116,16 @@ SampleCloud SampleMixtures(const std::vector<PredictedMixture>& mixtures,
 }
 
 absl::StatusOr<SampleCloud> SampleIntruder(const Intruder& intruder, double step_s,
-                                           int horizon, const StandardDraws& draws) {
+                                           int horizon, const StandardDraws& draws,
+                                           const Interrupt& stop) {
   if (!intruder.predicted.empty()) {
     auto mixtures = PredictMixture(intruder, step_s, horizon);
     if (!mixtures.ok()) return mixtures.status();
-    return SampleMixtures(*mixtures, draws);
+    SampleCloud cloud = SampleMixtures(*mixtures, draws, stop);
+    if (absl::Status s = stop.Check("intruder sampling"); !s.ok()) return s;
+    return cloud;
   }
-  return SampleTrajectories(intruder, step_s, horizon, draws);
+  return SampleTrajectories(intruder, step_s, horizon, draws, stop);
 }
 
 }  // namespace cdr

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/common/interrupt.h"
 #include "core/model/encounter.h"
 #include "core/prediction/mixture_prediction.h"
 #include "core/random/standard_draws.h"
@@ -33,17 +34,23 @@ struct SampleCloud {
   }
 };
 
+// Every sampler polls `stop` (every 1024 samples, or every step) and returns
+// its status (kCancelled / kDeadlineExceeded) once it fires.
+
 // REQUIRES: draws.steps >= horizon; the intruder is valid (core/validation).
 absl::StatusOr<SampleCloud> SampleTrajectories(const Intruder& intruder, double step_s,
-                                               int horizon, const StandardDraws& draws);
+                                               int horizon, const StandardDraws& draws,
+                                               const Interrupt& stop = {});
 
 // The horizon is mixtures.size(). REQUIRES: draws.steps >= mixtures.size().
+// When `stop` fires the remaining steps are left zero: check `stop` after.
 SampleCloud SampleMixtures(const std::vector<PredictedMixture>& mixtures,
-                           const StandardDraws& draws);
+                           const StandardDraws& draws, const Interrupt& stop = {});
 
 // SampleMixtures on Intruder::predicted when given, else SampleTrajectories.
 absl::StatusOr<SampleCloud> SampleIntruder(const Intruder& intruder, double step_s,
-                                           int horizon, const StandardDraws& draws);
+                                           int horizon, const StandardDraws& draws,
+                                           const Interrupt& stop = {});
 
 }  // namespace cdr
 

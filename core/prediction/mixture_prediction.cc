@@ -10,7 +10,7 @@ namespace cdr {
 
 absl::StatusOr<std::vector<PredictedMixture>> PredictMixture(
     const Intruder& intruder, double step_s, int horizon,
-    const MixturePredictionOptions& options) {
+    const MixturePredictionOptions& options, const Interrupt& stop) {
   std::vector<PredictedMixture> out;
   if (!intruder.predicted.empty()) {
     if (static_cast<int>(intruder.predicted.size()) < horizon) {
@@ -39,9 +39,14 @@ absl::StatusOr<std::vector<PredictedMixture>> PredictMixture(
   }
   double discarded = 0.0;
   for (int n = 1; n <= horizon; ++n) {
+    if (absl::Status s = stop.Check("mixture prediction"); !s.ok()) return s;
     std::vector<MixtureComponent> next;
     next.reserve(current.size() * m);
+    std::size_t done = 0;
     for (const MixtureComponent& c : current) {
+      if ((++done & 1023) == 0) {
+        if (absl::Status s = stop.Check("mixture prediction"); !s.ok()) return s;
+      }
       for (int j = 0; j < m; ++j) {
         const double w = c.weight * intruder.transition_probabilities[c.mode * m + j];  // eq. 12
         if (w <= 0.0) continue;

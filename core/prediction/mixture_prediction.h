@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/common/interrupt.h"
 #include "core/model/encounter.h"
 
 namespace cdr {
@@ -41,10 +42,11 @@ struct MixturePredictionOptions {
 // intruder given by its filter density (eq. 8). An intruder given directly as
 // per-step mixtures (Intruder::predicted) is returned as given.
 // Errors: kInvalidArgument for a malformed intruder (no modes, bad matrix
-// size, a mode index out of range, fewer predicted steps than the horizon).
+// size, a mode index out of range, fewer predicted steps than the horizon);
+// kCancelled / kDeadlineExceeded once `stop` fires (polled every step).
 absl::StatusOr<std::vector<PredictedMixture>> PredictMixture(
     const Intruder& intruder, double step_s, int horizon,
-    const MixturePredictionOptions& options = {});
+    const MixturePredictionOptions& options = {}, const Interrupt& stop = {});
 
 }  // namespace cdr
 

@@ -20,7 +20,8 @@ OwnshipPosition OwnshipPositionOf(const Gaussian& state) {
 absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Create(
     const std::vector<SampleCloud>& clouds,
     const std::vector<std::shared_ptr<const StandardDraws>>& ownship_draws,
-    const ProtectedZone& zone, int steps, const MonteCarloPcOptions& options) {
+    const ProtectedZone& zone, int steps, const MonteCarloPcOptions& options,
+    const Interrupt& stop) {
   if (clouds.size() != ownship_draws.size())
     return absl::InvalidArgumentError("one ownship draw set per intruder is needed");
   if (!(zone.horizontal_m > 0) || !(zone.vertical_m > 0))
@@ -57,6 +58,7 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
         draws.steps < steps)
       return absl::InvalidArgumentError(absl::StrCat("intruder ", b, ": sample sizes differ"));
     for (int n = 1; n <= steps; ++n) {
+      if (absl::Status s = stop.Check("Monte Carlo PC set-up"); !s.ok()) return s;
       Block block;
       block.offset = (static_cast<std::size_t>(b) * steps + (n - 1)) * e->padded_;
       Vector3d sum = Vector3d::Zero();

@@ -34,11 +34,13 @@ class MonteCarloPcEstimator final : public PcEstimator {
  public:
   // `clouds[b]` are intruder b's samples, `ownship_draws[b]` the draws whose
   // ownship_normal arrays serve intruder b. All clouds share R and cover at
-  // least `steps` steps.
+  // least `steps` steps. Polls `stop` per (intruder, step): its status once
+  // it fires.
   static absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> Create(
       const std::vector<SampleCloud>& clouds,
       const std::vector<std::shared_ptr<const StandardDraws>>& ownship_draws,
-      const ProtectedZone& zone, int steps, const MonteCarloPcOptions& options);
+      const ProtectedZone& zone, int steps, const MonteCarloPcOptions& options,
+      const Interrupt& stop = {});
 
   int num_intruders() const override { return num_intruders_; }
   int num_steps() const override { return steps_; }

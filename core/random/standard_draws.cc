@@ -9,7 +9,8 @@
 namespace cdr {
 
 std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
-                                                    int samples, int steps) {
+                                                    int samples, int steps,
+                                                    const Interrupt& stop) {
   auto d = std::make_unique<StandardDraws>();
   d->samples = samples;
   d->steps = steps;
@@ -25,6 +26,7 @@ std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
     for (auto& v : d->initial_normal) v[r] = static_cast<float>(rng.Normal());
   }
   for (int n = 1; n <= steps; ++n) {
+    if (stop.Stopped()) return nullptr;
     for (int r = 0; r < samples; ++r) {
       const std::size_t i = d->Index(n, r);
       CounterRng step(seed, RandomStream::kIntruderStep, intruder, n, r);
@@ -39,16 +41,12 @@ std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
 
 namespace {
 
-constexpr std::size_t kCacheBytes = std::size_t{64} << 20;
-
-std::size_t BytesOf(int samples, int steps) {
-  return sizeof(float) * static_cast<std::size_t>(samples) * (6 + 7 * steps);
-}
+constexpr std::size_t kCacheBytes = kStandardDrawsCacheBytes;
 
 class DrawCache {
  public:
   std::shared_ptr<const StandardDraws> Get(uint64_t seed, int intruder, int samples,
-                                           int steps) {
+                                           int steps, const Interrupt& stop) {
     const Key key{seed, intruder, samples, steps};
     {
       std::lock_guard<std::mutex> lock(mu_);
@@ -60,8 +58,9 @@ class DrawCache {
       }
     }
     std::shared_ptr<const StandardDraws> draws =
-        ComputeStandardDraws(seed, intruder, samples, steps);
-    const std::size_t bytes = BytesOf(samples, steps);
+        ComputeStandardDraws(seed, intruder, samples, steps, stop);
+    if (draws == nullptr) return nullptr;  // stopped: nothing to keep
+    const std::size_t bytes = StandardDrawsBytes(samples, steps);
     if (bytes > kCacheBytes / 4) return draws;  // too big to be worth keeping
     std::lock_guard<std::mutex> lock(mu_);
     entries_.push_front({key, draws, bytes});
@@ -87,10 +86,15 @@ class DrawCache {
 
 }  // namespace
 
+std::size_t StandardDrawsBytes(int samples, int steps) {
+  return sizeof(float) * static_cast<std::size_t>(samples) * (6 + 7 * steps);
+}
+
 std::shared_ptr<const StandardDraws> GetStandardDraws(uint64_t seed, int intruder,
-                                                      int samples, int steps) {
+                                                      int samples, int steps,
+                                                      const Interrupt& stop) {
   static DrawCache* cache = new DrawCache();  // never destroyed: safe at exit
-  return cache->Get(seed, intruder, samples, steps);
+  return cache->Get(seed, intruder, samples, steps, stop);
 }
 
 }  // namespace cdr

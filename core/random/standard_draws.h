@@ -12,6 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include "core/common/interrupt.h"
+
 namespace cdr {
 
 // Layout: arrays are sample-major within a step: element [(n - 1) * R + r]
@@ -38,14 +40,23 @@ struct StandardDraws {
   }
 };
 
-// Computes the draws (no cache).
+// Computes the draws (no cache); null when `stop` fires first (polled every
+// step).
 std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
-                                                    int samples, int steps);
+                                                    int samples, int steps,
+                                                    const Interrupt& stop = {});
 
-// The draws from the process-wide cache (thread-safe; bounded to ~64 MiB,
-// least recently used evicted). Equal to ComputeStandardDraws(...).
+// The draws from the process-wide cache (thread-safe; bounded to
+// kStandardDrawsCacheBytes, least recently used evicted). Equal to
+// ComputeStandardDraws(...), null when `stop` fires before they are computed.
 std::shared_ptr<const StandardDraws> GetStandardDraws(uint64_t seed, int intruder,
-                                                      int samples, int steps);
+                                                      int samples, int steps,
+                                                      const Interrupt& stop = {});
+
+// Bytes of one StandardDraws of R samples and N steps, and the most the
+// process-wide cache keeps (entries over a quarter of it are never kept).
+std::size_t StandardDrawsBytes(int samples, int steps);
+inline constexpr std::size_t kStandardDrawsCacheBytes = std::size_t{64} << 20;
 
 }  // namespace cdr
 

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/format.h"
 
 namespace cdr {
 namespace {
@@ -29,20 +30,21 @@ absl::Status ValidateAlertOptions(const AlertOptions& options, const std::string
     const AlertThreshold& t = *levels[k].threshold;
     if (!std::isfinite(t.min_pc) || t.min_pc <= 0 || t.min_pc > 1)
       return absl::InvalidArgumentError(
-          absl::StrCat(p, ".min_pc: ", t.min_pc, " is not in (0, 1]"));
+          absl::StrCat(p, ".min_pc: ", ExactNumber(t.min_pc), " is not in (0, 1]"));
     if (!std::isfinite(t.max_time_s) || t.max_time_s <= 0)
       return absl::InvalidArgumentError(
-          absl::StrCat(p, ".max_time_s: ", t.max_time_s, " must be finite and > 0"));
+          absl::StrCat(p, ".max_time_s: ", ExactNumber(t.max_time_s), " must be finite and > 0"));
     if (k == 0) continue;
     const AlertThreshold& lower = *levels[k - 1].threshold;
     if (t.min_pc < lower.min_pc)
       return absl::InvalidArgumentError(absl::StrCat(
-          p, ".min_pc: ", t.min_pc, " is below ", levels[k - 1].name, ".min_pc ", lower.min_pc,
+          p, ".min_pc: ", ExactNumber(t.min_pc), " is below ", levels[k - 1].name, ".min_pc ",
+          ExactNumber(lower.min_pc),
           " (levels must be ordered: preventive <= corrective <= warning)"));
     if (t.max_time_s > lower.max_time_s)
       return absl::InvalidArgumentError(absl::StrCat(
-          p, ".max_time_s: ", t.max_time_s, " is above ", levels[k - 1].name, ".max_time_s ",
-          lower.max_time_s, " (levels must be ordered: preventive >= corrective >= warning)"));
+          p, ".max_time_s: ", ExactNumber(t.max_time_s), " is above ", levels[k - 1].name,
+          ".max_time_s ", ExactNumber(lower.max_time_s), " (levels must be ordered: preventive >= corrective >= warning)"));
   }
   return absl::OkStatus();
 }

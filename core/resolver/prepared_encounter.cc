@@ -10,6 +10,15 @@
 #include "core/random/standard_draws.h"
 
 namespace cdr {
+namespace {
+
+// A stop (cancellation, deadline) is passed through as is, not as bad input.
+bool IsStop(const absl::Status& s) {
+  return s.code() == absl::StatusCode::kCancelled ||
+         s.code() == absl::StatusCode::kDeadlineExceeded;
+}
+
+}  // namespace
 
 absl::Status ValidateOptions(const ResolverOptions& o) {
   if (o.samples < 1 || o.samples > o.max_samples)
@@ -33,6 +42,8 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
                                                             const ResolverOptions& options) {
   CDR_RETURN_IF_ERROR(ValidateOptions(options));
   CDR_RETURN_IF_ERROR(ValidateEncounter(encounter, options.caps));
+  // The search's deadline and cancel flag also stop the preparation.
+  const Interrupt stop{options.limits.deadline, options.limits.cancelled};
   PreparedEncounter p;
   p.encounter_ = std::make_shared<const Encounter>(encounter);
   const Ownship& own = encounter.ownship;
@@ -57,7 +68,8 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
         1, options.exact_max_components /
                (static_cast<std::size_t>(n) * std::max<std::size_t>(1, encounter.intruders.size())));
     for (size_t b = 0; b < encounter.intruders.size(); ++b) {
-      auto mixture = PredictMixture(encounter.intruders[b], encounter.step_s, n, prune);
+      auto mixture = PredictMixture(encounter.intruders[b], encounter.step_s, n, prune, stop);
+      if (IsStop(mixture.status())) return mixture.status();
       if (!mixture.ok())
         return absl::InvalidArgumentError(
             absl::StrCat("encounter.intruders[", b, "]: ", mixture.status().message()));
@@ -74,8 +86,11 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
   }
   std::vector<std::shared_ptr<const StandardDraws>> draws;
   for (size_t b = 0; b < encounter.intruders.size(); ++b) {
-    draws.push_back(GetStandardDraws(options.seed, static_cast<int>(b), options.samples, n));
-    auto cloud = SampleIntruder(encounter.intruders[b], encounter.step_s, n, *draws.back());
+    draws.push_back(
+        GetStandardDraws(options.seed, static_cast<int>(b), options.samples, n, stop));
+    if (draws.back() == nullptr) return stop.Check("random draws");
+    auto cloud = SampleIntruder(encounter.intruders[b], encounter.step_s, n, *draws.back(), stop);
+    if (IsStop(cloud.status())) return cloud.status();
     if (!cloud.ok())
       return absl::InvalidArgumentError(
           absl::StrCat("encounter.intruders[", b, "]: ", cloud.status().message()));
@@ -86,7 +101,7 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
   if (options.pc_method == PcMethod::kMonteCarloConfidence)
     mc.confidence_level = options.confidence_level;
   CDR_ASSIGN_OR_RETURN(auto estimator,
-                       MonteCarloPcEstimator::Create(*clouds, draws, encounter.zone, n, mc));
+                       MonteCarloPcEstimator::Create(*clouds, draws, encounter.zone, n, mc, stop));
   p.pc_ = std::move(estimator);
   p.clouds_ = std::move(clouds);
   return p;

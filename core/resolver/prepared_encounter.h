@@ -105,6 +105,10 @@ struct PlanEvaluation {
 
 class PreparedEncounter {
  public:
+  // Errors: kInvalidArgument for a malformed encounter or options;
+  // kCancelled / kDeadlineExceeded when options.limits' cancel flag or
+  // deadline stops the preparation (polled every few thousand samples or
+  // mixture components, so it returns within milliseconds of the stop).
   static absl::StatusOr<PreparedEncounter> Create(const Encounter& encounter,
                                                   const ResolverOptions& options);
 

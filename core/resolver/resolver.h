@@ -68,14 +68,17 @@ struct Resolution {
 };
 
 // Detects a conflict on the ownship's current plan.
-// Errors: kInvalidArgument for a malformed encounter or options.
+// Errors: kInvalidArgument for a malformed encounter or options;
+// kCancelled / kDeadlineExceeded when options.limits stops the preparation.
 absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
                                        const ResolverOptions& options);
 
 // Finds the cheapest ownship mode sequence whose predicted PC stays below
 // `options.pc_threshold` for every intruder and step (paper eqs. 15-16).
 // Same encounter and options => identical Resolution (timing aside).
-// Errors: kInvalidArgument for a malformed encounter. "No conflict", "no
+// Errors: kInvalidArgument for a malformed encounter; kCancelled /
+// kDeadlineExceeded when options.limits stops the preparation (a search they
+// stop ends kLimitReached instead, with the least-risk candidate). "No conflict", "no
 // safe maneuver" and "limit reached" are outcomes in Resolution::termination,
 // not errors.
 absl::StatusOr<Resolution> Resolve(const Encounter& encounter, const ResolverOptions& options);

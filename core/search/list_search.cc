@@ -32,7 +32,7 @@ SearchResult ListSearch(const SearchProblem& p, const SearchLimits& l, bool cslv
       stop = StopReason::kSearchDepth;
       break;
     }
-    if (checker.LimitReached(tree.num_nodes())) {
+    if (checker.LimitReached(tree.num_nodes(), tree.MemoryBytes())) {
       stop = checker.stop_reason();
       break;
     }

@@ -27,7 +27,7 @@ ManeuverOptionsResult SearchManeuverOptions(const SearchProblem& p, const Search
   bool exhausted = false;
   Cost last_f = 0;  // f of the last popped prefix: every path cheaper is decided
   while (unsettled > 0) {
-    if (checker.LimitReached(tree.num_nodes())) break;
+    if (checker.LimitReached(tree.num_nodes(), tree.MemoryBytes())) break;
     const auto popped = tree.Pop();
     if (!popped) {
       exhausted = true;

@@ -43,17 +43,30 @@ struct SearchLimits {
   uint64_t max_search_depth = std::numeric_limits<uint64_t>::max();
   // Most PC checks (all algorithms).
   uint64_t max_pc_checks = std::numeric_limits<uint64_t>::max();
-  // Most prefix-tree nodes held (bounds memory of every tree-based algorithm).
-  uint64_t max_nodes = 50'000'000;
+  // Most prefix-tree nodes held (no count limit by default: max_memory_bytes
+  // bounds the tree).
+  uint64_t max_nodes = std::numeric_limits<uint64_t>::max();
+  // Most bytes the search holds — prefix tree, frontier and the cached ownship
+  // states (SearchMemoryBytes) — checked before each step; over it the search
+  // stops kNodes. One node costs kSearchBytesPerNode (36 B), plus
+  // kSearchBytesPerCachedState (336 B) once checked; 31 modes at N = 10 fill 128 MiB in ~1 s.
+  uint64_t max_memory_bytes = uint64_t{128} << 20;
   // Stop when this time passes (absl::InfiniteFuture() = never).
   absl::Time deadline = absl::InfiniteFuture();
   // Stop when this becomes true (may be null).
   const std::atomic<bool>* cancelled = nullptr;
 };
 
+// Bytes per prefix-tree node (node and queue entry), and per node whose
+// ownship state is cached (a node the search popped and checked) on top.
+extern const std::size_t kSearchBytesPerNode;
+inline constexpr std::size_t kSearchBytesPerCachedState = sizeof(Gaussian) + sizeof(OwnshipPosition);
+
 struct SearchStats {
   // Rank of the answer in the search order; NO_SAFE_MANEUVER: the number of
-  // paths (all rejected); LIMIT_REACHED: paths decided before the stop.
+  // paths (all rejected); LIMIT_REACHED: paths decided before the stop. 0 =
+  // not counted: best-first decides whole subtrees at once, and a count over
+  // 2^64 - 1 (e.g. 5 modes at N = 40: 1.8e27 paths) is not reported.
   uint64_t search_depth = 0;
   uint64_t paths_enumerated = 0;           // complete paths listed (popped, for best-first)
   uint64_t paths_rejected_without_pc = 0;  // cslva: rejected by a known conflict

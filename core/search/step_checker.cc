@@ -7,7 +7,9 @@
 namespace cdr {
 
 StepChecker::StepChecker(const SearchProblem& problem, const SearchLimits& limits)
-    : problem_(problem), limits_(limits) {}
+    : problem_(problem), limits_(limits) {
+  static_assert(sizeof(CachedState) == kSearchBytesPerCachedState);
+}
 
 StepChecker::Outcome StepChecker::Check(int step, const OwnshipPosition& own) {
   Outcome out;
@@ -55,11 +57,16 @@ const OwnshipPosition& StepChecker::PositionAt(PrefixSearch& tree, NodeId id) {
   return states_[tree.node(id).slot].position;
 }
 
-bool StepChecker::LimitReached(std::size_t nodes) {
+const std::size_t kSearchBytesPerNode = PrefixSearch::kBytesPerNode;
+
+bool StepChecker::LimitReached(std::size_t nodes, std::size_t tree_bytes) {
   if (stop_reason_ != StopReason::kNone) return true;
   if (pc_checks_ >= limits_.max_pc_checks) stop_reason_ = StopReason::kPcChecks;
-  else if (nodes > limits_.max_nodes) stop_reason_ = StopReason::kNodes;
-  else if ((++calls_ & 63) == 0) return ClockOrCancelStops();
+  else if (nodes > limits_.max_nodes || tree_bytes + CachedStateBytes() > limits_.max_memory_bytes)
+    stop_reason_ = StopReason::kNodes;
+  else if (limits_.cancelled != nullptr && limits_.cancelled->load(std::memory_order_relaxed))
+    stop_reason_ = StopReason::kCancelled;  // every call: a step may take milliseconds (exact PC)
+  else if ((++calls_ & 15) == 0) return ClockOrCancelStops();
   return stop_reason_ != StopReason::kNone;
 }
 
@@ -88,6 +95,9 @@ std::vector<int> StepChecker::LeastRiskCandidate() const {
   double best_max = 2.0, best_sum = 0.0;
   Cost best_cost = 0;
   for (const std::vector<int>& path : paths) {
+    if (best != nullptr && limits_.cancelled != nullptr &&
+        limits_.cancelled->load(std::memory_order_relaxed))
+      break;  // the call is gone: the best so far
     double max_pc = 0.0, sum_pc = 0.0;
     Gaussian g = *problem_.ownship;
     for (int n = 1; n <= horizon && max_pc <= best_max; ++n) {

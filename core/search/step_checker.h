@@ -37,11 +37,15 @@ class StepChecker {
   // Ownship Gaussian after one more step in `mode`.
   Gaussian Step(const Gaussian& g, int mode) const;
 
-  // True when a limit has stopped the search; `reason` says which. Checks
-  // the clock every 64 calls.
-  bool LimitReached(std::size_t nodes);
+  // True when a limit has stopped the search; `reason` says which. `nodes`
+  // and `tree_bytes` are the prefix tree's size and MemoryBytes(); the
+  // cached states are added to the latter. Checks the cancel flag on every
+  // call, the clock every 16.
+  bool LimitReached(std::size_t nodes, std::size_t tree_bytes = 0);
+  // Bytes of the cached ownship states.
+  std::size_t CachedStateBytes() const { return states_.size() * sizeof(CachedState); }
   // Checks cancellation and the deadline now (LimitReached looks at the clock
-  // only every 64th call); true when either stops the search.
+  // only every 16th call); true when either stops the search.
   bool ClockOrCancelStops();
   StopReason stop_reason() const { return stop_reason_; }
 
@@ -61,6 +65,8 @@ class StepChecker {
     candidates_.insert(candidates_.begin() + i, Candidate{outcome.pc, step, std::move(modes)});
     if (candidates_.size() > kCandidates) candidates_.pop_back();
   }
+  // Polls only the cancel flag (the deadline is what stopped the search):
+  // once it is set, the best path seen so far is returned.
   // The least-risk candidate (SPEC: the lowest max PC) among the kept
   // conflicting paths (best-ranked first) and the hold plans: for each mode m
   // (ascending) and j = 1..N, the cheapest completion of m repeated j times

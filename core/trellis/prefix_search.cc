@@ -6,7 +6,9 @@ namespace cdr {
 PrefixSearch::PrefixSearch(const Trellis& trellis) : trellis_(trellis) {
   PrefixNode root;
   root.mode = static_cast<uint8_t>(trellis.start_mode());
-  buckets_[trellis.CostToGo(0, trellis.start_mode())].entries.push_back(MakeEntry(0, static_cast<NodeId>(nodes_.push_back(root))));
+  Bucket& first = buckets_[trellis.CostToGo(0, trellis.start_mode())];
+  first.entries.push_back(MakeEntry(0, static_cast<NodeId>(nodes_.push_back(root))));
+  entry_capacity_ = first.entries.capacity();
   frontier_size_ = 1;
 }
 
@@ -30,6 +32,7 @@ std::optional<PrefixSearch::Popped> PrefixSearch::Pop() {
       const Entry e = b.entries[b.next++];
       return Popped{e.node, current_f_, e.key()};
     }
+    entry_capacity_ -= b.entries.capacity();
     buckets_.erase(it);
   }
   return std::nullopt;
@@ -63,7 +66,9 @@ void PrefixSearch::Expand(const Popped& popped) {
       last_bucket = &buckets_[f];
       last_f = f;
     }
+    const std::size_t capacity = last_bucket->entries.capacity();
     last_bucket->entries.push_back(e);
+    entry_capacity_ += last_bucket->entries.capacity() - capacity;
   }
 }
 

@@ -57,6 +57,14 @@ class PrefixSearch {
   const PrefixNode& node(NodeId id) const { return nodes_[id]; }
   PrefixNode& mutable_node(NodeId id) { return nodes_[id]; }
   std::size_t num_nodes() const { return nodes_.size(); }
+  // Bytes the tree and its frontier hold: the nodes, the queue entries'
+  // arrays as allocated (capacity), and per distinct f its bucket
+  // (kBytesPerBucket). At most nodes * kBytesPerNode plus the buckets.
+  std::size_t MemoryBytes() const {
+    return nodes_.size() * sizeof(PrefixNode) +
+           (entry_capacity_ + stack_.capacity()) * sizeof(Entry) +
+           buckets_.size() * kBytesPerBucket;
+  }
   std::size_t frontier_size() const { return frontier_size_; }
   const Trellis& trellis() const { return trellis_; }
   // m_1..m_depth of a node.
@@ -71,6 +79,12 @@ class PrefixSearch {
       return key_hi != o.key_hi ? key_hi < o.key_hi : key_lo < o.key_lo;
     }
   };
+
+ public:
+  static constexpr std::size_t kBytesPerNode = sizeof(PrefixNode) + 2 * sizeof(Entry);
+  static constexpr std::size_t kBytesPerBucket = 128;  // map node + vector header
+
+ private:
   static Entry MakeEntry(OrderKey key, NodeId node) {
     return Entry{static_cast<uint64_t>(key >> 64), static_cast<uint64_t>(key), node};
   }
@@ -85,6 +99,7 @@ class PrefixSearch {
   std::vector<Entry> stack_;        // current-f children, smallest on top
   Cost current_f_ = 0;
   std::size_t frontier_size_ = 0;
+  std::size_t entry_capacity_ = 0;  // sum of the buckets' entries.capacity()
 };
 
 }  // namespace cdr

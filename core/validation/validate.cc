@@ -7,6 +7,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/format.h"
 #include "core/common/status_macros.h"
 
 namespace cdr {
@@ -27,7 +28,8 @@ double StdDevCap(int index) {
 absl::Status CheckCap(double value, double cap, const char* unit, const std::string& path,
                       const std::string& what = "") {
   if (std::abs(value) <= cap) return absl::OkStatus();
-  return Invalid(path, absl::StrCat(what, value, " ", unit, " exceeds the cap of ", cap, " ", unit));
+  return Invalid(path, absl::StrCat(what, ExactNumber(value), " ", unit, " exceeds the cap of ",
+                                    ExactNumber(cap), " ", unit));
 }
 
 // Velocity means within kMaxSpeedMps; covariance entries within the product
@@ -80,17 +82,6 @@ absl::Status ValidateMode(int mode, int num_modes, const std::string& path) {
   return absl::OkStatus();
 }
 
-absl::Status ValidatePosition(const Gaussian& g, const std::string& path,
-                              const EncounterCaps& caps) {
-  const double cap = std::min(caps.max_abs_coordinate_m, kMaxAbsCoordinateM);
-  for (int k : {kX, kY, kZ})
-    if (std::abs(g.mean[k]) > cap)
-      return Invalid(path + ".mean", absl::StrCat("entry ", k, " (", kEntryNames[k],
-                                                  "): position beyond the cap of ", cap,
-                                                  " m from the origin"));
-  return absl::OkStatus();
-}
-
 absl::Status ValidateOwnship(const Ownship& own, int horizon, const EncounterCaps& caps) {
   const std::string path = "encounter.ownship";
   CDR_RETURN_IF_ERROR(ValidateGaussian(own.state, path + ".state"));
@@ -107,8 +98,8 @@ absl::Status ValidateOwnship(const Ownship& own, int horizon, const EncounterCap
     CDR_RETURN_IF_ERROR(ValidateFinite(own.transition_cost[k], p));
     if (own.transition_cost[k] < 0) return Invalid(p, "negative cost");
     if (own.transition_cost[k] > kMaxTransitionCost)
-      return Invalid(p, absl::StrCat("cost ", own.transition_cost[k], " exceeds the cap of ",
-                                     kMaxTransitionCost));
+      return Invalid(p, absl::StrCat("cost ", ExactNumber(own.transition_cost[k]),
+                                     " exceeds the cap of ", ExactNumber(kMaxTransitionCost)));
   }
   if (!own.allowed_transitions.empty() && own.allowed_transitions.size() != mm)
     return Invalid(path + ".allowed_transitions",
@@ -126,6 +117,9 @@ absl::Status ValidateOwnship(const Ownship& own, int horizon, const EncounterCap
 absl::Status ValidateIntruder(const Intruder& in, int index, int horizon,
                               const EncounterCaps& caps) {
   const std::string path = absl::StrCat("encounter.intruders[", index, "]");
+  if (in.id.size() > static_cast<size_t>(std::max(caps.max_id_bytes, 0)))
+    return Invalid(path + ".id", absl::StrCat(in.id.size(), " bytes exceed the cap of ",
+                                              caps.max_id_bytes));
   CDR_RETURN_IF_ERROR(ValidateNoise(in.noise, path + ".process_noise"));
   if (!in.predicted.empty()) {
     if (static_cast<int>(in.predicted.size()) < horizon)
@@ -177,6 +171,18 @@ absl::Status ValidateIntruder(const Intruder& in, int index, int horizon,
 
 }  // namespace
 
+absl::Status ValidatePosition(const Gaussian& g, const std::string& path,
+                              const EncounterCaps& caps) {
+  const double cap = std::min(caps.max_abs_coordinate_m, kMaxAbsCoordinateM);
+  for (int k : {kX, kY, kZ})
+    if (std::abs(g.mean[k]) > cap)
+      return Invalid(path + ".mean",
+                     absl::StrCat("entry ", k, " (", kEntryNames[k], "): ", ExactNumber(g.mean[k]),
+                                  " m is beyond the cap of ", ExactNumber(cap),
+                                  " m from the origin"));
+  return absl::OkStatus();
+}
+
 absl::Status ValidateFinite(double v, const std::string& path) {
   if (!std::isfinite(v)) return Invalid(path, "not a finite number");
   return absl::OkStatus();
@@ -196,7 +202,7 @@ absl::Status ValidateProbabilities(const std::vector<double>& p, const std::stri
     sum += p[i];
   }
   if (std::abs(sum - 1.0) > 1e-6)
-    return Invalid(path, absl::StrCat("sums to ", sum, ", must sum to 1"));
+    return Invalid(path, absl::StrCat("sums to ", ExactNumber(sum), ", must sum to 1"));
   return absl::OkStatus();
 }
 
@@ -219,14 +225,14 @@ absl::Status ValidateGaussian(const Gaussian& g, const std::string& path) {
   const Eigen::SelfAdjointEigenSolver<Matrix5d> eig(p, Eigen::EigenvaluesOnly);
   if (eig.eigenvalues().minCoeff() < -1e-9 * scale)
     return Invalid(cp, absl::StrCat("not positive semi-definite (eigenvalue ",
-                                    eig.eigenvalues().minCoeff(), ")"));
+                                    ExactNumber(eig.eigenvalues().minCoeff()), ")"));
   return absl::OkStatus();
 }
 
 absl::Status ValidateEncounter(const Encounter& e, const EncounterCaps& caps) {
   CDR_RETURN_IF_ERROR(ValidateFinite(e.step_s, "encounter.step_s"));
   if (e.step_s <= 0 || e.step_s > kMaxStepS)
-    return Invalid("encounter.step_s", absl::StrCat(e.step_s, " must be in (0, ", kMaxStepS,
+    return Invalid("encounter.step_s", absl::StrCat(ExactNumber(e.step_s), " must be in (0, ", ExactNumber(kMaxStepS),
                                                     "] seconds (the cap)"));
   if (e.horizon_steps < 1) return Invalid("encounter.horizon_steps", "must be at least 1");
   if (e.horizon_steps > caps.max_horizon_steps)
@@ -234,16 +240,16 @@ absl::Status ValidateEncounter(const Encounter& e, const EncounterCaps& caps) {
                                                           caps.max_horizon_steps));
   if (e.horizon_steps * e.step_s > kMaxLookAheadS)
     return Invalid("encounter.horizon_steps",
-                   absl::StrCat(e.horizon_steps, " steps of ", e.step_s, " s look ",
-                                e.horizon_steps * e.step_s, " s ahead, over the cap of ",
-                                kMaxLookAheadS, " s"));
+                   absl::StrCat(e.horizon_steps, " steps of ", ExactNumber(e.step_s), " s look ",
+                                ExactNumber(e.horizon_steps * e.step_s),
+                                " s ahead, over the cap of ", ExactNumber(kMaxLookAheadS), " s"));
   for (const auto& [radius, name] : {std::pair{e.zone.horizontal_m, "encounter.zone.horizontal_m"},
                                      std::pair{e.zone.vertical_m, "encounter.zone.vertical_m"}}) {
     CDR_RETURN_IF_ERROR(ValidateFinite(radius, name));
     if (radius <= 0) return Invalid(name, "must be positive");
     if (radius < kMinZoneRadiusM || radius > kMaxZoneRadiusM)
-      return Invalid(name, absl::StrCat(radius, " m is not in [", kMinZoneRadiusM, ", ",
-                                        kMaxZoneRadiusM, "] m (the caps)"));
+      return Invalid(name, absl::StrCat(ExactNumber(radius), " m is not in [", ExactNumber(kMinZoneRadiusM),
+                                        ", ", ExactNumber(kMaxZoneRadiusM), "] m (the caps)"));
   }
   CDR_RETURN_IF_ERROR(ValidateOwnship(e.ownship, e.horizon_steps, caps));
   if (static_cast<int>(e.intruders.size()) > caps.max_intruders)
@@ -257,7 +263,7 @@ absl::Status ValidateEncounter(const Encounter& e, const EncounterCaps& caps) {
       const double cap = std::min(caps.max_abs_coordinate_m, kMaxAbsCoordinateM);
       if (std::abs((*e.next_waypoint)[k]) > cap)
         return Invalid("encounter.next_waypoint",
-                       absl::StrCat("entry ", k, ": beyond the coordinate cap of ", cap, " m"));
+                       absl::StrCat("entry ", k, ": beyond the coordinate cap of ", ExactNumber(cap), " m"));
     }
   }
   return absl::OkStatus();

@@ -67,6 +67,8 @@ struct EncounterCaps {
   int max_modes = 31;
   int max_filter_components = 64;     // per intruder
   int max_predicted_components = 256; // per intruder and step
+  // Bytes of an intruder id (echoed once per plan in every answer).
+  int max_id_bytes = 64;
   // Positions and waypoints; may be lowered, never raised above
   // kMaxAbsCoordinateM (the lower of the two applies).
   double max_abs_coordinate_m = kMaxAbsCoordinateM;
@@ -83,6 +85,11 @@ absl::Status ValidateEncounter(const Encounter& encounter, const EncounterCaps& 
 // within the standard-deviation caps, symmetric positive semi-definite.
 // (Positions are checked against EncounterCaps by ValidateEncounter.)
 absl::Status ValidateGaussian(const Gaussian& g, const std::string& path);
+// The position entries of a mean within the coordinate cap (the lower of
+// caps.max_abs_coordinate_m and kMaxAbsCoordinateM); the error names
+// `path`.mean.
+absl::Status ValidatePosition(const Gaussian& g, const std::string& path,
+                              const EncounterCaps& caps);
 // A standard deviation of state entry `index` (kX..kZ): finite, non-negative,
 // within kMaxPositionStdDevM or kMaxVelocityStdDevMps.
 absl::Status ValidateStdDev(double sd, int index, const std::string& path);

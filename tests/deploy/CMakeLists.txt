@@ -38,3 +38,10 @@ if(CDR_DEPLOY_PYTHON)
 else()
   message(WARNING "python3 not found: Deploy.Yaml/Dockerfile/Dashboard tests not added")
 endif()
+
+# The manifests' memory limits against the server's worst case (options as
+# each manifest sets them, the memory model and the request cost model).
+cdr_cc_test(NAME deploy_memory_test SRCS deploy_memory_test.cc
+  DEPS cdr::api cdr::server_options cdr::testing)
+target_compile_definitions(deploy_memory_test PRIVATE
+  CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")

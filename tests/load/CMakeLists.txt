@@ -17,4 +17,16 @@ target_compile_definitions(load_test PRIVATE
   CDR_LOAD_PATH="$<TARGET_FILE:cdr-load>"
   CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 add_dependencies(load_test cdr-server cdr-load)
+
+# The 60 s soak at twice capacity: LABELS soak, its own CI stage (.ci/run);
+# the quick run and the ASan stage leave it out.
+cdr_cc_test(NAME load_soak_test
+  SRCS soak_test.cc
+  DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing
+  LABELS soak)
+target_compile_definitions(load_soak_test PRIVATE
+  CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
+  CDR_LOAD_PATH="$<TARGET_FILE:cdr-load>"
+  CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+add_dependencies(load_soak_test cdr-server cdr-load)
 endif()

@@ -159,6 +159,24 @@ inline std::vector<BadInput> BadInputCatalogue() {
       {"cap: search depth over 10^7",
        [](auto& r) { r.mutable_options()->set_max_search_depth(10'000'001); },
        "options.max_search_depth", "cap"},
+      {"magnitude: step 600.0001 s (the value is not rounded)",
+       [](auto& r) { r.mutable_encounter()->set_step_s(600.0001); }, "encounter.step_s",
+       "600.0001 must be in (0, 600]"},
+      {"magnitude: intruder given as a state 2e7 m from the origin",
+       [](auto& r) { In0(r)->mutable_state()->mutable_mean()->set_y_m(2e7); },
+       "encounter.intruders[0].state.mean", "2e+07 m is beyond the cap"},
+      {"cap: intruder id of 65 bytes over 64",
+       [](auto& r) { In0(r)->set_id(std::string(65, 'x')); }, "encounter.intruders[0].id",
+       "65 bytes exceed the cap of 64"},
+      {"memory: 64 intruders x 100000 samples x 40 steps",
+       [](auto& r) {
+         for (int b = 1; b < 64; ++b)
+           *r.mutable_encounter()->add_intruders() = r.encounter().intruders(0);
+         r.mutable_encounter()->set_horizon_steps(40);
+         Own(r)->clear_plan();
+         r.mutable_options()->set_samples(100'000);
+       },
+       "options.samples", "per-request memory budget"},
       {"empty: no encounter", [](auto& r) { r.clear_encounter(); }, "encounter", "required"},
       {"empty: intruder without an estimate", [](auto& r) { In0(r)->clear_state(); },
        "encounter.intruders[0]", "one of state, filter or predicted is required"},

@@ -157,13 +157,14 @@ TEST(ServerBadInput, TruncatedProtobufIsRefusedAndTheServerStaysHealthy) {
                      bytes.size() - 3, bytes.size() - 1}) {
     const std::string truncated = bytes.substr(0, cut);
     const grpc::Status s = RawResolve(server, truncated);
-    // Oracle: what the bytes are. Unparseable bytes are refused by gRPC's own
-    // deserializer (INTERNAL, before any cdr code runs); bytes that happen to
-    // parse are a shorter message the validator judges.
+    // Oracle: what the bytes are. Unparseable bytes are refused by the
+    // server's parse (INVALID_ARGUMENT, before any engine code runs); bytes
+    // that happen to parse are a shorter message the validator judges.
     v1::ResolveRequest parsed;
     if (!parsed.ParseFromString(truncated)) {
       ++unparseable;
-      EXPECT_EQ(s.error_code(), grpc::StatusCode::INTERNAL) << cut << ": " << s.error_message();
+      EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << cut << ": " << s.error_message();
+      EXPECT_THAT(s.error_message(), HasSubstr("not a valid cdr.v1.ResolveRequest")) << cut;
     } else {
       const auto want = api::ResolveRequestProto(parsed, server_base);
       if (want.ok()) {
@@ -178,7 +179,7 @@ TEST(ServerBadInput, TruncatedProtobufIsRefusedAndTheServerStaysHealthy) {
   EXPECT_GE(unparseable, 1);
   // Field 1 (encounter) declared 100 bytes long, 3 present: unparseable.
   EXPECT_EQ(RawResolve(server, std::string("\x0a\x64" "abc", 5)).error_code(),
-            grpc::StatusCode::INTERNAL);
+            grpc::StatusCode::INVALID_ARGUMENT);
   // Field 1 with the wrong wire type (a varint) parses as an unknown field:
   // the message has no encounter, which validation names.
   const grpc::Status wrong_type = RawResolve(server, std::string("\x08\x96\x01", 3));

@@ -11,32 +11,9 @@
 namespace cdr::server_test {
 namespace {
 
-using Labels = std::map<std::string, std::string>;
-
-// The value of the sample `name{labels}` in a text-format scrape; -1 if absent.
+using Labels = MetricLabels;
 double Sample(const std::string& scrape, const std::string& name, const Labels& labels) {
-  std::istringstream in(scrape);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    const size_t brace = line.find('{');
-    const size_t space = line.rfind(' ');
-    const std::string n = line.substr(0, std::min(brace, line.find(' ')));
-    if (n != name) continue;
-    Labels got;
-    if (brace != std::string::npos) {
-      const std::string body = line.substr(brace + 1, line.find('}') - brace - 1);
-      size_t pos = 0;
-      while (pos < body.size()) {
-        const size_t eq = body.find('=', pos);
-        const size_t end = body.find('"', eq + 2);
-        got[body.substr(pos, eq - pos)] = body.substr(eq + 2, end - eq - 2);
-        pos = end + 2;  // past '",'
-      }
-    }
-    if (got == labels) return std::stod(line.substr(space + 1));
-  }
-  return -1;
+  return MetricSample(scrape, name, labels);
 }
 
 double Count(const std::string& scrape, const std::string& name, const Labels& labels) {
@@ -91,8 +68,9 @@ TEST(ServerMetrics, ScrapeParsesAndCountersMoveByTheCallsMade) {
   EXPECT_EQ(moved("cdr_request_duration_seconds_bucket", {{"method", "Detect"}, {"le", "+Inf"}}),
             kDetects);
   EXPECT_GT(moved("cdr_request_duration_seconds_sum", {{"method", "Detect"}}), 0);
-  // Every request that reached a worker waited in the queue, the invalid one too.
-  EXPECT_EQ(moved("cdr_queue_wait_seconds_count", {}), kDetects + kResolves + 1);
+  // Every request that reached a worker waited in the queue; the invalid one
+  // was refused at admission.
+  EXPECT_EQ(moved("cdr_queue_wait_seconds_count", {}), kDetects + kResolves);
   EXPECT_EQ(moved("cdr_search_depth_count", {}), kResolves);
   EXPECT_EQ(moved("cdr_pc_checks_count", {}), kResolves);
   EXPECT_EQ(moved("cdr_resolutions_total", {{"termination", "RESOLVED"}}), kResolves);

@@ -109,16 +109,24 @@ TEST(ServerRest, TimeoutParameterAndHeaderBecomeTheDeadline) {
   ASSERT_TRUE(server.started()) << server.Log();
   auto http = server.Http();
   const std::string hard = api::MessageToJson(VeryHardRequest(), false);
-  auto res = http->Post("/v1/resolve?timeout=100ms", hard, "application/json");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 504) << res->body;
-  EXPECT_THAT(res->body, HasSubstr("DEADLINE_EXCEEDED"));
-  res = http->Post("/v1/resolve", {{"Timeout", "0.1"}}, hard, "application/json");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 504) << res->body;
+  // The engine stops a margin before the deadline and answers its best
+  // candidate (LIMIT_REACHED, unsafe); 504 only when no time was left.
+  auto expect_stopped_by_deadline = [](const httplib::Result& res) {
+    ASSERT_TRUE(res);
+    if (res->status == 200) {
+      EXPECT_THAT(res->body, HasSubstr("LIMIT_REACHED"));
+      EXPECT_THAT(res->body, HasSubstr("DEADLINE"));
+    } else {
+      EXPECT_EQ(res->status, 504) << res->body;
+      EXPECT_THAT(res->body, HasSubstr("DEADLINE_EXCEEDED"));
+    }
+  };
+  expect_stopped_by_deadline(http->Post("/v1/resolve?timeout=100ms", hard, "application/json"));
+  expect_stopped_by_deadline(
+      http->Post("/v1/resolve", {{"Timeout", "0.1"}}, hard, "application/json"));
   // The worker is free at once: a cheap call is answered promptly.
   const auto t0 = std::chrono::steady_clock::now();
-  res = http->Post("/v1/detect?timeout=5", ReadFile(ScenarioPath("h1-1")), "application/json");
+  auto res = http->Post("/v1/detect?timeout=5", ReadFile(ScenarioPath("h1-1")), "application/json");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 200) << res->body;
   EXPECT_LT(std::chrono::steady_clock::now() - t0, std::chrono::milliseconds(1500));

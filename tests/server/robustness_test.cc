@@ -82,16 +82,22 @@ TEST(ServerDeadline, OneMillisecondDeadlineIsDeadlineExceededAndFreesTheWorker) 
   EXPECT_LT(next.took, std::chrono::milliseconds(1000));
 }
 
-TEST(ServerDeadline, DeadlineStopsARunningSearch) {
+TEST(ServerDeadline, DeadlineStopsARunningSearchWhichAnswersItsBestCandidate) {
   ServerProcess server({"--workers=1", "--queue-capacity=4"});
   ASSERT_TRUE(server.started()) << server.Log();
   auto stub = server.Stub();
+  // The engine stops a margin (12 ms) before the 120 ms deadline and answers.
   const CallResult r = Call(stub.get(), VeryHardRequest(), 120);
-  EXPECT_EQ(r.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  if (r.status.ok()) {
+    EXPECT_EQ(r.response.termination(), v1::LIMIT_REACHED);
+    EXPECT_EQ(r.response.diagnostics().stop_reason(), "DEADLINE");
+    EXPECT_FALSE(r.response.maneuver().safe());
+  } else {  // a loaded machine may not answer within the margin
+    EXPECT_EQ(r.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  }
   const CallResult next = CheapCall(stub.get());
   EXPECT_TRUE(next.status.ok()) << next.status.error_message();
   EXPECT_LT(next.took, std::chrono::milliseconds(1000));
-  EXPECT_THAT(server.Log(), HasSubstr("code=DEADLINE_EXCEEDED"));
 }
 
 TEST(ServerCancel, ClientCancelStopsTheSearch) {

@@ -4,8 +4,10 @@
 #ifndef CDR_TESTS_SERVER_SERVER_HARNESS_H_
 #define CDR_TESTS_SERVER_SERVER_HARNESS_H_
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +15,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <future>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -20,6 +24,7 @@
 #include <vector>
 
 #include <google/protobuf/util/message_differencer.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <httplib.h>
 
@@ -100,11 +105,18 @@ bool SameMessage(const Message& a, const Message& b, std::string* diff) {
   return d.Compare(a, b);
 }
 
+// How the server process is started beyond its flags.
+struct ProcessLimits {
+  // RLIMIT_AS (address space, as `prlimit --as`) in bytes; 0 = unchanged.
+  uint64_t address_space_bytes = 0;
+};
+
 class ServerProcess {
  public:
   // Starts cdr-server with test defaults (2 workers, no metrics port) and
   // `extra` flags (later flags win). Waits up to 10 s for the port file.
-  explicit ServerProcess(const std::vector<std::string>& extra = {}) {
+  explicit ServerProcess(const std::vector<std::string>& extra = {},
+                         const ProcessLimits& limits = {}) {
     char tmpl[] = "/tmp/cdr_server_test_XXXXXX";
     if (::mkdtemp(tmpl) == nullptr) std::abort();
     dir_ = tmpl;
@@ -117,6 +129,10 @@ class ServerProcess {
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {
+      if (limits.address_space_bytes > 0) {
+        const rlimit as{limits.address_space_bytes, limits.address_space_bytes};
+        if (::setrlimit(RLIMIT_AS, &as) != 0) ::_exit(126);
+      }
       const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(fd, 1);
       ::dup2(fd, 2);
@@ -144,6 +160,7 @@ class ServerProcess {
       int status = 0;
       if (::waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
+        startup_exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
         return;
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -159,12 +176,41 @@ class ServerProcess {
   }
 
   bool started() const { return grpc_port_ > 0 && pid_ > 0; }
+  // The exit code when the server exited before it was listening, else -1.
+  int startup_exit_code() const { return startup_exit_code_; }
   pid_t pid() const { return pid_; }
   int grpc_port() const { return grpc_port_; }
   int rest_port() const { return rest_port_; }
   int metrics_port() const { return metrics_port_; }
   std::string grpc_address() const { return "127.0.0.1:" + std::to_string(grpc_port_); }
   std::string Log() const { return ReadFile(log_path_); }
+  // Threads of the server process now (/proc/PID/task), -1 when gone.
+  int Threads() const {
+    const std::string dir = "/proc/" + std::to_string(pid_) + "/task";
+    std::unique_ptr<DIR, int (*)(DIR*)> d(::opendir(dir.c_str()), ::closedir);
+    if (!d) return -1;
+    int n = 0;
+    while (dirent* e = ::readdir(d.get()))
+      if (e->d_name[0] != '.') ++n;
+    return n;
+  }
+  // Resident memory of the server process now (VmRSS), bytes; -1 when gone.
+  int64_t RssBytes() const {
+    std::ifstream in("/proc/" + std::to_string(pid_) + "/status");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("VmRSS:", 0) == 0) return std::atoll(line.c_str() + 6) * 1024;
+    return -1;
+  }
+  // Waits (up to `timeout`) until the log contains `text`.
+  bool WaitForLog(const std::string& text, std::chrono::milliseconds timeout) const {
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    while (Log().find(text) == std::string::npos) {
+      if (std::chrono::steady_clock::now() >= until) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return true;
+  }
 
   std::shared_ptr<grpc::Channel> Channel() const {
     return grpc::CreateChannel(grpc_address(), grpc::InsecureChannelCredentials());
@@ -173,6 +219,12 @@ class ServerProcess {
     return v1::ConflictResolution::NewStub(Channel());
   }
   // An HTTP client to the REST port (or `port`), with bounded timeouts.
+  // The metrics endpoint's text (empty when it cannot be read); needs a
+  // metrics port (--metrics-port=0).
+  std::string Scrape() const {
+    auto res = Http(metrics_port_)->Get("/metrics");
+    return res && res->status == 200 ? res->body : "";
+  }
   std::unique_ptr<httplib::Client> Http(int port = 0) const {
     auto c = std::make_unique<httplib::Client>("127.0.0.1", port != 0 ? port : rest_port_);
     c->set_connection_timeout(5);
@@ -202,12 +254,59 @@ class ServerProcess {
   std::string dir_, log_path_;
   pid_t pid_ = -1;
   int grpc_port_ = 0, rest_port_ = 0, metrics_port_ = 0;
+  int startup_exit_code_ = -1;
 };
 
 // A deadline `ms` from now, for ClientContext::set_deadline.
 inline std::chrono::system_clock::time_point In(int ms) {
   return std::chrono::system_clock::now() + std::chrono::milliseconds(ms);
 }
+
+// A gRPC call with raw bytes as the request (no client serializer), to
+// `method` ("/cdr.v1.ConflictResolution/Resolve").
+inline grpc::Status RawCall(const ServerProcess& server, const std::string& method,
+                            const std::string& bytes) {
+  grpc::GenericStub stub(server.Channel());
+  grpc::Slice slice(bytes);
+  grpc::ByteBuffer request(&slice, 1), response;
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(10'000));
+  std::promise<grpc::Status> done;
+  stub.UnaryCall(&ctx, method, grpc::StubOptions(), &request, &response,
+                 [&done](grpc::Status s) { done.set_value(s); });
+  return done.get_future().get();
+}
+
+using MetricLabels = std::map<std::string, std::string>;
+
+// The value of the sample `name{labels}` in a Prometheus text-format scrape;
+// -1 if absent.
+inline double MetricSample(const std::string& scrape, const std::string& name,
+                           const MetricLabels& labels) {
+  std::istringstream in(scrape);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    const size_t brace = line.find('{');
+    const size_t space = line.rfind(' ');
+    const std::string n = line.substr(0, std::min(brace, line.find(' ')));
+    if (n != name) continue;
+    MetricLabels got;
+    if (brace != std::string::npos) {
+      const std::string body = line.substr(brace + 1, line.find('}') - brace - 1);
+      size_t pos = 0;
+      while (pos < body.size()) {
+        const size_t eq = body.find('=', pos);
+        const size_t end = body.find('"', eq + 2);
+        got[body.substr(pos, eq - pos)] = body.substr(eq + 2, end - eq - 2);
+        pos = end + 2;  // past '",'
+      }
+    }
+    if (got == labels) return std::stod(line.substr(space + 1));
+  }
+  return -1;
+}
+
 
 }  // namespace cdr::server_test
 

@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <future>
 #include <mutex>
 #include <thread>
@@ -80,6 +81,45 @@ TEST(WorkerPool, ZeroCapacityAcceptsOnlyWhatIdleWorkersTake) {
   EXPECT_THAT(pool.TrySubmit([] {}), StatusIs(absl::StatusCode::kResourceExhausted));
   gate.Open();
   ASSERT_TRUE(pool.WaitIdle(absl::Seconds(10)));
+}
+
+TEST(WorkerPool, DeliverRunsOnceTheWorkerCountsAsIdle) {
+  // One worker, no queue: a caller that submits again from the delivery of
+  // its previous result (strictly sequential calls) is never refused.
+  WorkerPool pool({.workers = 1, .queue_capacity = 0});
+  std::atomic<int> delivered{0}, refused{0};
+  std::function<void()> next;
+  next = [&] {
+    if (delivered.fetch_add(1) + 1 >= 200) return;
+    if (!pool.TrySubmit([] {}, next).ok()) refused.fetch_add(1);
+  };
+  ASSERT_THAT(pool.TrySubmit([] {}, next), IsOk());
+  for (int i = 0; i < 1000 && delivered.load() + refused.load() < 200; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(pool.WaitIdle(absl::Seconds(10)));
+  EXPECT_EQ(refused.load(), 0);
+  EXPECT_EQ(delivered.load(), 200);
+}
+
+TEST(WorkerPool, WouldAcceptTellsWhatTrySubmitWouldDo) {
+  WorkerPool pool({.workers = 1, .queue_capacity = 1});
+  Gate gate;
+  EXPECT_TRUE(pool.WouldAccept());
+  std::promise<void> started;
+  ASSERT_THAT(pool.TrySubmit([&] {
+    started.set_value();
+    gate.Wait();
+  }), IsOk());
+  started.get_future().wait();
+  EXPECT_TRUE(pool.WouldAccept());  // one may wait
+  ASSERT_THAT(pool.TrySubmit([] {}), IsOk());
+  EXPECT_FALSE(pool.WouldAccept());
+  EXPECT_THAT(pool.TrySubmit([] {}), StatusIs(absl::StatusCode::kResourceExhausted));
+  gate.Open();
+  ASSERT_TRUE(pool.WaitIdle(absl::Seconds(10)));
+  EXPECT_TRUE(pool.WouldAccept());
+  pool.Shutdown();
+  EXPECT_FALSE(pool.WouldAccept());
 }
 
 TEST(WorkerPool, JobsStartInSubmissionOrder) {

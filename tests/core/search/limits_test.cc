@@ -1,6 +1,7 @@
 // Search limits (SPEC §4): depth, PC checks, nodes, deadline and cancellation
 // stop the search with LIMIT_REACHED, the reason, and an unsafe candidate.
 #include <atomic>
+#include <limits>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include "core/resolver/prepared_encounter.h"
 #include "core/search/search.h"
 #include "core/trellis/path_count.h"
+#include "core/trellis/prefix_search.h"
 #include "core/trellis/trellis.h"
 #include "tests/core/search/search_oracle.h"
 #include "tests/core/testing_encounters.h"
@@ -74,6 +76,52 @@ TEST(SearchLimits, WithoutLimitsEveryAlgorithmExhaustsTheLateConflictTrellis) {
     ASSERT_THAT(r, IsOk());
     EXPECT_EQ(r->termination, Termination::kNoSafeManeuver) << AlgorithmName(a);
     EXPECT_EQ(r->stats.search_depth, 3125u) << AlgorithmName(a);
+  }
+}
+
+TEST(SearchLimits, BestFirstNoSafeManeuverCountsPathsOnlyWhenTheCountFits) {
+  for (const int horizon : {6, 40}) {
+    SCOPED_TRACE(horizon);
+    Encounter e = IntruderOnTop();
+    e.horizon_steps = horizon;
+    e.ownship.plan.assign(horizon, 0);
+    auto prepared = PreparedEncounter::Create(e, SmallOptions());
+    ASSERT_THAT(prepared, IsOk());
+    auto r = Search(prepared->problem(), Algorithm::kBestFirst, {});
+    ASSERT_THAT(r, IsOk());
+    ASSERT_EQ(r->termination, Termination::kNoSafeManeuver);
+    const uint64_t paths = CountPaths(prepared->trellis());
+    if (horizon == 6) {
+      EXPECT_EQ(r->stats.search_depth, paths);
+    } else {  // 5^39 paths do not fit in 64 bits: not counted, not 2^64 - 1
+      EXPECT_EQ(paths, std::numeric_limits<uint64_t>::max());
+      EXPECT_EQ(r->stats.search_depth, 0u);
+    }
+  }
+}
+
+TEST(SearchLimits, MemoryCapStopsTheSearchWithNodes) {
+  // 31 modes, every prefix feasible until the last step: the prefix tree
+  // would grow to 31^5 nodes; 8 MiB hold ~10^5.
+  std::vector<FlightMode> modes;
+  for (int k = 0; k < 31; ++k) modes.push_back({"m", 0.1 * k - 1.5, 0.0});
+  const Trellis trellis = *Trellis::Create(31, 6, 15, 15, testing::AbsDifferenceCost(modes), {});
+  const std::vector<ModeDynamics> dyn = DiscretizeModes(modes, 5.0, {0.5, 0.0});
+  Gaussian own;
+  own.mean = testing::StateVector(0, 200, 0, 0, 3000);
+  std::vector<double> rate(6, 0.0);
+  rate[5] = 1.0;
+  const testing::SyntheticPc pc(1, 6, 9, rate);
+  SearchLimits limits;
+  limits.max_memory_bytes = 8 << 20;
+  for (Algorithm a : {Algorithm::kBestFirst, Algorithm::kCslva}) {
+    auto r = Search({&trellis, &own, &dyn, &pc}, a, limits);
+    ASSERT_THAT(r, IsOk());
+    EXPECT_EQ(r->termination, Termination::kLimitReached) << AlgorithmName(a);
+    EXPECT_EQ(r->stop_reason, StopReason::kNodes) << AlgorithmName(a);
+    // The nodes alone fit; and the cap, not something else, stopped it.
+    EXPECT_LE(r->stats.nodes * sizeof(PrefixNode), limits.max_memory_bytes) << AlgorithmName(a);
+    EXPECT_GT(r->stats.nodes * kSearchBytesPerNode, limits.max_memory_bytes / 20) << AlgorithmName(a);
   }
 }
 

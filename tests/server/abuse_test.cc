@@ -1,0 +1,455 @@
+// cdr-server against requests and clients that try to knock it over: memory
+// bombs in small valid requests (under an address-space limit), searches that
+// would grow without end, cancellation and deadlines during prediction,
+// SIGTERM with work in flight, idle streams, strictly sequential calls on one
+// worker, a second server on a busy port, IPv6 loopback. Each test
+// synchronises on observed state (answers, the log, /metrics, /proc); the
+// time bounds only catch hangs, except where a call is compared with the
+// same call run to completion in the same test.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <future>
+
+#include "tests/server/server_harness.h"
+
+namespace cdr::server_test {
+namespace {
+
+using ::testing::AnyOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using Clock = std::chrono::steady_clock;
+using namespace std::chrono_literals;
+
+// An address-space limit cannot apply to a sanitizer build (ASan reserves
+// terabytes of shadow memory), whose allocator also aborts on failure.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kSanitized = true;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kSanitized = true;
+#else
+constexpr bool kSanitized = false;
+#endif
+#else
+constexpr bool kSanitized = false;
+#endif
+#define CDR_SKIP_IF_SANITIZED() \
+  if (kSanitized) GTEST_SKIP() << "address-space limits do not apply to a sanitizer build"
+
+constexpr uint64_t kMiB = uint64_t{1} << 20;
+// The server's default --memory-budget-mb.
+constexpr uint64_t kDefaultBudgetMiB = 640;
+
+grpc::Status Resolve(const ServerProcess& s, const v1::ResolveRequest& r,
+                     v1::ResolveResponse* out, int deadline_ms) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(deadline_ms));
+  return s.Stub()->Resolve(&ctx, r, out);
+}
+
+grpc::Status Detect(const ServerProcess& s, const v1::DetectRequest& r, int deadline_ms) {
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(deadline_ms));
+  v1::DetectResponse out;
+  return s.Stub()->Detect(&ctx, r, &out);
+}
+
+// A cheap call: answered OK when a worker takes it.
+grpc::Status Cheap(const ServerProcess& s) {
+  v1::ResolveRequest r = LoadResolve("h2-1");
+  r.mutable_options()->set_samples(200);
+  v1::ResolveResponse out;
+  return Resolve(s, r, &out, 20'000);
+}
+
+// h1-2 with its first intruder copied to `intruders`, R samples, N steps:
+// 13.7 KB on the wire at 64 x 100000 x 40, ~12 GB to predict.
+v1::ResolveRequest SampleBomb(int intruders, int samples, int steps) {
+  v1::ResolveRequest r = LoadResolve("h1-2");
+  v1::Encounter* e = r.mutable_encounter();
+  const v1::Intruder first = e->intruders(0);
+  e->clear_intruders();
+  for (int b = 0; b < intruders; ++b) *e->add_intruders() = first;
+  e->set_horizon_steps(steps);
+  r.mutable_options()->set_samples(samples);
+  return r;
+}
+
+// h1-2 with 31 ownship modes (the cap): turn rates -3..3 deg/s in steps of
+// 0.2, so the search's prefix tree fans out 31 ways a step.
+v1::ResolveRequest ThirtyOneModes() {
+  v1::ResolveRequest r = LoadResolve("h1-2");
+  v1::Ownship* own = r.mutable_encounter()->mutable_ownship();
+  own->clear_mode_preset();
+  for (int k = 0; k < 31; ++k) {
+    v1::FlightMode* m = own->add_modes();
+    m->set_turn_rate_deg_s(k == 0 ? 0.0 : (k % 2 == 1 ? 1 : -1) * 0.2 * ((k + 1) / 2));
+  }
+  return r;
+}
+
+// One intruder, R = 100000, N = 40: a prediction of ~300 MB and about a
+// second of work, as a Detect (no search): the "long preparation".
+v1::DetectRequest HeavyPrediction() {
+  v1::DetectRequest d = LoadDetect("h1-1");
+  d.mutable_encounter()->set_horizon_steps(40);
+  d.mutable_options()->set_samples(100'000);
+  return d;
+}
+
+// Flags that admit HeavyPrediction with room to spare.
+std::vector<std::string> RoomForHeavyPrediction(std::vector<std::string> more = {}) {
+  std::vector<std::string> flags = {"--request-memory-mb=800", "--memory-budget-mb=2000",
+                                    "--search-memory-mb=64"};
+  flags.insert(flags.end(), more.begin(), more.end());
+  return flags;
+}
+
+// Time from now until a cheap call is answered OK, retrying refusals (one
+// worker, queue 0: refused while the worker is busy). Hang-catching bound 60 s.
+std::chrono::milliseconds TimeUntilServed(const ServerProcess& s) {
+  const auto t0 = Clock::now();
+  while (Clock::now() - t0 < std::chrono::seconds(60)) {
+    const grpc::Status st = Cheap(s);
+    if (st.ok()) break;
+    EXPECT_EQ(st.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << st.error_message();
+  }
+  return std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0);
+}
+
+TEST(ServerMemory, BombsAreRefusedOrStayWithinBudgetUnderAnAddressSpaceLimit) {
+  CDR_SKIP_IF_SANITIZED();
+  // prlimit --as at the default memory budget + 256 MiB.
+  ServerProcess server({}, {.address_space_bytes = (kDefaultBudgetMiB + 256) * kMiB});
+  ASSERT_TRUE(server.started()) << server.Log();
+
+  v1::ResolveResponse out;
+  const grpc::Status bomb = Resolve(server, SampleBomb(64, 100'000, 40), &out, 30'000);
+  EXPECT_EQ(bomb.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << bomb.error_message();
+  for (const char* field : {"encounter.intruders", "options.samples", "encounter.horizon_steps",
+                            "--request-memory-mb"})
+    EXPECT_THAT(bomb.error_message(), HasSubstr(field));
+
+  // One intruder at R = 100000, N = 40 (~1 GiB peak before): refused or answered.
+  const grpc::Status one = Resolve(server, SampleBomb(1, 100'000, 40), &out, 30'000);
+  EXPECT_THAT(one.error_code(), AnyOf(grpc::StatusCode::OK, grpc::StatusCode::INVALID_ARGUMENT))
+      << one.error_message();
+
+  // 31 ownship modes: the search stops at its memory cap and answers.
+  const grpc::Status wide = Resolve(server, ThirtyOneModes(), &out, 60'000);
+  ASSERT_TRUE(wide.ok()) << wide.error_message();
+  if (out.termination() == v1::LIMIT_REACHED) EXPECT_EQ(out.diagnostics().stop_reason(), "NODES");
+
+  EXPECT_TRUE(Cheap(server).ok()) << "the server keeps serving";
+  EXPECT_EQ(server.WaitExit(std::chrono::milliseconds(0)), -1) << server.Log();
+}
+
+TEST(ServerMemory, ProcessBudgetIsSharedAndReleased) {
+  // Room for one HeavyPrediction at a time (~300 MB each): of two sent at
+  // once, one is admitted and the other refused at once; later both fit.
+  ServerProcess server({"--request-memory-mb=500", "--memory-budget-mb=700",
+                        "--search-memory-mb=32", "--metrics-port=0"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  auto a = std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
+  auto b = std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
+  const grpc::Status sa = a.get(), sb = b.get();
+  const int ok = sa.ok() + sb.ok();
+  EXPECT_GE(ok, 1);
+  for (const grpc::Status& s : {sa, sb})
+    if (!s.ok()) {
+      EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+      EXPECT_THAT(s.error_message(), HasSubstr("memory budget"));
+    }
+  // Released at completion: the budget is empty again and a third is admitted.
+  EXPECT_EQ(MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}), 0);
+  EXPECT_TRUE(Detect(server, HeavyPrediction(), 60'000).ok());
+}
+
+TEST(ServerMemory, OutOfMemoryInAWorkerFailsThatCallNotTheProcess) {
+  CDR_SKIP_IF_SANITIZED();
+  // Budgets far above the address-space limit: the cost model admits a
+  // request that the allocator then cannot serve.
+  ServerProcess server({"--request-memory-mb=16000", "--memory-budget-mb=32000",
+                        "--search-memory-mb=64"},
+                       {.address_space_bytes = 1200 * kMiB});
+  ASSERT_TRUE(server.started()) << server.Log();
+  v1::DetectRequest big = HeavyPrediction();
+  for (int b = 0; b < 7; ++b)
+    *big.mutable_encounter()->add_intruders() = big.encounter().intruders(0);  // ~2.4 GB
+  const grpc::Status s = Detect(server, big, 60'000);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_TRUE(Cheap(server).ok()) << "the server keeps serving";
+  EXPECT_EQ(server.WaitExit(std::chrono::milliseconds(0)), -1) << server.Log();
+}
+
+// The worker is held only milliseconds past a deadline or a cancel during
+// prediction: the next call is served long before the prediction would have
+// ended (measured in the same test by running it to completion).
+TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
+  ServerProcess server(RoomForHeavyPrediction({"--workers=1", "--queue-capacity=0"}));
+  ASSERT_TRUE(server.started()) << server.Log();
+  const auto t0 = Clock::now();
+  ASSERT_TRUE(Detect(server, HeavyPrediction(), 120'000).ok());
+  const auto full = Clock::now() - t0;
+  ASSERT_GT(full, std::chrono::milliseconds(100)) << "the prediction must take a while";
+
+  // Deadline: 30 ms, well inside the prediction.
+  const grpc::Status late = Detect(server, HeavyPrediction(), 30);
+  EXPECT_EQ(late.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << late.error_message();
+  EXPECT_LT(TimeUntilServed(server), full / 2) << "prediction took " << (full / 1ms) << " ms";
+
+  // Cancel: 30 ms after the call started.
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(120'000));
+  auto call = std::async(std::launch::async, [&] {
+    v1::DetectResponse out;
+    return server.Stub()->Detect(&ctx, HeavyPrediction(), &out);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  ctx.TryCancel();
+  EXPECT_EQ(call.get().error_code(), grpc::StatusCode::CANCELLED);
+  EXPECT_LT(TimeUntilServed(server), full / 2) << "prediction took " << (full / 1ms) << " ms";
+  EXPECT_TRUE(server.WaitForLog("method=Detect code=CANCELLED", std::chrono::seconds(10)))
+      << server.Log();
+}
+
+TEST(ServerDeadline, ACallThatRanIntoItsDeadlineIsLoggedAndCountedAsDeadlineExceeded) {
+  ServerProcess server(RoomForHeavyPrediction({"--workers=1", "--metrics-port=0"}));
+  ASSERT_TRUE(server.started()) << server.Log();
+  for (int i = 0; i < 3; ++i) {
+    const grpc::Status s = Detect(server, HeavyPrediction(), 100);
+    EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
+  }
+  ASSERT_TRUE(Cheap(server).ok());  // the line of every earlier call is written
+  EXPECT_THAT(server.Log(), Not(HasSubstr("code=CANCELLED")));
+  const std::string scrape = server.Scrape();
+  EXPECT_EQ(MetricSample(scrape, "cdr_requests_total",
+                         {{"method", "Detect"}, {"code", "DEADLINE_EXCEEDED"}}),
+            3);
+  EXPECT_EQ(MetricSample(scrape, "cdr_requests_total", {{"method", "Detect"}, {"code", "CANCELLED"}}),
+            -1);
+}
+
+TEST(ServerDeadline, ADeadlineWithTimeLeftGivesTheBestCandidateMarkedUnsafe) {
+  // The same as options.timeout_s: LIMIT_REACHED with the least-risk
+  // candidate, before the call's deadline.
+  ServerProcess server({"--workers=1"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  v1::ResolveResponse by_deadline, by_timeout;
+  const auto t0 = Clock::now();
+  const grpc::Status s = Resolve(server, VeryHardRequest(), &by_deadline, 400);
+  EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(400));
+  ASSERT_TRUE(s.ok()) << s.error_message();
+  EXPECT_EQ(by_deadline.termination(), v1::LIMIT_REACHED);
+  EXPECT_EQ(by_deadline.diagnostics().stop_reason(), "DEADLINE");
+  EXPECT_FALSE(by_deadline.maneuver().safe());
+  EXPECT_EQ(by_deadline.maneuver().mode_indices_size(), 11);
+
+  v1::ResolveRequest timed = VeryHardRequest();
+  timed.mutable_options()->set_timeout_s(0.3);
+  ASSERT_TRUE(Resolve(server, timed, &by_timeout, 30'000).ok());
+  EXPECT_EQ(by_timeout.termination(), v1::LIMIT_REACHED);
+  EXPECT_EQ(by_timeout.diagnostics().stop_reason(), "DEADLINE");
+  EXPECT_FALSE(by_timeout.maneuver().safe());
+}
+
+TEST(ServerShutdown, SigtermExitsWithinGracePlusOneSecondCancellingWhatIsLeft) {
+  ServerProcess server(RoomForHeavyPrediction({"--grace-period-s=1", "--metrics-port=0"}));
+  ASSERT_TRUE(server.started()) << server.Log();
+  // Both workers busy with long predictions, and idle streams open.
+  std::vector<std::future<grpc::Status>> inflight;
+  for (int i = 0; i < 2; ++i)
+    inflight.push_back(std::async(std::launch::async, [&server, i] {
+      v1::DetectRequest d = HeavyPrediction();
+      d.mutable_encounter()->mutable_intruders(0)->set_id("B" + std::to_string(i));
+      for (int k = 0; k < 8; ++k) {  // keep it busy past the grace period
+        const grpc::Status s = Detect(server, d, 60'000);
+        if (!s.ok()) return s;
+      }
+      return grpc::Status::OK;
+    }));
+  auto stub = server.Stub();
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReaderWriter<v1::ResolveRequest, v1::ResolveResponse>>>
+      streams;
+  for (int i = 0; i < 3; ++i) {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    streams.push_back(stub->ResolveStream(contexts.back().get()));
+  }
+  for (int i = 0; i < 2000; ++i) {  // until both workers run
+    const std::string scrape = server.Scrape();
+    if (MetricSample(scrape, "cdr_inflight_requests", {}) >= 2 &&
+        MetricSample(scrape, "cdr_queue_depth", {}) == 0)
+      break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  const auto t0 = Clock::now();
+  server.Signal(SIGTERM);
+  EXPECT_EQ(server.WaitExit(std::chrono::seconds(20)), 0) << server.Log();
+  const auto took = Clock::now() - t0;
+  EXPECT_LT(took, std::chrono::milliseconds(2500)) << "grace 1 s; took " << took / 1ms << " ms";
+  for (auto& f : inflight) {
+    ASSERT_EQ(f.wait_for(std::chrono::seconds(10)), std::future_status::ready);
+    EXPECT_EQ(f.get().error_code(), grpc::StatusCode::UNAVAILABLE);
+  }
+  EXPECT_THAT(server.Log(), HasSubstr("cancelling what is left"));
+}
+
+TEST(ServerSequential, OneWorkerQueueZeroNeverRefusesStrictlySequentialCalls) {
+  ServerProcess server({"--workers=1", "--queue-capacity=0"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  v1::ResolveRequest r = LoadResolve("h2-1");
+  r.mutable_options()->set_samples(200);
+  int refused = 0;
+  for (int i = 0; i < 300; ++i) {
+    v1::ResolveResponse out;
+    const grpc::Status s = Resolve(server, r, &out, 20'000);
+    if (!s.ok()) {
+      ++refused;
+      EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+    }
+  }
+  EXPECT_EQ(refused, 0);
+}
+
+TEST(ServerStreams, IdleStreamsHoldNoThreadAndAreCappedAndCounted) {
+  ServerProcess server({"--max-streams=60", "--metrics-port=0"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  auto stub = server.Stub();
+  const int threads_before = server.Threads();
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReaderWriter<v1::ResolveRequest, v1::ResolveResponse>>>
+      streams;
+  auto open = [&] {
+    contexts.push_back(std::make_unique<grpc::ClientContext>());
+    contexts.back()->set_deadline(In(60'000));
+    streams.push_back(stub->ResolveStream(contexts.back().get()));
+  };
+  for (int i = 0; i < 60; ++i) open();
+  // Until the server has every stream open (observed on /metrics).
+  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) < 60; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  EXPECT_EQ(MetricSample(server.Scrape(), "cdr_open_streams", {}), 60);
+  EXPECT_LT(server.Threads(), threads_before + 8) << "idle streams must not hold threads";
+
+  // One more is refused at once, and counted.
+  open();
+  v1::ResolveResponse resp;
+  EXPECT_FALSE(streams.back()->Read(&resp));
+  const grpc::Status refused = streams.back()->Finish();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.error_message();
+  EXPECT_EQ(MetricSample(server.Scrape(), "cdr_requests_total",
+                         {{"method", "ResolveStream"}, {"code", "RESOURCE_EXHAUSTED"}}),
+            1);
+  // A stream that has served a message frees its slot when it ends.
+  ASSERT_TRUE(streams[0]->Write(LoadResolve("h2-1")));
+  ASSERT_TRUE(streams[0]->Read(&resp));
+  ASSERT_TRUE(streams[0]->WritesDone());
+  EXPECT_TRUE(streams[0]->Finish().ok());
+  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) > 59; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  open();
+  ASSERT_TRUE(streams.back()->Write(LoadResolve("h2-1")));
+  EXPECT_TRUE(streams.back()->Read(&resp));
+  EXPECT_TRUE(Cheap(server).ok());
+  for (auto& c : contexts) c->TryCancel();
+}
+
+TEST(ServerMetrics, RefusalsBeforeTheEngineAreCountedAndLogged) {
+  ServerProcess server({"--workers=1", "--queue-capacity=0", "--metrics-port=0"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  // Bytes that are no request, and a method that does not exist.
+  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolution/Resolve", "\x0a\x64" "abc").error_code(),
+            grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolution/Nope", "").error_code(),
+            grpc::StatusCode::UNIMPLEMENTED);
+  // A full queue.
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(30'000));
+  auto busy = std::async(std::launch::async, [&] {
+    v1::ResolveResponse out;
+    return server.Stub()->Resolve(&ctx, VeryHardRequest(), &out);
+  });
+  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_inflight_requests", {}) < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  int shed = 0;
+  for (int i = 0; i < 2000 && shed == 0; ++i) {
+    const grpc::Status s = Cheap(server);
+    if (s.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) ++shed;
+  }
+  ctx.TryCancel();
+  busy.get();
+  EXPECT_EQ(shed, 1);
+  const std::string scrape = server.Scrape();
+  EXPECT_EQ(MetricSample(scrape, "cdr_requests_total",
+                         {{"method", "Resolve"}, {"code", "INVALID_ARGUMENT"}}),
+            1);
+  EXPECT_EQ(MetricSample(scrape, "cdr_requests_total",
+                         {{"method", "unknown"}, {"code", "UNIMPLEMENTED"}}),
+            1);
+  EXPECT_GE(MetricSample(scrape, "cdr_requests_total",
+                         {{"method", "Resolve"}, {"code", "RESOURCE_EXHAUSTED"}}),
+            1);
+  EXPECT_THAT(server.Log(), HasSubstr("no such method: /cdr.v1.ConflictResolution/Nope"));
+}
+
+TEST(ServerMetrics, NoSafeManeuverLeavesTheSearchDepthHistogramAlone) {
+  ServerProcess server({"--metrics-port=0"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  v1::ResolveRequest r = LoadResolve("unavoidable");  // every maneuver conflicts
+  r.mutable_encounter()->set_horizon_steps(40);
+  v1::ResolveResponse out;
+  ASSERT_TRUE(Resolve(server, r, &out, 60'000).ok());
+  ASSERT_EQ(out.termination(), v1::NO_SAFE_MANEUVER);
+  // 5^39 paths do not fit in 64 bits: not counted (0), never 2^64 - 1.
+  EXPECT_EQ(out.diagnostics().search_depth(), 0u);
+  ASSERT_TRUE(Resolve(server, LoadResolve("h1-1"), &out, 60'000).ok());
+  ASSERT_EQ(out.termination(), v1::RESOLVED);
+  const std::string scrape = server.Scrape();
+  EXPECT_EQ(MetricSample(scrape, "cdr_search_depth_count", {}), 1) << "RESOLVED answers only";
+  EXPECT_EQ(MetricSample(scrape, "cdr_search_depth_sum", {}), out.diagnostics().search_depth());
+}
+
+TEST(ServerPorts, ASecondServerOnABusyGrpcPortExitsTwoNamingThePort) {
+  ServerProcess first;
+  ASSERT_TRUE(first.started()) << first.Log();
+  const std::string port = std::to_string(first.grpc_port());
+  ServerProcess second({"--grpc-port=" + port});
+  EXPECT_FALSE(second.started()) << "started on a port in use";
+  EXPECT_EQ(second.startup_exit_code(), 2) << second.Log();
+  EXPECT_THAT(second.Log(), HasSubstr(":" + port));
+  EXPECT_TRUE(Cheap(first).ok());
+}
+
+TEST(ServerIpv6, HostIpv6LoopbackServesGrpcAndRestInBothSpellings) {
+  // The metrics endpoint's civetweb has no IPv6 (Debian's build): it stays
+  // on IPv4 here, and an IPv6 metrics host is refused at startup, naming the flag.
+  {
+    ServerProcess refused({"--host=::1", "--metrics-port=0"});
+    EXPECT_FALSE(refused.started());
+    EXPECT_EQ(refused.startup_exit_code(), 2);
+    EXPECT_THAT(refused.Log(), HasSubstr("--metrics-host"));
+  }
+  for (const std::string host : {"::1", "[::1]"}) {
+    ServerProcess server({"--host=" + host, "--metrics-host=127.0.0.1", "--metrics-port=0"});
+    ASSERT_TRUE(server.started()) << host << "\n" << server.Log();
+    auto channel = grpc::CreateChannel("[::1]:" + std::to_string(server.grpc_port()),
+                                       grpc::InsecureChannelCredentials());
+    grpc::ClientContext ctx;
+    ctx.set_deadline(In(20'000));
+    v1::ResolveResponse out;
+    EXPECT_TRUE(v1::ConflictResolution::NewStub(channel)->Resolve(&ctx, LoadResolve("h2-1"), &out).ok())
+        << host;
+    httplib::Client http("::1", server.rest_port());
+    http.set_connection_timeout(5);
+    auto res = http.Get("/healthz");
+    EXPECT_TRUE(res && res->status == 200) << host;
+    EXPECT_FALSE(server.Scrape().empty()) << host;
+  }
+}
+
+}  // namespace
+}  // namespace cdr::server_test
