@@ -18,8 +18,8 @@ services:
       - "50051:50051"
       - "8080:8080"
       - "9090:9090"
-    # The server's worst case at its default --memory-budget-mb (640 MiB) is
-    # 896 MiB (tests/deploy/deploy_memory_test.cc checks it fits).
+    # The server's worst case at its default --memory-budget-mb (768 MiB) is
+    # 960 MiB (tests/deploy/deploy_memory_test.cc checks it fits).
     mem_limit: 1g
     # SIGTERM, then the server's 10 s grace, plus a margin before SIGKILL.
     stop_signal: SIGTERM

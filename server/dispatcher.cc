@@ -138,14 +138,47 @@ void Dispatcher::RecordRefusal(const std::string& method, const absl::Status& st
   Finish(call, status, &rec);
 }
 
+absl::Status Dispatcher::ShedNow(const std::string& method, const std::string& peer) {
+  absl::Status s;
+  if (draining()) s = absl::UnavailableError("server is draining (shutting down)");
+  else if (!pool_->WouldAccept())
+    s = absl::ResourceExhaustedError(absl::StrFormat(
+        "work queue full (%d waiting, every worker busy); retry later", pool_->queue_capacity()));
+  if (!s.ok()) RecordRefusal(method, s, peer);
+  return s;
+}
+
 void Dispatcher::Finish(const Call& call, const absl::Status& status, RequestRecord* rec) {
+  const absl::Time now = absl::Now();
   rec->method = call.method;
   rec->code = absl::StatusCodeToString(status.code());
   rec->ran = call.ran;
   rec->queue_wait = call.queue_wait;
-  rec->latency = absl::Now() - call.start;
+  rec->latency = now - call.start;
   metrics_->Record(*rec);
   if (!log_) return;
+  if (!call.ran && (status.code() == absl::StatusCode::kResourceExhausted ||
+                    status.code() == absl::StatusCode::kUnavailable)) {
+    std::string summary;
+    {
+      std::lock_guard<std::mutex> lock(shed_log_mu_);
+      if (now - shed_log_second_ >= absl::Seconds(1)) {
+        if (shed_unlogged_ > 0)
+          summary = absl::StrFormat(
+              "cdr-server: %d more calls shed (RESOURCE_EXHAUSTED / UNAVAILABLE) in the second "
+              "before, not logged one by one",
+              shed_unlogged_);
+        shed_log_second_ = now;
+        shed_logged_ = shed_unlogged_ = 0;
+      }
+      if (shed_logged_ >= kShedLinesPerSecond) {
+        ++shed_unlogged_;
+        return;
+      }
+      ++shed_logged_;
+    }
+    if (!summary.empty()) log_(summary);
+  }
   log_(absl::StrFormat(
       "cdr-server: request method=%s code=%s latency_ms=%.3f queue_ms=%.3f termination=%s "
       "search_depth=%d pc_checks=%d cost_mib=%.1f peer=%s%s",
@@ -192,14 +225,17 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
     RequestCost cost = EstimateRequestCost(converted->encounter, converted->options);
     if (!search) cost.search_bytes = 0;
     call->cost_bytes = cost.bytes();
-    const uint64_t request_budget = limits_.request_memory_mb << 20;
-    if (cost.bytes() > request_budget)
+    // One request may need at most the per-request budget, and its data no
+    // more than the shared budget holds (else it could never run here).
+    const uint64_t request_budget = std::min<uint64_t>(
+        limits_.request_memory_mb << 20, budget_.capacity() + cost.search_bytes);
+    const uint64_t reserve = cost.input_bytes + cost.prediction_bytes + 2 * request.ByteSizeLong();
+    if (cost.bytes() > request_budget || reserve > budget_.capacity())
       return refuse(absl::InvalidArgumentError(absl::StrFormat(
           "request needs ~%s (%s: %s; search: %s), over the per-request memory budget of %s "
-          "(--request-memory-mb); lower those fields",
+          "(--request-memory-mb, --memory-budget-mb); lower those fields",
           FormatBytes(cost.bytes()), cost.prediction_fields, FormatBytes(cost.prediction_bytes),
           FormatBytes(cost.search_bytes), FormatBytes(request_budget))));
-    const uint64_t reserve = cost.input_bytes + cost.prediction_bytes + 2 * request.ByteSizeLong();
     if (!budget_.TryReserve(reserve))
       return refuse(absl::ResourceExhaustedError(absl::StrFormat(
           "memory budget in use: %s of %s reserved by admitted requests, this one needs %s; "

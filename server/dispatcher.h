@@ -97,6 +97,10 @@ class Dispatcher {
   // it (e.g. the open-stream cap).
   void RecordRefusal(const std::string& method, const absl::Status& status,
                      const std::string& peer);
+  // The refusal a call would get now whatever it asks (draining, a full
+  // queue), recorded as RecordRefusal does; OK otherwise. Lets a transport
+  // shed before it even parses the request.
+  absl::Status ShedNow(const std::string& method, const std::string& peer);
 
   // From now on every call answers kUnavailable; calls already accepted finish.
   void StartDraining() { draining_.store(true); }
@@ -125,6 +129,13 @@ class Dispatcher {
   MemoryBudget budget_;  // what is left beside the workers' search memory
   std::atomic<bool> draining_{false};
   std::atomic<int> inflight_{0};
+  // Shed calls (RESOURCE_EXHAUSTED, UNAVAILABLE) are counted each, but
+  // logged at most kShedLinesPerSecond a second, then summed up in one line:
+  // under overload the log must not cost more than the shedding.
+  static constexpr int kShedLinesPerSecond = 20;
+  std::mutex shed_log_mu_;
+  absl::Time shed_log_second_ = absl::InfinitePast();
+  int shed_logged_ = 0, shed_unlogged_ = 0;
   std::mutex calls_mu_;
   std::unordered_set<Call*> calls_;  // admitted and not finished (CancelAll)
 };

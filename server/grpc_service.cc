@@ -74,6 +74,11 @@ grpc::ServerUnaryReactor* GrpcService::Detect(grpc::CallbackServerContext* conte
                                               const grpc::ByteBuffer* request,
                                               grpc::ByteBuffer* response) {
   auto* call = new UnaryCall(response);
+  using Response = v1::DetectResponse;
+  if (absl::Status s = dispatcher_->ShedNow("Detect", context->peer()); !s.ok()) {
+    call->Reply(absl::StatusOr<Response>(s));  // before parsing: microseconds
+    return call;
+  }
   v1::DetectRequest parsed;
   if (absl::Status s = Parse(*request, &parsed); !s.ok()) {
     dispatcher_->RecordRefusal("Detect", s, context->peer());
@@ -89,6 +94,11 @@ grpc::ServerUnaryReactor* GrpcService::Resolve(grpc::CallbackServerContext* cont
                                                const grpc::ByteBuffer* request,
                                                grpc::ByteBuffer* response) {
   auto* call = new UnaryCall(response);
+  using Response = v1::ResolveResponse;
+  if (absl::Status s = dispatcher_->ShedNow("Resolve", context->peer()); !s.ok()) {
+    call->Reply(absl::StatusOr<Response>(s));  // before parsing: microseconds
+    return call;
+  }
   v1::ResolveRequest parsed;
   if (absl::Status s = Parse(*request, &parsed); !s.ok()) {
     dispatcher_->RecordRefusal("Resolve", s, context->peer());

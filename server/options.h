@@ -77,13 +77,15 @@ struct LimitOptions {
   // RESOURCE_EXHAUSTED at once) and released when the job ends. One request
   // may need at most request_memory_mb (over it: INVALID_ARGUMENT naming the
   // fields). The defaults fit a 1 GiB container with 2 workers
-  // (WorstCaseMemoryBytes).
-  uint64_t memory_budget_mb = 640;
-  uint64_t request_memory_mb = 320;
+  // (WorstCaseMemoryBytes: 960 MiB).
+  uint64_t memory_budget_mb = 768;
+  uint64_t request_memory_mb = 448;
   // A search stops (LIMIT_REACHED, stop reason NODES) once its prefix tree
   // and cached states hold this much. Lowered at startup when the workers'
   // searches would not leave request_memory_mb of the budget (EffectiveLimits).
-  uint64_t search_memory_mb = 128;
+  // 256 MiB holds every list-algorithm search of the paper's trellis (5
+  // modes, N = 10: 4.4 million prefixes, ~160 MiB); best-first needs far less.
+  uint64_t search_memory_mb = 256;
 };
 
 struct ServerOptions {
@@ -114,7 +116,7 @@ absl::StatusOr<LimitOptions> EffectiveLimits(const LimitOptions& limits, int wor
 // EffectiveLimits): the memory budget, the process-wide draws cache, gRPC's
 // buffer quota (kGrpcBufferQuotaBytes) and a fixed baseline (code, threads,
 // allocator), kServerBaselineBytes. Container memory limits must be above it.
-inline constexpr uint64_t kGrpcBufferQuotaBytes = uint64_t{128} << 20;
+inline constexpr uint64_t kGrpcBufferQuotaBytes = uint64_t{64} << 20;
 inline constexpr uint64_t kServerBaselineBytes = uint64_t{64} << 20;
 uint64_t WorstCaseMemoryBytes(const ServerOptions& options);
 

@@ -48,9 +48,11 @@ struct SearchLimits {
   uint64_t max_nodes = std::numeric_limits<uint64_t>::max();
   // Most bytes the search holds — prefix tree, frontier and the cached ownship
   // states (SearchMemoryBytes) — checked before each step; over it the search
-  // stops kNodes. One node costs kSearchBytesPerNode (36 B), plus
-  // kSearchBytesPerCachedState (336 B) once checked; 31 modes at N = 10 fill 128 MiB in ~1 s.
-  uint64_t max_memory_bytes = uint64_t{128} << 20;
+  // stops kNodes. A node costs at most kSearchBytesPerNode (60 B), plus
+  // kSearchBytesPerCachedState (336 B) once checked. 256 MiB holds every
+  // list-algorithm search of the paper's trellis (5 modes, N = 10: 4.4
+  // million prefixes, ~160 MiB); 31 modes fill it in about a second.
+  uint64_t max_memory_bytes = uint64_t{256} << 20;
   // Stop when this time passes (absl::InfiniteFuture() = never).
   absl::Time deadline = absl::InfiniteFuture();
   // Stop when this becomes true (may be null).

@@ -84,7 +84,7 @@ spec:
               cpu: "1"
               memory: 256Mi
             # The server's worst case at its default --memory-budget-mb
-            # (640 MiB) is 896 MiB: tests/deploy/deploy_memory_test.cc checks
+            # (768 MiB) is 960 MiB: tests/deploy/deploy_memory_test.cc checks
             # that this limit holds it.
             limits:
               cpu: "2"

@@ -191,13 +191,22 @@ class ClientTest(unittest.TestCase):
             self.client.resolve(42)
 
     def test_tiny_timeout_is_deadline_exceeded(self):
+        # 1 ms leaves no time to answer (the engine stops a margin of at least
+        # 2 ms before the deadline): DEADLINE_EXCEEDED.
         with self.assertRaises(CdrError) as e:
-            self.client.resolve(very_hard_request(), timeout=0.05)
+            self.client.resolve(very_hard_request(), timeout=0.001)
         self.assertEqual(e.exception.code, grpc.StatusCode.DEADLINE_EXCEEDED)
-        with Client(self.server.target, timeout=0.05) as short:  # the client's default
+        with Client(self.server.target, timeout=0.001) as short:  # the client's default
             with self.assertRaises(CdrError) as e:
                 short.resolve(very_hard_request())
             self.assertEqual(e.exception.code, grpc.StatusCode.DEADLINE_EXCEEDED)
+
+    def test_deadline_with_time_left_answers_the_best_candidate_unsafe(self):
+        # As options.timeout_s: the search stops before the deadline and the
+        # least-risk candidate comes back, marked unsafe.
+        r = self.client.resolve(very_hard_request(), timeout=0.3)
+        self.assertEqual(r.termination, Termination.LIMIT_REACHED)
+        self.assertFalse(r.maneuver.safe)
         # The server stopped those searches: a normal call is answered.
         self.assertEqual(self.client.resolve(scenario("h1-1"), timeout=10).termination,
                          Termination.RESOLVED)

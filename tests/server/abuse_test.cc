@@ -41,7 +41,7 @@ constexpr bool kSanitized = false;
 
 constexpr uint64_t kMiB = uint64_t{1} << 20;
 // The server's default --memory-budget-mb.
-constexpr uint64_t kDefaultBudgetMiB = 640;
+constexpr uint64_t kDefaultBudgetMiB = 768;
 
 grpc::Status Resolve(const ServerProcess& s, const v1::ResolveRequest& r,
                      v1::ResolveResponse* out, int deadline_ms) {
@@ -148,24 +148,28 @@ TEST(ServerMemory, BombsAreRefusedOrStayWithinBudgetUnderAnAddressSpaceLimit) {
 }
 
 TEST(ServerMemory, ProcessBudgetIsSharedAndReleased) {
-  // Room for one HeavyPrediction at a time (~300 MB each): of two sent at
-  // once, one is admitted and the other refused at once; later both fit.
-  ServerProcess server({"--request-memory-mb=500", "--memory-budget-mb=700",
+  // Room for one HeavyPrediction (~300 MB) at a time: 500 MiB less the two
+  // workers' 32 MiB of search memory. While one runs, another is refused at
+  // once; once it is done, the budget is empty again.
+  ServerProcess server({"--request-memory-mb=400", "--memory-budget-mb=500",
                         "--search-memory-mb=32", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
-  auto a = std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
-  auto b = std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
-  const grpc::Status sa = a.get(), sb = b.get();
-  const int ok = sa.ok() + sb.ok();
-  EXPECT_GE(ok, 1);
-  for (const grpc::Status& s : {sa, sb})
-    if (!s.ok()) {
-      EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
-      EXPECT_THAT(s.error_message(), HasSubstr("memory budget"));
-    }
-  // Released at completion: the budget is empty again and a third is admitted.
+  auto first = std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
+  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}) <= 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  const grpc::Status second = Detect(server, HeavyPrediction(), 60'000);
+  if (first.wait_for(0s) != std::future_status::ready) {  // still running: no room
+    EXPECT_EQ(second.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << second.error_message();
+    EXPECT_THAT(second.error_message(), HasSubstr("memory budget in use"));
+  }
+  EXPECT_TRUE(first.get().ok());
   EXPECT_EQ(MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}), 0);
   EXPECT_TRUE(Detect(server, HeavyPrediction(), 60'000).ok());
+  // A request whose data cannot fit the shared budget at all is bad input.
+  v1::DetectRequest two = HeavyPrediction();
+  *two.mutable_encounter()->add_intruders() = two.encounter().intruders(0);
+  const grpc::Status never = Detect(server, two, 60'000);
+  EXPECT_EQ(never.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << never.error_message();
 }
 
 TEST(ServerMemory, OutOfMemoryInAWorkerFailsThatCallNotTheProcess) {
@@ -238,18 +242,22 @@ TEST(ServerDeadline, ADeadlineWithTimeLeftGivesTheBestCandidateMarkedUnsafe) {
   // candidate, before the call's deadline.
   ServerProcess server({"--workers=1"});
   ASSERT_TRUE(server.started()) << server.Log();
+  // R = 20000 slows each PC check down: the search neither ends nor fills
+  // its memory within the second, and the candidates are quick to compare.
+  v1::ResolveRequest slow = VeryHardRequest();
+  slow.mutable_options()->set_samples(20'000);
   v1::ResolveResponse by_deadline, by_timeout;
   const auto t0 = Clock::now();
-  const grpc::Status s = Resolve(server, VeryHardRequest(), &by_deadline, 400);
-  EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(400));
+  const grpc::Status s = Resolve(server, slow, &by_deadline, 1000);
+  EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(1000));
   ASSERT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(by_deadline.termination(), v1::LIMIT_REACHED);
   EXPECT_EQ(by_deadline.diagnostics().stop_reason(), "DEADLINE");
   EXPECT_FALSE(by_deadline.maneuver().safe());
   EXPECT_EQ(by_deadline.maneuver().mode_indices_size(), 11);
 
-  v1::ResolveRequest timed = VeryHardRequest();
-  timed.mutable_options()->set_timeout_s(0.3);
+  v1::ResolveRequest timed = slow;
+  timed.mutable_options()->set_timeout_s(0.9);
   ASSERT_TRUE(Resolve(server, timed, &by_timeout, 30'000).ok());
   EXPECT_EQ(by_timeout.termination(), v1::LIMIT_REACHED);
   EXPECT_EQ(by_timeout.diagnostics().stop_reason(), "DEADLINE");
@@ -303,10 +311,13 @@ TEST(ServerSequential, OneWorkerQueueZeroNeverRefusesStrictlySequentialCalls) {
   ASSERT_TRUE(server.started()) << server.Log();
   v1::ResolveRequest r = LoadResolve("h2-1");
   r.mutable_options()->set_samples(200);
+  auto stub = server.Stub();  // one connection: the next call follows at once
   int refused = 0;
   for (int i = 0; i < 300; ++i) {
+    grpc::ClientContext ctx;
+    ctx.set_deadline(In(20'000));
     v1::ResolveResponse out;
-    const grpc::Status s = Resolve(server, r, &out, 20'000);
+    const grpc::Status s = stub->Resolve(&ctx, r, &out);
     if (!s.ok()) {
       ++refused;
       EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();

@@ -164,7 +164,7 @@ inline std::vector<BadInput> BadInputCatalogue() {
        "600.0001 must be in (0, 600]"},
       {"magnitude: intruder given as a state 2e7 m from the origin",
        [](auto& r) { In0(r)->mutable_state()->mutable_mean()->set_y_m(2e7); },
-       "encounter.intruders[0].state.mean", "2e+07 m is beyond the cap"},
+       "encounter.intruders[0].state.mean", "20000000 m is beyond the cap"},
       {"cap: intruder id of 65 bytes over 64",
        [](auto& r) { In0(r)->set_id(std::string(65, 'x')); }, "encounter.intruders[0].id",
        "65 bytes exceed the cap of 64"},

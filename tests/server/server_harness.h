@@ -122,7 +122,10 @@ class ServerProcess {
     dir_ = tmpl;
     log_path_ = dir_ + "/server.log";
     const std::string port_file = dir_ + "/ports";
-    std::vector<std::string> args = {CDR_SERVER_PATH,       "--host=127.0.0.1",
+    // CDR_TEST_SERVER_BINARY runs the suite against another build of the server.
+    const char* binary = std::getenv("CDR_TEST_SERVER_BINARY");
+    std::vector<std::string> args = {binary != nullptr && *binary != 0 ? binary : CDR_SERVER_PATH,
+                                     "--host=127.0.0.1",
                                      "--grpc-port=0",       "--rest-port=0",
                                      "--metrics-port=-1",   "--workers=2",
                                      "--queue-capacity=16", "--port-file=" + port_file};
