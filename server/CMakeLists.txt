@@ -43,7 +43,7 @@ add_executable(cdr-server main.cc)
 target_compile_definitions(cdr-server PRIVATE CDR_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cdr-server PRIVATE
   cdr::server_grpc cdr::server_rest cdr::server_tls cdr::server_metrics cdr::server_dispatcher
-  gRPC::grpc++_reflection
+  gRPC::grpc++_reflection absl::synchronization
   # Whole archive: reflection must see every descriptor of the schema.
   # ($<LINK_LIBRARY:WHOLE_ARCHIVE,...> clashes with the plain cdr_proto the
   # libraries above bring, so the flags are spelled out.)

@@ -1,14 +1,27 @@
-// cdr.v1.ConflictResolution over gRPC's callback API: a handler admits the
-// call through the Dispatcher and returns at once; the numerics run on the
-// worker pool and the worker finishes the call. No thread waits for a call,
-// so an idle ResolveStream costs its buffers only, never a thread; open
-// streams are capped (GrpcOptions::max_streams). The gRPC deadline becomes
-// the call's deadline; a cancelled call (client gone, deadline fired) sets
-// the engine's cancel flag. Status codes are absl's, passed through unchanged.
+// cdr.v1.ConflictResolution over gRPC's asynchronous (completion queue) API.
+// A fixed set of threads (GrpcOptions::threads), each owning one completion
+// queue, polls the network and admits calls through the Dispatcher; the
+// numerics run on the worker pool and the worker finishes the call. No
+// thread waits for a call, so an idle ResolveStream costs its buffers only,
+// never a thread, and open streams are capped (GrpcOptions::max_streams).
+// Each completion-queue thread polls for itself: a call costs no thread
+// hand-over (gRPC 1.51's callback API hands every event to a second thread,
+// which triples the cost of a refused call on a virtual machine).
+// Requests are parsed here (raw byte-buffer methods), so a message that does
+// not parse is answered INVALID_ARGUMENT and counted; so are unknown methods.
+// The gRPC deadline becomes the call's deadline; a cancelled call (client
+// gone, deadline fired) sets the engine's cancel flag. Status codes are
+// absl's, passed through unchanged.
 #ifndef CDR_SERVER_GRPC_SERVICE_H_
 #define CDR_SERVER_GRPC_SERVICE_H_
 
 #include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_set>
+#include <vector>
 
 #include <grpcpp/generic/async_generic_service.h>
 #include <grpcpp/grpcpp.h>
@@ -19,51 +32,71 @@
 
 namespace cdr::server {
 
-// The raw (byte buffer) form of the callback service: the handlers parse
-// the request themselves, so a message that does not parse is answered
-// INVALID_ARGUMENT and counted like every other refusal.
-using RawCallbackService = v1::ConflictResolution::WithRawCallbackMethod_Detect<
-    v1::ConflictResolution::WithRawCallbackMethod_Resolve<
-        v1::ConflictResolution::WithRawCallbackMethod_ResolveStream<
-            v1::ConflictResolution::Service>>>;
+// The raw (byte buffer) asynchronous form of the service.
+using RawAsyncService = v1::ConflictResolution::WithRawMethod_Detect<
+    v1::ConflictResolution::WithRawMethod_Resolve<
+        v1::ConflictResolution::WithRawMethod_ResolveStream<v1::ConflictResolution::Service>>>;
 
-class GrpcService final : public RawCallbackService {
+class GrpcService {
  public:
   // `dispatcher` and `metrics` must outlive the service.
-  GrpcService(Dispatcher* dispatcher, Metrics* metrics, int max_streams)
-      : dispatcher_(dispatcher), metrics_(metrics), max_streams_(max_streams) {}
+  GrpcService(Dispatcher* dispatcher, Metrics* metrics, int threads, int max_streams);
+  ~GrpcService();  // Stop()
+  GrpcService(const GrpcService&) = delete;
+  GrpcService& operator=(const GrpcService&) = delete;
 
-  grpc::ServerUnaryReactor* Detect(grpc::CallbackServerContext* context,
-                                   const grpc::ByteBuffer* request,
-                                   grpc::ByteBuffer* response) override;
-  grpc::ServerUnaryReactor* Resolve(grpc::CallbackServerContext* context,
-                                    const grpc::ByteBuffer* request,
-                                    grpc::ByteBuffer* response) override;
-  // One answer per request, in order, one request at a time; the first
-  // failing request ends the stream with its status. Over max_streams open
-  // streams: RESOURCE_EXHAUSTED at once.
-  grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* ResolveStream(
-      grpc::CallbackServerContext* context) override;
+  // Registers the cdr service (and the handler of unknown methods) and the
+  // completion queues on `builder`. Call once, before BuildAndStart().
+  void Register(grpc::ServerBuilder* builder);
+  // After BuildAndStart(): waits for calls on every queue, starts the threads.
+  void Start();
+  // After grpc::Server::Shutdown(): drains the queues and joins the threads.
+  // Idempotent.
+  void Stop();
+
+  // The grpc.health.v1 status of the whole server ("") and of
+  // cdr.v1.ConflictResolution; watchers hear of each change. NOT_SERVING
+  // until set.
+  void SetServing(bool serving);
 
   int open_streams() const { return open_streams_.load(); }
+  int threads() const { return static_cast<int>(threads_.size()); }
+
+  // One step of a call's life, run on a completion-queue thread.
+  struct Tag {
+    virtual void Proceed(bool ok) = 0;
+    virtual ~Tag() = default;
+  };
 
  private:
+  class UnaryCall;
   class StreamCall;
+  class Health;  // grpc.health.v1.Health, raw methods
+  class HealthCheckCall;
+  class HealthWatchCall;
+  class UnknownCall;
+  int ServingStatusOf(const std::string& service) const;
+  bool AddWatcher(HealthWatchCall* call);
+  void RemoveWatcher(HealthWatchCall* call);
+  // Waits for one more call on `cq` (make(this, cq)) unless stopping.
+  template <typename Make>
+  void ListenOne(grpc::ServerCompletionQueue* cq, Make make);
+
   Dispatcher* dispatcher_;
   Metrics* metrics_;
+  const int thread_count_;
   const int max_streams_;
   std::atomic<int> open_streams_{0};
-};
-
-// Every method no service registered: UNIMPLEMENTED, counted and logged
-// like the other refusals (method label "unknown": names are the client's).
-class UnknownMethods final : public grpc::CallbackGenericService {
- public:
-  explicit UnknownMethods(Dispatcher* dispatcher) : dispatcher_(dispatcher) {}
-  grpc::ServerGenericBidiReactor* CreateReactor(grpc::GenericCallbackServerContext* ctx) override;
-
- private:
-  Dispatcher* dispatcher_;
+  std::atomic<bool> serving_{false};
+  std::mutex watchers_mu_;
+  std::unordered_set<HealthWatchCall*> watchers_;
+  std::unique_ptr<Health> health_;
+  RawAsyncService service_;
+  grpc::AsyncGenericService unknown_;  // every method no service registered
+  std::vector<std::unique_ptr<grpc::ServerCompletionQueue>> cqs_;
+  std::vector<std::thread> threads_;
+  std::mutex listen_mu_;  // stopping_ and waiting for calls
+  bool stopping_ = false;
 };
 
 grpc::Status ToGrpcStatus(const absl::Status& s);

@@ -22,8 +22,8 @@
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/health_check_service_interface.h>
 
+#include "absl/synchronization/mutex.h"
 #include "server/dispatcher.h"
 #include "server/grpc_service.h"
 #include "server/metrics.h"
@@ -39,7 +39,6 @@
 namespace cdr::server {
 namespace {
 
-constexpr char kServiceName[] = "cdr.v1.ConflictResolution";
 
 void Say(const std::string& line) { StderrLogSink()("cdr-server: " + line); }
 
@@ -97,10 +96,10 @@ int Run(int argc, char** argv) {
   metrics.SetInflight(0);
   metrics.SetMemoryBudget(static_cast<double>(limits->memory_budget_mb << 20));
   Dispatcher dispatcher(&pool, &metrics, *limits, StderrLogSink());
-  GrpcService service(&dispatcher, &metrics, o.grpc.max_streams);
-  UnknownMethods unknown_methods(&dispatcher);
+  GrpcService service(&dispatcher, &metrics, o.grpc.threads, o.grpc.max_streams);
 
-  grpc::EnableDefaultHealthCheckService(true);
+  // grpc.health.v1 is served by GrpcService itself (on its completion queues).
+  grpc::EnableDefaultHealthCheckService(false);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int grpc_port = 0;
@@ -120,16 +119,14 @@ int Run(int argc, char** argv) {
   // a message over the cap gets the dispatcher's INVALID_ARGUMENT naming it.
   builder.SetMaxReceiveMessageSize(
       static_cast<int>(std::min<int64_t>(2LL * o.limits.max_message_bytes, INT32_MAX)));
-  builder.RegisterService(&service);
-  builder.RegisterCallbackGenericService(&unknown_methods);
+  service.Register(&builder);
   std::unique_ptr<grpc::Server> grpc_server = builder.BuildAndStart();
   if (grpc_server == nullptr || grpc_port == 0) {
     Say("cannot listen for gRPC on " + grpc_address + " (port in use, or no such address)");
     return 2;
   }
-  grpc::HealthCheckServiceInterface* health = grpc_server->GetHealthCheckService();
-  health->SetServingStatus(true);
-  health->SetServingStatus(kServiceName, true);
+  service.Start();
+  service.SetServing(true);
   Say("gRPC (cdr.v1.ConflictResolution, grpc.health.v1, reflection) listening on " +
       HostPort(o.grpc.host, grpc_port) + " (" + security + ")");
 
@@ -178,8 +175,7 @@ int Run(int argc, char** argv) {
   Say(std::string("received ") + (sig == SIGTERM ? "SIGTERM" : "SIGINT") +
       ": draining (not ready, refusing new calls)");
   dispatcher.StartDraining();
-  health->SetServingStatus(false);
-  health->SetServingStatus(kServiceName, false);
+  service.SetServing(false);
   const absl::Time give_up = absl::Now() + o.grace_period;
   // Whatever happens below, the process is gone 1 s after the grace period.
   std::thread([give_up] {
@@ -197,6 +193,8 @@ int Run(int argc, char** argv) {
   }
   // Calls still open (idle streams) are cancelled by gRPC.
   grpc_server->Shutdown(absl::ToChronoTime(absl::Now() + absl::Milliseconds(100)));
+  pool.WaitIdle(absl::Milliseconds(100));  // the last answers are handed to gRPC
+  service.Stop();
   if (rest) rest->Stop();
   pool.Shutdown();
   Say("stopped");
@@ -210,6 +208,9 @@ int Run(int argc, char** argv) {
 }  // namespace cdr::server
 
 int main(int argc, char** argv) {
+  // Debian's Abseil checks every mutex acquisition for deadlock cycles (a
+  // debug feature; gRPC locks on every call): off.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   // Each request allocates ~1 MB of sample and PC arrays. With glibc's
   // defaults those blocks are mmapped (or trimmed) and page-faulted afresh on
   // every request; fixed, generous thresholds keep them on the heap for reuse.

@@ -173,6 +173,9 @@ const std::vector<Flag>& Flags() {
        [](const std::string& v, ServerOptions& o) {
          return SetMb(v, o.limits.search_memory_mb);
        }},
+      {"grpc-threads", "CDR_GRPC_THREADS", Str(d.grpc.threads),
+       "gRPC threads (network and admission; they never compute)",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.grpc.threads, 1); }},
       {"max-streams", "CDR_MAX_STREAMS", Str(d.grpc.max_streams),
        "open ResolveStream calls, server-wide; beyond: RESOURCE_EXHAUSTED",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.grpc.max_streams, 1); }},

@@ -24,6 +24,11 @@ struct GrpcOptions {
   // Concurrent calls per HTTP/2 connection (GRPC_ARG_MAX_CONCURRENT_STREAMS);
   // a client opening more waits for one to end.
   int max_concurrent_streams = 100;
+  // Threads that poll the network and admit gRPC calls (one completion queue
+  // each); they never compute. One handles ~15,000 calls/s here, and every
+  // further thread competes for the same sockets: on a 2-core virtual
+  // machine two threads double the CPU a refused call costs (63 -> 130 us).
+  int threads = 1;
 };
 
 struct RestOptions {

@@ -96,6 +96,29 @@ TEST(ServerGrpc, HealthIsServing) {
     ASSERT_TRUE(s.ok()) << service << ": " << s.error_message();
     EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING) << service;
   }
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(5'000));
+  grpc::health::v1::HealthCheckRequest req;
+  req.set_service("no.such.Service");
+  grpc::health::v1::HealthCheckResponse resp;
+  EXPECT_EQ(health->Check(&ctx, req, &resp).error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST(ServerGrpc, HealthWatchStreamsTheStatusAndItsChangeOnSigterm) {
+  ServerProcess server({"--grace-period-s=5"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  auto health = grpc::health::v1::Health::NewStub(server.Channel());
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(20'000));
+  grpc::health::v1::HealthCheckRequest req;
+  auto watch = health->Watch(&ctx, req);
+  grpc::health::v1::HealthCheckResponse resp;
+  ASSERT_TRUE(watch->Read(&resp));
+  EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  server.Signal(SIGTERM);
+  ASSERT_TRUE(watch->Read(&resp));
+  EXPECT_EQ(resp.status(), grpc::health::v1::HealthCheckResponse::NOT_SERVING);
+  EXPECT_EQ(server.WaitExit(std::chrono::seconds(20)), 0) << server.Log();
 }
 
 TEST(ServerGrpc, ReflectionListsServiceAndResolvesItsMethods) {
