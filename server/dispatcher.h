@@ -109,7 +109,6 @@ class Dispatcher {
   // answers kUnavailable within milliseconds.
   void CancelAll();
 
-  uint64_t memory_reserved() const { return budget_.in_use(); }
 
  private:
   struct Call;

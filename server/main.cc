@@ -109,8 +109,9 @@ int Run(int argc, char** argv) {
   // the traffic with the first.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, o.grpc.max_concurrent_streams);
-  // gRPC's own buffers and threads are bounded (the sync health and
-  // reflection services use threads; the cdr service runs on callbacks).
+  // gRPC's own buffers and threads are bounded (reflection is a synchronous
+  // service with its own threads; everything else runs on GrpcService's
+  // completion queues).
   grpc::ResourceQuota quota("cdr-server");
   quota.Resize(kGrpcBufferQuotaBytes);
   quota.SetMaxThreads(8);

@@ -204,7 +204,9 @@ class ClientTest(unittest.TestCase):
     def test_deadline_with_time_left_answers_the_best_candidate_unsafe(self):
         # As options.timeout_s: the search stops before the deadline and the
         # least-risk candidate comes back, marked unsafe.
-        r = self.client.resolve(very_hard_request(), timeout=0.3)
+        slow = very_hard_request()
+        slow["options"]["samples"] = 20000  # slower checks: the search neither ends nor fills its memory
+        r = self.client.resolve(slow, timeout=1.0)
         self.assertEqual(r.termination, Termination.LIMIT_REACHED)
         self.assertFalse(r.maneuver.safe)
         # The server stopped those searches: a normal call is answered.

@@ -13,6 +13,7 @@
 #include <future>
 
 #include "tests/server/server_harness.h"
+#include "tests/testing/sanitizers.h"
 
 namespace cdr::server_test {
 namespace {
@@ -24,20 +25,11 @@ using Clock = std::chrono::steady_clock;
 using namespace std::chrono_literals;
 
 // An address-space limit cannot apply to a sanitizer build (ASan reserves
-// terabytes of shadow memory), whose allocator also aborts on failure.
-#if defined(__SANITIZE_ADDRESS__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
-#define CDR_SKIP_IF_SANITIZED() \
-  if (kSanitized) GTEST_SKIP() << "address-space limits do not apply to a sanitizer build"
+// terabytes of shadow memory), whose allocator also aborts on failure and
+// pads every block (the budgets' arithmetic does not hold there).
+#define CDR_SKIP_IF_SANITIZED()                          \
+  if (::cdr::testing::kAddressSanitizer)                 \
+  GTEST_SKIP() << "memory limits and budgets are not those of a sanitizer build"
 
 constexpr uint64_t kMiB = uint64_t{1} << 20;
 // The server's default --memory-budget-mb.
@@ -92,11 +84,12 @@ v1::ResolveRequest ThirtyOneModes() {
 }
 
 // One intruder, R = 100000, N = 40: a prediction of ~300 MB and about a
-// second of work, as a Detect (no search): the "long preparation".
+// second of work, as a Detect (no search): the "long preparation". A fifth
+// of that under ASan, which runs it tens of times slower.
 v1::DetectRequest HeavyPrediction() {
   v1::DetectRequest d = LoadDetect("h1-1");
   d.mutable_encounter()->set_horizon_steps(40);
-  d.mutable_options()->set_samples(100'000);
+  d.mutable_options()->set_samples(::cdr::testing::kAddressSanitizer ? 20'000 : 100'000);
   return d;
 }
 
@@ -148,6 +141,7 @@ TEST(ServerMemory, BombsAreRefusedOrStayWithinBudgetUnderAnAddressSpaceLimit) {
 }
 
 TEST(ServerMemory, ProcessBudgetIsSharedAndReleased) {
+  CDR_SKIP_IF_SANITIZED();
   // Room for one HeavyPrediction (~300 MB) at a time: 500 MiB less the two
   // workers' 32 MiB of search memory. While one runs, another is refused at
   // once; once it is done, the budget is empty again.

@@ -21,6 +21,7 @@
 #include "core/probability/exact_pc.h"
 #include "core/resolver/resolver.h"
 #include "tests/core/testing_encounters.h"
+#include "tests/testing/sanitizers.h"
 #include "tests/testing/status_matchers.h"
 
 namespace cdr {
@@ -125,6 +126,7 @@ std::vector<Case> Cases() {
 }
 
 TEST(RequestCost, EstimateBoundsTheMeasuredPeak) {
+  if (kAddressSanitizer) GTEST_SKIP() << "ASan pads and quarantines memory: not the model's bytes";
   for (const Case& c : Cases()) {
     SCOPED_TRACE(c.name);
     const RequestCost cost = EstimateRequestCost(c.encounter, c.options);
@@ -137,6 +139,7 @@ TEST(RequestCost, EstimateBoundsTheMeasuredPeak) {
 }
 
 TEST(RequestCost, MonteCarloEstimateIsCloseForALargeRequest) {
+  if (kAddressSanitizer) GTEST_SKIP() << "ASan pads and quarantines memory: not the model's bytes";
   // Not pessimistic by much where prediction dominates: a budget refuses
   // what really does not fit, not requests several times smaller.
   const Case c = Cases()[0];
@@ -194,9 +197,10 @@ TEST(RequestCost, ExactComponentEstimateBoundsTheComponentsKept) {
 }
 
 TEST(PreparedEncounterStop, CancelFlagAndDeadlineStopThePreparationWithinMilliseconds) {
+  // Smaller under ASan, which runs it tens of times slower.
   const Encounter e = BasicEncounter(40);
   ResolverOptions o;
-  o.samples = 50'000;
+  o.samples = kAddressSanitizer ? 5'000 : 50'000;
   std::atomic<bool> cancelled{true};
   o.limits.cancelled = &cancelled;
   EXPECT_THAT(PreparedEncounter::Create(e, o).status(), StatusIs(absl::StatusCode::kCancelled));
@@ -211,6 +215,7 @@ TEST(PreparedEncounterStop, CancelFlagAndDeadlineStopThePreparationWithinMillise
   ResolverOptions exact = o;
   exact.pc_method = PcMethod::kExact;
   exact.exact_min_component_weight = 0;
+  if (kAddressSanitizer) exact.exact_max_components = 1 << 16;
   for (const ResolverOptions* opts : {&o, &exact}) {
     SCOPED_TRACE(opts == &o ? "Monte Carlo" : "exact PC");
     cancelled = false;
