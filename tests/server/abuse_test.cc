@@ -93,12 +93,11 @@ v1::DetectRequest HeavyPrediction() {
   return d;
 }
 
-// Flags that admit HeavyPrediction with room to spare.
-std::vector<std::string> RoomForHeavyPrediction(std::vector<std::string> more = {}) {
-  std::vector<std::string> flags = {"--request-memory-mb=800", "--memory-budget-mb=2000",
-                                    "--search-memory-mb=64"};
-  flags.insert(flags.end(), more.begin(), more.end());
-  return flags;
+// Half of it (~150 MB): admitted by a server with the default budgets.
+v1::DetectRequest LongPrediction() {
+  v1::DetectRequest d = HeavyPrediction();
+  d.mutable_options()->set_samples(d.options().samples() / 2);
+  return d;
 }
 
 // Time from now until a cheap call is answered OK, retrying refusals (one
@@ -187,15 +186,15 @@ TEST(ServerMemory, OutOfMemoryInAWorkerFailsThatCallNotTheProcess) {
 // prediction: the next call is served long before the prediction would have
 // ended (measured in the same test by running it to completion).
 TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
-  ServerProcess server(RoomForHeavyPrediction({"--workers=1", "--queue-capacity=0"}));
+  ServerProcess server({"--workers=1", "--queue-capacity=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   const auto t0 = Clock::now();
-  ASSERT_TRUE(Detect(server, HeavyPrediction(), 120'000).ok());
+  ASSERT_TRUE(Detect(server, LongPrediction(), 120'000).ok());
   const auto full = Clock::now() - t0;
   ASSERT_GT(full, std::chrono::milliseconds(100)) << "the prediction must take a while";
 
   // Deadline: 30 ms, well inside the prediction.
-  const grpc::Status late = Detect(server, HeavyPrediction(), 30);
+  const grpc::Status late = Detect(server, LongPrediction(), 30);
   EXPECT_EQ(late.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << late.error_message();
   EXPECT_LT(TimeUntilServed(server), full / 2) << "prediction took " << (full / 1ms) << " ms";
 
@@ -204,7 +203,7 @@ TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
   ctx.set_deadline(In(120'000));
   auto call = std::async(std::launch::async, [&] {
     v1::DetectResponse out;
-    return server.Stub()->Detect(&ctx, HeavyPrediction(), &out);
+    return server.Stub()->Detect(&ctx, LongPrediction(), &out);
   });
   std::this_thread::sleep_for(std::chrono::milliseconds(30));
   ctx.TryCancel();
@@ -215,10 +214,10 @@ TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
 }
 
 TEST(ServerDeadline, ACallThatRanIntoItsDeadlineIsLoggedAndCountedAsDeadlineExceeded) {
-  ServerProcess server(RoomForHeavyPrediction({"--workers=1", "--metrics-port=0"}));
+  ServerProcess server({"--workers=1", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   for (int i = 0; i < 3; ++i) {
-    const grpc::Status s = Detect(server, HeavyPrediction(), 100);
+    const grpc::Status s = Detect(server, LongPrediction(), 100);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   }
   ASSERT_TRUE(Cheap(server).ok());  // the line of every earlier call is written
@@ -259,13 +258,13 @@ TEST(ServerDeadline, ADeadlineWithTimeLeftGivesTheBestCandidateMarkedUnsafe) {
 }
 
 TEST(ServerShutdown, SigtermExitsWithinGracePlusOneSecondCancellingWhatIsLeft) {
-  ServerProcess server(RoomForHeavyPrediction({"--grace-period-s=1", "--metrics-port=0"}));
+  ServerProcess server({"--grace-period-s=1", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   // Both workers busy with long predictions, and idle streams open.
   std::vector<std::future<grpc::Status>> inflight;
   for (int i = 0; i < 2; ++i)
     inflight.push_back(std::async(std::launch::async, [&server, i] {
-      v1::DetectRequest d = HeavyPrediction();
+      v1::DetectRequest d = LongPrediction();
       d.mutable_encounter()->mutable_intruders(0)->set_id("B" + std::to_string(i));
       for (int k = 0; k < 8; ++k) {  // keep it busy past the grace period
         const grpc::Status s = Detect(server, d, 60'000);
