@@ -1,5 +1,5 @@
 // The paper's presets and the wire schema's documented defaults (proto
-// cdr/v1/cdr.proto, SPEC §2, paper §IV). Everything the conversion fills in
+// cdr/v1/cdr.proto, docs/design.md#paper-defaults, paper §IV). Everything the conversion fills in
 // when a request leaves a field out is defined here, in one place.
 #ifndef CDR_API_DEFAULTS_H_
 #define CDR_API_DEFAULTS_H_

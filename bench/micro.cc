@@ -1,4 +1,4 @@
-// Micro figures of SPEC §6: one PC check at R samples (the kernel alone, and
+// Micro figures of docs/design.md#numbers: one PC check at R samples (the kernel alone, and
 // through the estimator with its bounding-box shortcut), and list enumeration
 // per path on the full 5-mode, N = 10 trellis.
 #include <climits>
@@ -74,7 +74,7 @@ int RunMicro(const MicroOptions& options) {
                 enum_ns * paths * 1e-9);
     return hits < 0;  // keeps the kernel calls observable
   }
-  std::printf("| figure | measured (median) | SPEC §6 target |\n|---|---:|---:|\n");
+  std::printf("| figure | measured (median) | target |\n|---|---:|---:|\n");
   std::printf("| one PC check, R = %d (kernel) | %.0f ns | <= 1000 ns |\n", options.samples,
               kernel_ns);
   std::printf("| list enumeration, %lu paths | %.0f ns/path (%.2f s) | <= 500 ns/path (1 s) |\n",

@@ -29,7 +29,7 @@ constexpr PaperRow kScenarios[] = {
     {"H2:1", "h2-1.json", 1.29, 4.41}, {"H2:2", "h2-2.json", 1.80, 3.11},
     {"V:1", "v-1.json", 1.59, 1.12},   {"V:2", "v-2.json", 3.51, 1.57},
     {"unavoidable", "unavoidable.json", 0, 0},
-    {"combined-3d", "../combined-3d.json", 0, 0, true},  // issue #7: 15 combined modes
+    {"combined-3d", "../combined-3d.json", 0, 0, true},  // the 15 COMBINED_3D modes
 };
 
 struct Cell {

@@ -1,4 +1,4 @@
-# Sanitizer and fuzzing builds (issue #6). Both are off by default, so the
+# Sanitizer and fuzzing builds (docs/hardening.md). Both are off by default, so the
 # normal build (gcc, RelWithDebInfo) is unchanged.
 #
 #   -DCDR_SANITIZE=address,undefined   ASan + UBSan (+ LSan, part of ASan) on

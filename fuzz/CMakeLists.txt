@@ -1,4 +1,4 @@
-# libFuzzer harnesses (issue #6), built only with -DCDR_FUZZ=ON and clang
+# libFuzzer harnesses (docs/hardening.md#fuzzing), built only with -DCDR_FUZZ=ON and clang
 # (cmake/CdrSanitizers.cmake); meant to be combined with
 # -DCDR_SANITIZE=address,undefined. The seed corpora are generated at build
 # time from the paper scenarios and bad_inputs/ (cdr-fuzz-seeds), into

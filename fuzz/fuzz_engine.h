@@ -1,7 +1,7 @@
 // The shared body of the request fuzzers: one request through the server's
 // code path (api/engine: options and encounter conversion, core validation,
 // cdr::Detect and cdr::Resolve) under caps tight enough that one input takes
-// milliseconds, with the promises of SPEC §7 checked on every answer.
+// milliseconds, with the promises of docs/design.md#validation checked on every answer.
 #ifndef CDR_FUZZ_FUZZ_ENGINE_H_
 #define CDR_FUZZ_FUZZ_ENGINE_H_
 

@@ -1,7 +1,7 @@
 // libFuzzer harness: bytes as a REST body (protobuf's JSON mapping of
 // cdr.v1.ResolveRequest) -> api/json -> fuzz::CheckRequest (conversion,
 // validation, Detect and Resolve under tight caps). Any crash, sanitizer
-// report, leak or broken promise of SPEC §7 fails.
+// report, leak or broken promise of docs/design.md#validation fails.
 #include <cstddef>
 #include <cstdint>
 #include <string>

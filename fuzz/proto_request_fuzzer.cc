@@ -1,7 +1,7 @@
 // libFuzzer harness: bytes as a gRPC message (binary cdr.v1.ResolveRequest)
 // -> protobuf parse -> fuzz::CheckRequest (conversion, validation, Detect and
 // Resolve under tight caps). Any crash, sanitizer report, leak or broken
-// promise of SPEC §7 fails.
+// promise of docs/design.md#validation fails.
 #include <cstddef>
 #include <cstdint>
 

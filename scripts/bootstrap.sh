@@ -1,10 +1,23 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages cdr builds with (as root, or with sudo),
-# configures and builds into ./build. Safe to run again.
-# Usage: scripts/bootstrap.sh [CMAKE_ARG...]   (extra configure arguments,
-# e.g. -DCDR_TEST_COMPILE_OPTIONS=-O1 as .ci/run passes; they stay cached)
+# configures ./build and builds the named targets: by default only cdr-cli, what
+# the README's first command runs (scripts/test.sh builds everything). Safe to
+# run again.
+# Usage: scripts/bootstrap.sh [-DNAME=VALUE...] [TARGET...|all]
+#   -D...   extra configure arguments, e.g. -DCDR_TEST_COMPILE_OPTIONS=-O1 as
+#           .ci/run passes (they stay cached)
+#   TARGET  what to build (default cdr-cli); "all" builds every target
 set -euo pipefail
 cd "$(dirname "$0")/.."
+cmake_args=()
+targets=()
+for a in "$@"; do
+  case "$a" in
+    -*) cmake_args+=("$a") ;;
+    *) targets+=("$a") ;;
+  esac
+done
+[ ${#targets[@]} -gt 0 ] || targets=(cdr-cli)
 
 packages=(cmake ninja-build g++ pkg-config
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
@@ -27,5 +40,5 @@ fi
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "$@"
-cmake --build build -j"$(nproc)"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "${cmake_args[@]}"
+cmake --build build -j"$(nproc)" --target "${targets[@]}"

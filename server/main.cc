@@ -1,6 +1,6 @@
 // cdr-server: cdr.v1.ConflictResolution over gRPC (with health and
 // reflection), REST/JSON and Prometheus metrics, numerics on a bounded
-// worker pool. See --help and README.md ("Server").
+// worker pool. See --help and docs/operations.md.
 //
 // Startup prints one line per port; SIGTERM/SIGINT drains: readiness and
 // health go false, new calls get UNAVAILABLE, in-flight calls finish within

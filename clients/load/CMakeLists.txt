@@ -1,5 +1,5 @@
 # cdr-load: load generator for cdr-server over async gRPC (closed and open
-# loop, several targets with client-side round-robin). The README's service
+# loop, several targets with client-side round-robin). docs/benchmarks.md's service
 # throughput figures come from it. TLS channel credentials are cdr-cli's
 # (clients/cli/remote.h). Off with -DCDR_BUILD_LOAD=OFF (and so its
 # capacity tests, tests/load).

@@ -1,4 +1,4 @@
-# cdr-sim: the closed loop of issue #4 (core/simulation) on the paper's
+# cdr-sim: the closed loop of docs/design.md#closed-loop (core/simulation) on the paper's
 # request files; reports as markdown and JSON; --svg pictures when cdr::plot
 # (clients/plot) is built.
 cdr_cc_library(NAME sim_report

@@ -1,4 +1,4 @@
-// cdr-sim: the closed loop of issue #4 (the paper's 5000 runs per scenario),
+// cdr-sim: the closed loop of docs/design.md#closed-loop (the paper's 5000 runs per scenario),
 // core/simulation on the paper's request files, with the report as text,
 // markdown and JSON.
 //
@@ -115,7 +115,7 @@ int Fail(int code, const std::string& message) {
 
 int main(int argc, char** argv) {
   Flags f;
-  CLI::App app{"cdr-sim: closed-loop validation of the conflict resolver (issue #4)"};
+  CLI::App app{"cdr-sim: closed-loop validation of the conflict resolver"};
   app.add_option("--scenario", f.scenarios,
                  "request file (repeatable; default the six paper scenarios)");
   app.add_option("--runs", f.runs, "runs per scenario")->check(CLI::NonNegativeNumber);
@@ -145,7 +145,7 @@ int main(int argc, char** argv) {
                  "PC-check limit of each search (0 = none); a search stopped by it is "
                  "LIMIT_REACHED");
   app.add_option("--replan", f.replan,
-                 "on: detection and resolution every step (SPEC §5); off: the paper's experiment, "
+                 "on: detection and resolution every step; off: the paper's experiment, "
                  "the first resolved plan flown unchanged over its horizon")
       ->check(CLI::IsMember({"on", "off"}));
   app.add_option("--truth-noise-scale", f.truth_noise_scale,

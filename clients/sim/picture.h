@@ -1,4 +1,4 @@
-// cdr-sim --svg: a picture of one closed-loop run (issue #4), like the paper's
+// cdr-sim --svg: a picture of one closed-loop run (docs/validation.md), like the paper's
 // Figs. 2-4 — the engine's first alert of the run drawn by cdr::plot (current
 // plan dashed, resolved path thick with step labels, predicted sample clouds,
 // red at the conflict step, the protected zone) with the paths every aircraft

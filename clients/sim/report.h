@@ -1,5 +1,5 @@
 // cdr-sim's reports: the per-scenario closed-loop table as aligned text,
-// markdown and JSON (issue #4). Pure formatting of RunSummary values.
+// markdown and JSON (docs/validation.md). Pure formatting of RunSummary values.
 #ifndef CDR_CLIENTS_SIM_REPORT_H_
 #define CDR_CLIENTS_SIM_REPORT_H_
 

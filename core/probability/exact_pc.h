@@ -1,4 +1,4 @@
-// Deterministic PC (issue #7): PC^(b)_n = sum_j w_j P(||Lambda (x_A,n - x_B,n^(j))|| <= 1)
+// Exact PC (docs/design.md#exact-pc): PC^(b)_n = sum_j w_j P(||Lambda (x_A,n - x_B,n^(j))|| <= 1)
 // over the intruder's predicted mixture components j (eqs. 10-13: per component
 // the difference is Gaussian with covariance P_A + P_B^(j)), each term by
 // Ruben's series (gaussian_ball.h) with a rigorous error bound. The reported

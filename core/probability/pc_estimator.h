@@ -2,7 +2,7 @@
 // intruder b at step n = P(||Lambda (x_A,n - x_B,n)|| <= 1) (eqs. 1-2, 13), with
 // x_A,n ~ N(ownship position mean, covariance) at that step.
 // Implementations are pure functions of (construction inputs, b, n, ownship
-// position): every search algorithm sees exactly the same PC (SPEC §3).
+// position): every search algorithm sees exactly the same PC (docs/design.md#determinism).
 #ifndef CDR_CORE_PROBABILITY_PC_ESTIMATOR_H_
 #define CDR_CORE_PROBABILITY_PC_ESTIMATOR_H_
 

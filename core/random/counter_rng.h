@@ -1,6 +1,6 @@
 // Counter-based random numbers: every draw is a pure function of a key
 // (seed, stream, intruder, step, sample), never of the order in which draws are
-// requested (SPEC §3). SplitMix64 mixing and our own Box-Muller transform, so
+// requested (docs/design.md#determinism). SplitMix64 mixing and our own Box-Muller transform, so
 // the numbers are fixed across compilers and library versions (golden files
 // stay stable); no std::normal_distribution, no absl::BitGen.
 #ifndef CDR_CORE_RANDOM_COUNTER_RNG_H_

@@ -1,7 +1,7 @@
 // The standard random draws behind one intruder's Monte Carlo PC estimate,
 // for samples r = 0..R-1 and steps n = 1..N: uniforms and standard normals that
 // depend only on (seed, intruder index, n, r) — never on the request's content
-// or the order of evaluation (SPEC §3). Because they do not depend on the
+// or the order of evaluation (docs/design.md#determinism). Because they do not depend on the
 // request, a process-wide cache shares them between requests with the same
 // (seed, intruder index, R, N); the cache changes speed, never values.
 #ifndef CDR_CORE_RANDOM_STANDARD_DRAWS_H_

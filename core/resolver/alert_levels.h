@@ -1,6 +1,6 @@
 // Alert levels: configurable thresholds on PC and time to conflict that map a
 // plan's PC table to the levels DO-365 names (none < preventive < corrective
-// < warning), for a ground-station display (issue #7). Level L applies to an
+// < warning), for a ground-station display (docs/design.md#alert-levels). Level L applies to an
 // intruder when some step n has PC >= L.min_pc and n T <= L.max_time_s; the
 // reported level is the highest that applies. With ordered thresholds
 // (ValidateAlertOptions) a level implies every lower one.

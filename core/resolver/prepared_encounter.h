@@ -23,7 +23,7 @@
 
 namespace cdr {
 
-// How PC is computed (issue #7).
+// How PC is computed (docs/design.md#pc-methods).
 enum class PcMethod {
   // The paper's test: hits / R >= delta over R Monte Carlo runs (Table I).
   kMonteCarlo,
@@ -43,12 +43,12 @@ enum class PcMethod {
 inline constexpr int kConfidenceDefaultSamples = 10'000;
 
 struct ResolverOptions {
-  Algorithm algorithm = Algorithm::kBestFirst;  // the service default (SPEC §4)
+  Algorithm algorithm = Algorithm::kBestFirst;  // the service default (docs/design.md#best-first)
   int samples = 1000;           // Monte Carlo runs R per PC (Table I); the paper's value
   double pc_threshold = 1e-3;   // delta (eq. 14); the paper's value
-  uint64_t seed = 0;            // keys every random draw (SPEC §3)
+  uint64_t seed = 0;            // keys every random draw (docs/design.md#determinism)
   SearchLimits limits;          // depth, PC checks, nodes, deadline, cancellation
-  EncounterCaps caps;           // request size caps (SPEC §7)
+  EncounterCaps caps;           // request size caps (docs/design.md#request-caps)
   int max_samples = 100'000;    // cap on `samples`
   PcMethod pc_method = PcMethod::kMonteCarlo;  // the paper's test by default
   double confidence_level = 0.95;  // kMonteCarloConfidence: in (0, 1)

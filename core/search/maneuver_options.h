@@ -1,6 +1,6 @@
 // Maneuver options: the cheapest safe path for each distinct first maneuver
 // (the ownship mode at step 1), the probabilistic counterpart of DAIDALUS's
-// guidance bands (issue #7). One best-first growth of the prefix tree serves
+// guidance bands (docs/design.md#maneuver-options). One best-first growth of the prefix tree serves
 // every first mode: the subtrees of different first modes are disjoint, a
 // first mode is settled by the first complete feasible prefix it pops, and
 // after that its remaining prefixes are dropped unchecked. So the answer for

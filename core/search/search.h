@@ -1,6 +1,6 @@
 // The chance-constrained trellis search (eqs. 15-16): the cheapest ownship
 // path whose PC stays below the threshold for every intruder and step. Four
-// algorithms (SPEC §4) return the same answer — the first feasible path in
+// algorithms (docs/design.md#algorithms) return the same answer — the first feasible path in
 // (cost, lexicographic) order — and differ only in the work they do:
 //  * kBruteForce: sorts every path, full PC checks on each (test oracle);
 //  * kSlva: list Viterbi enumeration, full PC checks from step 1 per path;
@@ -31,7 +31,7 @@ namespace cdr {
 
 enum class Algorithm { kBruteForce, kSlva, kCslva, kBestFirst };
 
-// How a resolution ended (SPEC §4). kNoConflict is decided before any search.
+// How a resolution ended (docs/design.md#terminations). kNoConflict is decided before any search.
 enum class Termination { kNoConflict, kResolved, kNoSafeManeuver, kLimitReached };
 
 // Which limit stopped a kLimitReached search.

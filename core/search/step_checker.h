@@ -61,7 +61,7 @@ class StepChecker {
     candidates_.insert(candidates_.begin() + i, Candidate{outcome.pc, step, std::move(modes)});
     if (candidates_.size() > kCandidates) candidates_.pop_back();
   }
-  // The least-risk candidate (SPEC: the lowest max PC) among the kept
+  // The least-risk candidate (docs/design.md#least-risk-candidate) among the kept
   // conflicting paths (best-ranked first) and the hold plans: for each mode m
   // (ascending) and j = 1..N, the cheapest completion of m repeated j times
   // (a turn or climb held for j steps, then the cheapest way to the end

@@ -1,4 +1,4 @@
-# cdr::simulation — the closed loop of SPEC §5 (the paper's 5000 runs): true
+# cdr::simulation — the closed loop of docs/design.md#closed-loop (the paper's 5000 runs): true
 # motion, estimates (truth-based or IMM), the engine at every step, and the
 # per-scenario summary. No gRPC, no protobuf.
 cdr_cc_library(NAME simulation

@@ -1,5 +1,5 @@
 // Many independent closed-loop runs on a thread pool, and their summary (the
-// per-scenario table of issue #4). Runs are written by run index, so the
+// per-scenario table of docs/validation.md). Runs are written by run index, so the
 // records — and every summary figure but the wall times — are a pure function
 // of (scenario, options, runs), whatever the thread count.
 #ifndef CDR_CORE_SIMULATION_BATCH_H_

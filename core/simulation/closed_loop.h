@@ -1,4 +1,4 @@
-// One run of the closed loop of SPEC §5 / Table III's outer loop, the paper's
+// One run of the closed loop of docs/design.md#closed-loop / Table III's outer loop, the paper's
 // "each scenario was repeated 5000 times with random maneuver sequences of the
 // intruder(s)" (§IV).
 //
@@ -102,7 +102,7 @@ struct ClosedLoopOptions {
   // walk per step); 0: random mode sequences only. The engine, the estimates
   // and the IMM keep the model's q.
   double truth_process_noise_scale = 1.0;
-  // true: detection and, on an alert, resolution at every step (SPEC §5).
+  // true: detection and, on an alert, resolution at every step (the closed loop).
   // false: the paper's experiment, see above.
   bool replan = true;
   // Keep a RunTrace (true positions, the first alert) in the record.

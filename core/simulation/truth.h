@@ -1,4 +1,4 @@
-// The true motion of the closed loop (SPEC §5): aircraft states propagated by
+// The true motion of the closed loop (docs/design.md#closed-loop): aircraft states propagated by
 // the engine's own mode dynamics (core/motion, eqs. 4, 19, 21), Markov mode
 // sampling (eqs. 6-7) and the separation metric of the protected zone (eq. 1).
 #ifndef CDR_CORE_SIMULATION_TRUTH_H_

@@ -1,6 +1,6 @@
 // Counting paths of a trellis in the search order (total cost, then
 // lexicographic order of the mode sequence) — the order every algorithm
-// follows (SPEC §4), so that "search depth" is a well-defined rank.
+// follows (docs/design.md#search-order), so that "search depth" is a well-defined rank.
 // Counts saturate at UINT64_MAX.
 #ifndef CDR_CORE_TRELLIS_PATH_COUNT_H_
 #define CDR_CORE_TRELLIS_PATH_COUNT_H_

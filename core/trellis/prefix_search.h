@@ -1,5 +1,5 @@
 // Best-first growth of the trellis' prefix tree — the engine behind the list
-// Viterbi enumerator and the best-first search (SPEC §4). A node is a path
+// Viterbi enumerator and the best-first search (docs/design.md#enumeration). A node is a path
 // prefix (m_1..m_d); it leaves Pop() in (f, lexicographic) order, with
 // f = g (cost so far) + the exact backward cost-to-go, so complete paths leave
 // in (cost, lexicographic) order. Children exist only once Expand() made them;

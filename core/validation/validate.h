@@ -1,4 +1,4 @@
-// Validation of an encounter before any work starts (SPEC §7). Every error is
+// Validation of an encounter before any work starts (docs/design.md#validation). Every error is
 // kInvalidArgument with a message "<field path>: <reason>", the path in the
 // wire schema's field names (proto/cdr/v1/cdr.proto), e.g.
 // "encounter.intruders[1].filter.components[0].state.covariance: not symmetric".

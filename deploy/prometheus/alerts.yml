@@ -1,4 +1,4 @@
-# Alert rules for cdr-server; metric names from the README's metrics table.
+# Alert rules for cdr-server; metric names from docs/operations.md#metrics.
 # Unit tests: deploy/prometheus/alerts_test.yml (promtool test rules).
 groups:
   - name: cdr
@@ -27,7 +27,7 @@ groups:
           summary: "cdr error ratio {{ $value | humanizePercentage }} (> 1%)"
           description: "More than 1% of cdr requests of job {{ $labels.job }} ended in a server-side error code for 5 minutes."
 
-      # SPEC target: p99 of a resolution under 10 ms.
+      # The service target (docs/design.md#numbers): p99 of a resolution under 10 ms.
       - alert: CdrP99LatencyHigh
         expr: |
           histogram_quantile(0.99,

@@ -1,4 +1,4 @@
-// Every bad-input class of SPEC §7 is rejected with kInvalidArgument naming the
+// Every class of docs/design.md#validation is rejected with kInvalidArgument naming the
 // field path, on the request entry point the server and CLI use.
 #include <cmath>
 #include <limits>

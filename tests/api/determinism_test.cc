@@ -1,4 +1,4 @@
-// The same request gives the same response (SPEC §3), apart from wall times.
+// The same request gives the same response (docs/design.md#determinism), apart from wall times.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 

@@ -128,7 +128,7 @@ struct TrellisSpec {
   std::vector<bool> allowed;  // M x M or empty
 };
 
-// Integer micro-units, as SPEC §4 prescribes (1e-6 of the request unit).
+// Integer micro-units, as docs/design.md#search-order prescribes (1e-6 of the request unit).
 inline int64_t MicroUnits(double c) { return static_cast<int64_t>(std::llround(c * 1e6)); }
 
 inline bool Allowed(const TrellisSpec& t, int from, int to) {

@@ -1,5 +1,5 @@
 // Every file of fuzz/bad_inputs/ (the fuzzers' bad-input seeds, one per class
-// of SPEC §7) goes through the request entry points the server and the CLI
+// of docs/design.md#bad-input-classes) goes through the request entry points the server and the CLI
 // use (api/json, api/engine) and is rejected with INVALID_ARGUMENT naming the
 // field its table row gives, Resolve and Detect alike. The overflowing-*
 // files are the regression seeds of the magnitude caps (core/validation/validate.h).

@@ -73,7 +73,7 @@ int CountLines(const std::string& text, const std::string& needle) {
   return n;
 }
 
-// Stated limits (README "Security and limits").
+// Stated limits (docs/operations.md#limits).
 constexpr double kRssLimitMib = 512;
 constexpr int kBurstDeadlineMs = 3000;
 

@@ -15,10 +15,17 @@ if(NOT CDR_PYTHON_TEST_PYTHON OR NOT _cdr_python_grpc EQUAL 0)
   return()
 endif()
 
+set(_cdr_python_env
+  "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;PYTHONDONTWRITEBYTECODE=1;CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR};CDR_SERVER=$<TARGET_FILE:cdr-server>;CDR_CLI=$<TARGET_FILE:cdr-cli>")
 foreach(_module client_test example_test readme_test)
   add_test(NAME Python.${_module}
     COMMAND ${CDR_PYTHON_TEST_PYTHON} -m unittest -v ${_module}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
-  set_tests_properties(Python.${_module} PROPERTIES TIMEOUT 120 ENVIRONMENT
-    "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;PYTHONDONTWRITEBYTECODE=1;CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR};CDR_SERVER=$<TARGET_FILE:cdr-server>;CDR_CLI=$<TARGET_FILE:cdr-cli>")
+  set_tests_properties(Python.${_module} PROPERTIES TIMEOUT 120 ENVIRONMENT "${_cdr_python_env}")
 endforeach()
+# The same snippets as written in docs/clients.md's "Python client" section.
+add_test(NAME Python.clients_doc_test
+  COMMAND ${CDR_PYTHON_TEST_PYTHON} -m unittest -v readme_test
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+set_tests_properties(Python.clients_doc_test PROPERTIES TIMEOUT 120 ENVIRONMENT
+  "${_cdr_python_env};CDR_README=${PROJECT_SOURCE_DIR}/docs/clients.md")

@@ -107,7 +107,7 @@ class ClientTest(unittest.TestCase):
                 self.assertEqual(self.client.resolve(encounter, options=options), want)
 
     def test_options_override_the_request_file(self):
-        # h1-2 at seed 3 is NO_SAFE_MANEUVER (the scenario's description; README table).
+        # h1-2 at seed 3 is NO_SAFE_MANEUVER (its description; docs/design.md#paper-scenarios).
         r = self.client.resolve(scenario("h1-2"), options={"seed": "3"})
         self.assertEqual(r.termination, Termination.NO_SAFE_MANEUVER)
         self.assertFalse(r.safe)

@@ -19,8 +19,7 @@ def section() -> str:
         text = f.read()
     m = re.search(r"^## Python client\n(.*?)(?=^## |\Z)", text, re.S | re.M)
     if not m:
-        raise AssertionError(f"{README} has no '## Python client' section "
-                             "(the lead merges it from /tmp/readme-python.md)")
+        raise AssertionError(f"{README} has no '## Python client' section")
     return m.group(1)
 
 

@@ -1,6 +1,6 @@
 // The paper scenario files through the real cdr-cli binary (embedded engine):
-// every algorithm gives the same answer, the answer has the properties SPEC §5
-// asks of the files, and the PC-check counts relate as SPEC §4 says.
+// every algorithm gives the same answer, the answer has what docs/design.md#paper-scenarios
+// asks of the files, and the PC-check counts relate as docs/design.md#guarantees says.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -22,7 +22,7 @@ namespace {
 struct ScenarioCase {
   const char* file;
   const char* expected_termination;
-  uint64_t min_search_depth;  // SPEC §5 / issue: >= 100 (H), >= 1000 (H1:2, H2:2)
+  uint64_t min_search_depth;  // docs/design.md#paper-scenarios: >= 100 (H), >= 1000 (H1:2, H2:2)
 };
 
 // Runs cdr-cli and returns its exit code and stdout.
@@ -69,7 +69,7 @@ TEST_P(PaperScenario, AllAlgorithmsAgreeAndAnswerAsTheFileIsTuned) {
     EXPECT_EQ(response.diagnostics().search_depth(), best.diagnostics().search_depth());
     EXPECT_EQ(response.diagnostics().algorithm(), name);
   }
-  // SPEC §4: best-first makes exactly cslva's checks; cslva never more than slva.
+  // docs/design.md#guarantees: best-first makes exactly cslva's checks; cslva never more than slva.
   EXPECT_EQ(r["best-first"].diagnostics().pc_checks(), r["cslva"].diagnostics().pc_checks());
   EXPECT_LE(r["cslva"].diagnostics().pc_checks(), r["slva"].diagnostics().pc_checks());
   EXPECT_EQ(r["slva"].diagnostics().pc_checks(), r["brute"].diagnostics().pc_checks());

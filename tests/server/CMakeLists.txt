@@ -42,7 +42,11 @@ target_compile_definitions(server_test PRIVATE
   CDR_VERSION="${PROJECT_VERSION}")
 add_dependencies(server_test cdr-server cdr-cli)
 
-# The README's curl example, run as written against a real server.
+# The curl examples of the README and of docs/api.md, run as written against a real server.
 add_test(NAME ServerReadme.CurlExampleWorksAsWritten
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_test.sh $<TARGET_FILE:cdr-server> ${PROJECT_SOURCE_DIR})
-set_tests_properties(ServerReadme.CurlExampleWorksAsWritten PROPERTIES TIMEOUT 60)
+add_test(NAME ServerDocs.ApiCurlExampleWorksAsWritten
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_test.sh $<TARGET_FILE:cdr-server> ${PROJECT_SOURCE_DIR}
+          docs/api.md)
+set_tests_properties(ServerReadme.CurlExampleWorksAsWritten ServerDocs.ApiCurlExampleWorksAsWritten
+  PROPERTIES TIMEOUT 60)

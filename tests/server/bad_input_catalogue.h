@@ -1,4 +1,4 @@
-// The bad-input catalogue of SPEC §7 as data: each entry turns a valid request
+// The bad-input classes of docs/design.md#validation as data: each entry turns a valid request
 // (tests/api/test_requests.h's SmallHeadOnRequest, N = 6, one intruder) into
 // one bad request of a class, and names the field path and the reason the
 // error message must contain. Used by the over-the-wire tests (gRPC and REST,
@@ -19,7 +19,7 @@
 namespace cdr::server_test {
 
 struct BadInput {
-  std::string name;   // the SPEC §7 class and the case
+  std::string name;   // the bad-input class and the case
   std::function<void(v1::ResolveRequest&)> spoil;
   std::string field;  // the message names this field path
   std::string reason; // ... and says this
@@ -56,7 +56,7 @@ inline void UseFilter(v1::ResolveRequest& r) {
 // The base request every entry spoils (valid: RESOLVED in a few ms).
 inline v1::ResolveRequest CatalogueBaseRequest() { return testing::SmallHeadOnRequest(); }
 
-// Every class of SPEC §7 that a well-formed message can carry, for a server
+// Every bad-input class that a well-formed message can carry, for a server
 // with the default caps (intruders 64, horizon 40, modes 31, samples 100000,
 // search depth 10^7).
 inline std::vector<BadInput> BadInputCatalogue() {

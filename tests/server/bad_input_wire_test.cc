@@ -1,4 +1,4 @@
-// The SPEC §7 bad-input catalogue (tests/server/bad_input_catalogue.h) sent to
+// The bad-input catalogue (tests/server/bad_input_catalogue.h) sent to
 // a real cdr-server over gRPC (Resolve and Detect) and REST (/v1/resolve and
 // /v1/detect): INVALID_ARGUMENT / 400 with a message naming the field; then the
 // wire-only classes (wrong JSON types, truncated JSON and protobuf, oversized

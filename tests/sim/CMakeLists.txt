@@ -1,4 +1,4 @@
-# The reduced closed loop on the paper scenarios (issue #4) and cdr-sim end to end.
+# The reduced closed loop on the paper scenarios (docs/validation.md) and cdr-sim end to end.
 cdr_cc_test(NAME sim_closed_loop_test
   SRCS closed_loop_paper_test.cc
   DEPS cdr::simulation cdr::api cdr::testing)

@@ -1,6 +1,6 @@
-// The reduced closed loop of issue #4: 200 runs per paper scenario, fixed
+// The reduced closed loop of docs/validation.md: 200 runs per paper scenario, fixed
 // seed, truth-based estimates, resolution on and off on the same runs; the
-// closed loop of SPEC 5 and the paper's own experiment (no re-planning).
+// closed loop (docs/design.md#closed-loop) and the paper's own experiment (no re-planning).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -25,13 +25,13 @@ constexpr uint64_t kSeed = 2026;
 struct Case {
   const char* stem;
   // Largest accepted LoS-with / LoS-without ratio on these paired runs, for
-  // the closed loop of SPEC 5 (replanning every step) and for the paper's
+  // the closed loop (replanning every step) and for the paper's
   // experiment (the first resolved plan flown over its horizon), with the
   // truth flying exactly the model (q x 1). Measured at this seed (truth
   // estimates, 200 runs; without resolution H1:1 174, H1:2 170, H2:1 131,
   // H2:2 143, V:1 200, V:2 200 LoS): closed loop H1:1 6, H1:2 6, H2:1 0,
   // H2:2 2, V:1 0, V:2 0; paper experiment 1, 0, 0, 0, 0, 0. The horizontal
-  // scenarios are not at the paper's zero (README, "Closed-loop validation"):
+  // scenarios are not at the paper's zero (docs/validation.md):
   // the intruders' q = 5 m/s^2 random walk (25 m/s of velocity per step) is
   // as agile as a 2 deg/s ownship, and R = 1000 resolutions sit at the edge
   // of delta.
@@ -111,7 +111,7 @@ TEST_P(PaperClosedLoop, PaperExperimentResolvedTrajectoriesRarelyLoseSeparation)
 
 // The model's q covering more than the truth does (a tracker's usual tuning):
 // the intruders' true process noise at half their model's. Then the closed
-// loop of SPEC 5 keeps separation in every run of every paper scenario
+// loop (docs/design.md#closed-loop) keeps separation in every run of every paper scenario
 // (measured: 0 of 200 each, min ||Lambda rho|| 1.11-1.78; without resolution
 // 173-200 of 200).
 TEST_P(PaperClosedLoop, NoLossOfSeparationWhenTheModelNoiseCoversTheTruth) {

@@ -81,7 +81,7 @@ TEST(SimCli, SameSeedSameTableWhateverTheThreads) {
 }
 
 // --pc-method reaches the engine: on H2:1 the confidence bound (R = 10000)
-// resolves with a different plan than the paper's test (the README's PC-method
+// resolves with a different plan than the paper's test (docs/benchmarks.md's PC-method
 // table), so the same run flies and searches differently.
 TEST(SimCli, PcMethodConfidenceChangesTheEnginesAnswers) {
   auto run = [](const std::string& method) {

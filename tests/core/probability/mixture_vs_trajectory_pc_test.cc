@@ -1,4 +1,4 @@
-// Two exact-in-distribution routes to PC (SPEC §3) must agree within Monte
+// Two exact-in-distribution routes to PC (docs/design.md#pc-semantics) must agree within Monte
 // Carlo error: Table I on the expanded MJLS mixture (eqs. 10-13), and
 // sampled MJLS trajectories.
 #include <cmath>

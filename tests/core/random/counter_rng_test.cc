@@ -1,4 +1,4 @@
-// Counter-based random numbers (SPEC §3): draws are a pure function of the
+// Counter-based random numbers (docs/design.md#determinism): draws are a pure function of the
 // key, and the normals and uniforms have the right distribution.
 #include "core/random/counter_rng.h"
 

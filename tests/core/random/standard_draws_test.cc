@@ -1,4 +1,4 @@
-// Standard draws (SPEC §3): keyed by (seed, intruder, step, sample), the
+// Standard draws (docs/design.md#determinism): keyed by (seed, intruder, step, sample), the
 // cache changes speed, never values.
 #include "core/random/standard_draws.h"
 

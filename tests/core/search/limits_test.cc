@@ -1,4 +1,4 @@
-// Search limits (SPEC §4): depth, PC checks, nodes, deadline and cancellation
+// Search limits (docs/design.md#limits): depth, PC checks, nodes, deadline and cancellation
 // stop the search with LIMIT_REACHED, the reason, and an unsafe candidate.
 #include <atomic>
 #include <vector>

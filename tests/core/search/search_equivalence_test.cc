@@ -1,4 +1,4 @@
-// The key property of SPEC §4: on real encounters (MJLS intruders, Monte
+// The key property of docs/design.md#guarantees: on real encounters (MJLS intruders, Monte
 // Carlo PC) all four algorithms return the first conflict-free path in
 // (cost, lexicographic) order — the same path, cost, termination and depth —
 // with the PC-check counts the tightened Table III implies. The reference is

@@ -1,4 +1,4 @@
-// Independent oracle for the chance-constrained search (SPEC §4): walks the
+// Independent oracle for the chance-constrained search (docs/design.md#algorithms): walks the
 // brute-force path order (tests/core/testing_encounters.h) with a PC table
 // per path and derives the answer, its depth, the least-risk candidate and
 // the PC-check counts each algorithm must report. Plus a synthetic PC

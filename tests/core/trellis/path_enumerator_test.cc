@@ -1,6 +1,6 @@
-// The list Viterbi enumerator (SPEC §4): every finite path exactly once, in
+// The list Viterbi enumerator (docs/design.md#enumeration): every finite path exactly once, in
 // (cost, lexicographic) order, with its split step; checked against
-// brute-force enumeration and the SPEC's cost-class counts.
+// brute-force enumeration and the cost-class counts of docs/design.md#search-order.
 #include "core/trellis/path_enumerator.h"
 
 #include <map>
@@ -85,7 +85,7 @@ TEST(PathEnumerator, SplitStepAgreesWithPairwiseLongestCommonPrefix) {
 }
 
 TEST(PathEnumerator, PaperTrellisCostClassesHaveTheSpecifiedSizes) {
-  // SPEC §4: 2070 paths cost 4, 16524 cost 6, 70050 cost 8 on the full 5-mode
+  // docs/design.md#search-order: 2070 paths cost 4, 16524 cost 6, 70050 cost 8 on the full 5-mode
   // N = 10 trellis (and 1 of cost 0, 90 of cost 2).
   const auto modes = testing::PaperHorizontalModes();
   auto t = Trellis::Create(5, 10, 0, 0, testing::AbsDifferenceCost(modes), {});

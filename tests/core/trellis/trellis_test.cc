@@ -172,7 +172,7 @@ TEST(PathCount, CountPathsAndRankOfMatchBruteForce) {
 }
 
 TEST(PathCount, PaperTrellisHasTheSpecifiedSizeAndRanks) {
-  // SPEC §4: the full 5-mode, N = 10 trellis with c = |dw| has 5^9 paths;
+  // docs/design.md#search-order: the full 5-mode, N = 10 trellis with c = |dw| has 5^9 paths;
   // 1 of cost 0, 90 of cost 2, 2070 of cost 4, 16524 of cost 6, 70050 of cost 8.
   const auto modes = testing::PaperHorizontalModes();
   auto t = Trellis::Create(5, 10, 0, 0, testing::AbsDifferenceCost(modes), {});

@@ -1,4 +1,4 @@
-// Input validation (SPEC §7): every bad-input class is kInvalidArgument
+// Input validation (docs/design.md#validation): every bad-input class is kInvalidArgument
 // naming the field path, through ValidateEncounter and PreparedEncounter.
 #include "core/validation/validate.h"
 
