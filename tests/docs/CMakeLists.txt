@@ -1,6 +1,8 @@
 # Checks of the documentation: every link and #anchor in the markdown files (and
-# every docs/<name>.md#<anchor> cited in code) resolves, and the flag table of
-# docs/operations.md is what each program's --help says.
+# every docs/<name>.md#<anchor> cited in code) resolves, the flag table of
+# docs/operations.md is what each program's --help says, and the complete request
+# examples are valid requests. (The curl and Python snippets run as written in
+# tests/server and tests/python.)
 find_program(CDR_DOCS_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT CDR_DOCS_PYTHON)
   find_program(CDR_DOCS_PYTHON python3)
@@ -21,3 +23,8 @@ if(TARGET cdr-load AND TARGET cdr-bench)
             ${PROJECT_SOURCE_DIR}/docs/operations.md ${PROJECT_BINARY_DIR})
   set_tests_properties(Docs.FlagTableMatchesHelp PROPERTIES TIMEOUT 60)
 endif()
+
+add_test(NAME Docs.JsonExamplesAreValidRequests
+  COMMAND ${CDR_DOCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_json_examples.py
+          ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cdr-cli>)
+set_tests_properties(Docs.JsonExamplesAreValidRequests PROPERTIES TIMEOUT 60)
