@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <array>
 #include <climits>
-#include <limits>
 #include <cmath>
 #include <string>
 #include <tuple>
@@ -122,8 +121,8 @@ absl::StatusOr<Ownship> OwnshipFromProto(const v1::Ownship& p, int horizon) {
   const std::string path = "encounter.ownship";
   Ownship own;
   CDR_ASSIGN_OR_RETURN(own.state, GaussianFromProto(p.state(), path + ".state"));
-  CDR_ASSIGN_OR_RETURN(own.modes, ModesFromProto(p.modes(), p.mode_preset(), v1::PAPER_HORIZONTAL,
-                                                 path));
+  CDR_ASSIGN_OR_RETURN(own.modes, ModesFromProto(p.modes(), p.mode_preset(),
+                                                 v1::MODE_PRESET_PAPER_HORIZONTAL, path));
   own.noise = NoiseFromProto(p.process_noise());
   CDR_ASSIGN_OR_RETURN(own.transition_cost,
                        TransitionCostFromProto(p.transition_cost(), own.modes,
@@ -145,8 +144,7 @@ absl::StatusOr<Ownship> OwnshipFromProto(const v1::Ownship& p, int horizon) {
 absl::Status IntruderModelFromProto(const v1::Intruder& p, const std::string& path,
                                     Intruder& out) {
   CDR_ASSIGN_OR_RETURN(out.modes, ModesFromProto(p.modes(), p.mode_preset(),
-                                                 v1::INTRUDER_HORIZONTAL,
-                                                 path));
+                                                 v1::MODE_PRESET_INTRUDER_HORIZONTAL, path));
   const size_t m = out.modes.size();
   if (!p.transition_probabilities().empty()) {
     out.transition_probabilities.assign(p.transition_probabilities().begin(),
@@ -252,10 +250,10 @@ std::string IntruderId(const Encounter& e, size_t b) {
 
 v1::Termination TerminationToProto(Termination t) {
   switch (t) {
-    case Termination::kNoConflict: return v1::NO_CONFLICT;
-    case Termination::kResolved: return v1::RESOLVED;
-    case Termination::kNoSafeManeuver: return v1::NO_SAFE_MANEUVER;
-    case Termination::kLimitReached: return v1::LIMIT_REACHED;
+    case Termination::kNoConflict: return v1::TERMINATION_NO_CONFLICT;
+    case Termination::kResolved: return v1::TERMINATION_RESOLVED;
+    case Termination::kNoSafeManeuver: return v1::TERMINATION_NO_SAFE_MANEUVER;
+    case Termination::kLimitReached: return v1::TERMINATION_LIMIT_REACHED;
   }
   return v1::TERMINATION_UNSPECIFIED;
 }
@@ -291,22 +289,45 @@ v1::AlertLevel AlertLevelToProto(AlertLevel level) {
 
 v1::PcMethod PcMethodToProto(PcMethod m) {
   switch (m) {
-    case PcMethod::kMonteCarlo: return v1::MONTE_CARLO;
-    case PcMethod::kMonteCarloConfidence: return v1::MONTE_CARLO_CONFIDENCE;
-    case PcMethod::kExact: return v1::EXACT;
+    case PcMethod::kMonteCarlo: return v1::PC_METHOD_MONTE_CARLO;
+    case PcMethod::kMonteCarloConfidence: return v1::PC_METHOD_MONTE_CARLO_CONFIDENCE;
+    case PcMethod::kExact: return v1::PC_METHOD_EXACT;
   }
   return v1::PC_METHOD_UNSPECIFIED;
 }
 
+v1::Algorithm AlgorithmToProto(Algorithm a) {
+  switch (a) {
+    case Algorithm::kBestFirst: return v1::ALGORITHM_BEST_FIRST;
+    case Algorithm::kCslva: return v1::ALGORITHM_CSLVA;
+    case Algorithm::kSlva: return v1::ALGORITHM_SLVA;
+    case Algorithm::kBruteForce: return v1::ALGORITHM_BRUTE;
+  }
+  return v1::ALGORITHM_UNSPECIFIED;
+}
+
+v1::StopReason StopReasonToProto(StopReason r) {
+  switch (r) {
+    case StopReason::kNone: return v1::STOP_REASON_NONE;
+    case StopReason::kSearchDepth: return v1::STOP_REASON_SEARCH_DEPTH;
+    case StopReason::kPcChecks: return v1::STOP_REASON_PC_CHECKS;
+    case StopReason::kNodes: return v1::STOP_REASON_NODES;
+    case StopReason::kDeadline: return v1::STOP_REASON_DEADLINE;
+    case StopReason::kCancelled: return v1::STOP_REASON_CANCELLED;
+  }
+  return v1::STOP_REASON_UNSPECIFIED;
+}
+
+// The options in force, defaults filled in: every enum names what was used.
 void EchoOptions(const ResolverOptions& options, v1::Diagnostics* d) {
+  d->set_algorithm(AlgorithmToProto(options.algorithm));
+  d->set_stop_reason(v1::STOP_REASON_NONE);
+  d->set_pc_method(PcMethodToProto(options.pc_method));
   d->set_samples(static_cast<uint32_t>(options.samples));
   d->set_pc_threshold(options.pc_threshold);
-  d->set_seed(options.seed);
-  // The default (MONTE_CARLO) stays unset: default responses are unchanged.
-  if (options.pc_method != PcMethod::kMonteCarlo)
-    d->set_pc_method(PcMethodToProto(options.pc_method));
   if (options.pc_method == PcMethod::kMonteCarloConfidence)
     d->set_confidence_level(options.confidence_level);
+  d->set_seed(options.seed);
 }
 
 }  // namespace
@@ -361,10 +382,10 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
   ResolverOptions o = base;
   switch (proto.algorithm()) {
     case v1::ALGORITHM_UNSPECIFIED:
-    case v1::BEST_FIRST: o.algorithm = Algorithm::kBestFirst; break;
-    case v1::CSLVA: o.algorithm = Algorithm::kCslva; break;
-    case v1::SLVA: o.algorithm = Algorithm::kSlva; break;
-    case v1::BRUTE: o.algorithm = Algorithm::kBruteForce; break;
+    case v1::ALGORITHM_BEST_FIRST: o.algorithm = Algorithm::kBestFirst; break;
+    case v1::ALGORITHM_CSLVA: o.algorithm = Algorithm::kCslva; break;
+    case v1::ALGORITHM_SLVA: o.algorithm = Algorithm::kSlva; break;
+    case v1::ALGORITHM_BRUTE: o.algorithm = Algorithm::kBruteForce; break;
     default:
       return Invalid("options.algorithm",
                      absl::StrCat("unknown algorithm ", static_cast<int>(proto.algorithm())));
@@ -378,13 +399,13 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
   if (proto.has_pc_threshold()) o.pc_threshold = proto.pc_threshold();
   switch (proto.pc_method()) {
     case v1::PC_METHOD_UNSPECIFIED:
-    case v1::MONTE_CARLO: o.pc_method = PcMethod::kMonteCarlo; break;
-    case v1::MONTE_CARLO_CONFIDENCE:
+    case v1::PC_METHOD_MONTE_CARLO: o.pc_method = PcMethod::kMonteCarlo; break;
+    case v1::PC_METHOD_MONTE_CARLO_CONFIDENCE:
       o.pc_method = PcMethod::kMonteCarloConfidence;
       // R = 1000 cannot pass even zero hits at 95 %: a larger default.
       if (!proto.has_samples()) o.samples = std::min(kConfidenceDefaultSamples, base.max_samples);
       break;
-    case v1::EXACT: o.pc_method = PcMethod::kExact; break;
+    case v1::PC_METHOD_EXACT: o.pc_method = PcMethod::kExact; break;
     default:
       return Invalid("options.pc_method",
                      absl::StrCat("unknown PC method ", static_cast<int>(proto.pc_method())));
@@ -468,15 +489,9 @@ v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& enco
                                       const ResolverOptions& options) {
   v1::ResolveResponse out;
   out.set_termination(TerminationToProto(r.termination));
-  v1::Maneuver* m = out.mutable_maneuver();
-  for (int mode : r.maneuver.modes) {
-    m->add_mode_indices(static_cast<uint32_t>(mode));
-    m->add_mode_names(ModeName(encounter, mode));
-  }
-  m->set_cost(r.maneuver.cost);
-  m->set_safe(r.safe);
+  out.set_safe(r.safe);
+  *out.mutable_maneuver() = PlanToProto(r.maneuver, encounter);
   *out.mutable_current_plan() = PlanToProto(r.current_plan, encounter);
-  *out.mutable_maneuver_plan() = PlanToProto(r.maneuver, encounter);
   if (r.guidance) {
     v1::Guidance* g = out.mutable_guidance();
     g->set_bearing_deg(r.guidance->bearing_deg);
@@ -484,15 +499,15 @@ v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& enco
     g->set_vertical_offset_m(r.guidance->vertical_offset_m);
   }
   v1::Diagnostics* d = out.mutable_diagnostics();
-  d->set_algorithm(AlgorithmName(r.algorithm));
+  EchoOptions(options, d);
+  d->set_algorithm(AlgorithmToProto(r.algorithm));
   d->set_search_depth(r.stats.search_depth);
   d->set_paths_enumerated(r.stats.paths_enumerated);
   d->set_paths_rejected_without_pc(r.stats.paths_rejected_without_pc);
   d->set_pc_checks(r.stats.pc_checks);
   d->set_nodes(r.stats.nodes);
   if (r.termination == Termination::kLimitReached)
-    d->set_stop_reason(StopReasonName(r.stop_reason));
-  EchoOptions(options, d);
+    d->set_stop_reason(StopReasonToProto(r.stop_reason));
   TimingToProto(r.timing, d->mutable_timing());
   d->set_options_pc_checks(r.maneuver_options_stats.pc_checks);
   d->set_options_nodes(r.maneuver_options_stats.nodes);
@@ -503,7 +518,6 @@ v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& enco
     p->set_termination(TerminationToProto(o.termination));
     const bool safe = o.termination == Termination::kResolved;
     p->set_safe(safe);
-    p->set_cost(safe ? o.plan.cost : std::numeric_limits<double>::infinity());
     if (safe) *p->mutable_plan() = PlanToProto(o.plan, encounter);
     if (o.termination == Termination::kLimitReached) p->set_unsafe_below_cost(o.unsafe_below_cost);
   }

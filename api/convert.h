@@ -29,9 +29,10 @@ absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
                                              const EncounterCaps& caps = {});
 
 // `base` with every option the request sets applied: algorithm (UNSPECIFIED =
-// best-first), samples, pc_threshold, pc_method (MONTE_CARLO_CONFIDENCE without
-// samples: R = kConfidenceDefaultSamples, capped), confidence_level, seed, max_search_depth, max_pc_checks,
-// max_nodes, timeout_s (deadline = now + timeout_s), maneuver_options and
+// best-first), samples, pc_threshold, pc_method (UNSPECIFIED = Monte Carlo;
+// PC_METHOD_MONTE_CARLO_CONFIDENCE without samples: R =
+// kConfidenceDefaultSamples, capped), confidence_level, seed, max_search_depth,
+// max_pc_checks, max_nodes, timeout_s (deadline = now + timeout_s), maneuver_options and
 // the alert thresholds each set (the others keep base's). The limits and the
 // deadline can only be tightened: each becomes the smaller of base's and the
 // request's. Caps and cancellation come from `base` only. The result passes
@@ -43,13 +44,15 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
 
 // The wire response for a resolution of `encounter` under `options` (the
 // encounter and options it was computed from: mode names, intruder ids,
-// step length, diagnostics echo). Wall times go only to diagnostics.timing;
-// everything else is a pure function of the inputs.
+// step length, diagnostics echo: the algorithm, PC method, samples, threshold
+// and seed used, never an UNSPECIFIED enum). Wall times go only to
+// diagnostics.timing; everything else is a pure function of the inputs.
 v1::ResolveResponse ResolutionToProto(const Resolution& resolution, const Encounter& encounter,
                                       const ResolverOptions& options);
 
 // The wire response for a detection: the current plan's assessment and
-// diagnostics (no search runs, so algorithm and search counters stay empty).
+// diagnostics (the options echoed as for a resolution; no search runs, so the
+// search counters are 0 and stop_reason is STOP_REASON_NONE).
 v1::DetectResponse DetectionToProto(const DetectionResult& detection, const Encounter& encounter,
                                     const ResolverOptions& options);
 

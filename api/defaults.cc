@@ -18,17 +18,17 @@ absl::StatusOr<std::vector<FlightMode>> PresetModes(v1::ModePreset preset,
                                                     const std::string& path) {
   if (preset == v1::MODE_PRESET_UNSPECIFIED) preset = unspecified;
   switch (preset) {
-    case v1::PAPER_HORIZONTAL:
+    case v1::MODE_PRESET_PAPER_HORIZONTAL:
       return std::vector<FlightMode>{Turn("CV", 0), Turn("CT+1", 1), Turn("CT-1", -1),
                                      Turn("CT+2", 2), Turn("CT-2", -2)};
-    case v1::PAPER_VERTICAL:
+    case v1::MODE_PRESET_PAPER_VERTICAL:
       return std::vector<FlightMode>{Climb("CH", 0), Climb("CC+10", 10), Climb("CD-10", -10),
                                      Climb("CC+20", 20), Climb("CD-20", -20)};
-    case v1::INTRUDER_HORIZONTAL:
+    case v1::MODE_PRESET_INTRUDER_HORIZONTAL:
       return std::vector<FlightMode>{Turn("CV", 0), Turn("CT+1", 1), Turn("CT-1", -1)};
-    case v1::INTRUDER_VERTICAL:
+    case v1::MODE_PRESET_INTRUDER_VERTICAL:
       return std::vector<FlightMode>{Climb("CH", 0), Climb("CC+10", 10), Climb("CD-10", -10)};
-    case v1::COMBINED_3D: {
+    case v1::MODE_PRESET_COMBINED_3D: {
       std::vector<FlightMode> modes;
       for (double turn : {0.0, 1.0, -1.0, 2.0, -2.0})
         for (double climb : {0.0, 10.0, -10.0}) {
@@ -47,12 +47,13 @@ absl::StatusOr<std::vector<FlightMode>> PresetModes(v1::ModePreset preset,
 absl::StatusOr<ProtectedZone> SeparationPresetZone(v1::SeparationPreset preset,
                                                    const std::string& path) {
   switch (preset) {
-    case v1::SEPARATION_PAPER: return ProtectedZone{5000.0, 1000.0};
-    case v1::SEPARATION_EN_ROUTE:
+    case v1::SEPARATION_PRESET_PAPER: return ProtectedZone{5000.0, 1000.0};
+    case v1::SEPARATION_PRESET_EN_ROUTE:
       return ProtectedZone{5 * kMetresPerNauticalMile, 1000 * kMetresPerFoot};
-    case v1::SEPARATION_DO365_WELL_CLEAR:
+    case v1::SEPARATION_PRESET_DO365_WELL_CLEAR:
       return ProtectedZone{4000 * kMetresPerFoot, 450 * kMetresPerFoot};
-    case v1::SEPARATION_NMAC: return ProtectedZone{500 * kMetresPerFoot, 100 * kMetresPerFoot};
+    case v1::SEPARATION_PRESET_NMAC:
+      return ProtectedZone{500 * kMetresPerFoot, 100 * kMetresPerFoot};
     default:
       return absl::InvalidArgumentError(
           absl::StrCat(path, ": unknown separation preset ", static_cast<int>(preset)));

@@ -23,7 +23,8 @@ inline constexpr int kDefaultHorizonSteps = 10;             // N (paper)
 inline constexpr double kDefaultTurnWeight = 1.0;           // cost per deg/s (eq. 20)
 inline constexpr double kDefaultVerticalWeight = 1.0;       // cost per m/s (eq. 22)
 
-// The mode set of a preset, in the documented order (indices 0..M-1):
+// The mode set of a preset (v1::ModePreset, MODE_PRESET_ + the name below), in
+// the documented order (indices 0..M-1):
 //  PAPER_HORIZONTAL    CV, CT+1, CT-1, CT+2, CT-2 (turn rates in deg/s)
 //  PAPER_VERTICAL      CH, CC+10, CD-10, CC+20, CD-20 (vertical rates in m/s)
 //  INTRUDER_HORIZONTAL CV, CT+1, CT-1
@@ -32,7 +33,8 @@ inline constexpr double kDefaultVerticalWeight = 1.0;       // cost per m/s (eq.
 //                      each vertical rate v (0, +10, -10), index 3 t + v: CV,
 //                      CC+10, CD-10, CT+1, CT+1/CC+10, CT+1/CD-10, CT-1, ...
 // MODE_PRESET_UNSPECIFIED resolves to `unspecified` (the caller's role default:
-// PAPER_HORIZONTAL for the ownship, INTRUDER_HORIZONTAL for intruders).
+// MODE_PRESET_PAPER_HORIZONTAL for the ownship, MODE_PRESET_INTRUDER_HORIZONTAL
+// for intruders).
 // Errors: kInvalidArgument naming `path` for a value outside the enum.
 absl::StatusOr<std::vector<FlightMode>> PresetModes(v1::ModePreset preset,
                                                     v1::ModePreset unspecified,
@@ -42,9 +44,10 @@ absl::StatusOr<std::vector<FlightMode>> PresetModes(v1::ModePreset preset,
 inline constexpr double kMetresPerNauticalMile = 1852.0;
 inline constexpr double kMetresPerFoot = 0.3048;
 
-// The protected zone of a named separation preset: SEPARATION_PAPER 5000 m /
-// 1000 m, SEPARATION_EN_ROUTE 5 NM / 1000 ft, SEPARATION_DO365_WELL_CLEAR
-// 4000 ft / 450 ft, SEPARATION_NMAC 500 ft / 100 ft, converted exactly.
+// The protected zone of a named separation preset: SEPARATION_PRESET_PAPER
+// 5000 m / 1000 m, SEPARATION_PRESET_EN_ROUTE 5 NM / 1000 ft,
+// SEPARATION_PRESET_DO365_WELL_CLEAR 4000 ft / 450 ft, SEPARATION_PRESET_NMAC
+// 500 ft / 100 ft, converted exactly.
 // Errors: kInvalidArgument naming `path` for UNSPECIFIED or a value outside the enum.
 absl::StatusOr<ProtectedZone> SeparationPresetZone(v1::SeparationPreset preset,
                                                    const std::string& path);

@@ -46,8 +46,15 @@ void CheckPlan(const v1::PlanAssessment& plan, const char* name) {
         if (!std::isfinite(v)) Fail("track not finite", name);
 }
 
+// A response names what it used: no UNSPECIFIED enum in the diagnostics.
+void CheckDiagnostics(const v1::Diagnostics& d, const std::string& name) {
+  if (d.algorithm() == v1::ALGORITHM_UNSPECIFIED) Fail("algorithm UNSPECIFIED", name);
+  if (d.pc_method() == v1::PC_METHOD_UNSPECIFIED) Fail("pc_method UNSPECIFIED", name);
+  if (d.stop_reason() == v1::STOP_REASON_UNSPECIFIED) Fail("stop_reason UNSPECIFIED", name);
+}
+
 bool BruteTooLarge(const v1::ResolveRequest& request) {
-  if (request.options().algorithm() != v1::BRUTE) return false;
+  if (request.options().algorithm() != v1::ALGORITHM_BRUTE) return false;
   const v1::Encounter& e = request.encounter();
   const int steps = e.has_horizon_steps() ? static_cast<int>(e.horizon_steps()) : 10;
   const int modes = e.ownship().modes_size() > 0 ? e.ownship().modes_size() : 5;
@@ -82,6 +89,7 @@ void CheckRequest(const v1::ResolveRequest& request) {
     CheckError(detected.status());
   } else {
     CheckPlan(detected->current_plan(), "detect current_plan");
+    CheckDiagnostics(detected->diagnostics(), "detect");
   }
 
   if (BruteTooLarge(request)) return;
@@ -94,13 +102,16 @@ void CheckRequest(const v1::ResolveRequest& request) {
   const v1::ResolveResponse& r = *resolved;
   const v1::Termination t = r.termination();
   if (t == v1::TERMINATION_UNSPECIFIED) Fail("no termination", api::MessageToJson(r, false));
-  const bool safe = t == v1::NO_CONFLICT || t == v1::RESOLVED;
-  if (r.maneuver().safe() != safe)
-    Fail("maneuver.safe disagrees with the termination", api::MessageToJson(r, false));
+  const bool safe = t == v1::TERMINATION_NO_CONFLICT || t == v1::TERMINATION_RESOLVED;
+  if (r.safe() != safe) Fail("safe disagrees with the termination", api::MessageToJson(r, false));
   if (r.maneuver().mode_indices_size() != r.current_plan().mode_indices_size())
     Fail("maneuver and current plan differ in length", api::MessageToJson(r, false));
   CheckPlan(r.current_plan(), "current_plan");
-  CheckPlan(r.maneuver_plan(), "maneuver_plan");
+  CheckPlan(r.maneuver(), "maneuver");
+  CheckDiagnostics(r.diagnostics(), "resolve");
+  const bool limit = t == v1::TERMINATION_LIMIT_REACHED;
+  if (limit != (r.diagnostics().stop_reason() != v1::STOP_REASON_NONE))
+    Fail("stop_reason disagrees with the termination", api::MessageToJson(r, false));
   if (api::MessageToJson(r, false).empty()) Fail("response has no JSON form", "");
 }
 

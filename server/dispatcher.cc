@@ -36,12 +36,12 @@ void Describe(const v1::DetectResponse& r, RequestRecord* rec) {
 // A search stopped by the call's own deadline or cancellation is the call's
 // failure, not a LIMIT_REACHED answer.
 absl::Status StopStatus(const v1::ResolveResponse& r, absl::Time deadline) {
-  if (r.termination() != v1::LIMIT_REACHED) return absl::OkStatus();
+  if (r.termination() != v1::TERMINATION_LIMIT_REACHED) return absl::OkStatus();
   const bool late = absl::Now() >= deadline;
-  if (r.diagnostics().stop_reason() == "CANCELLED")
+  if (r.diagnostics().stop_reason() == v1::STOP_REASON_CANCELLED)
     return late ? absl::DeadlineExceededError("deadline exceeded; search stopped")
                 : absl::CancelledError("cancelled by the client; search stopped");
-  if (r.diagnostics().stop_reason() == "DEADLINE" && late)
+  if (r.diagnostics().stop_reason() == v1::STOP_REASON_DEADLINE && late)
     return absl::DeadlineExceededError(absl::StrFormat(
         "deadline exceeded; search stopped after %d paths", r.diagnostics().search_depth()));
   return absl::OkStatus();

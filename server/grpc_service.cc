@@ -40,13 +40,16 @@ grpc::Status GrpcService::Resolve(grpc::ServerContext* context, const v1::Resolv
 
 grpc::Status GrpcService::ResolveStream(
     grpc::ServerContext* context,
-    grpc::ServerReaderWriter<v1::ResolveResponse, v1::ResolveRequest>* stream) {
+    grpc::ServerReaderWriter<v1::ResolveStreamResponse, v1::ResolveStreamRequest>* stream) {
   const CallContext ctx = ContextOf(context);
-  v1::ResolveRequest request;
-  while (stream->Read(&request)) {
-    absl::StatusOr<v1::ResolveResponse> r = dispatcher_->Resolve(request, ctx, "ResolveStream");
+  v1::ResolveStreamRequest in;
+  v1::ResolveStreamResponse out;
+  while (stream->Read(&in)) {
+    absl::StatusOr<v1::ResolveResponse> r =
+        dispatcher_->Resolve(in.request(), ctx, "ResolveStream");
     if (!r.ok()) return ToGrpcStatus(r.status());
-    if (!stream->Write(*r)) return grpc::Status(grpc::StatusCode::CANCELLED, "stream closed");
+    *out.mutable_response() = std::move(*r);
+    if (!stream->Write(out)) return grpc::Status(grpc::StatusCode::CANCELLED, "stream closed");
   }
   return grpc::Status::OK;
 }

@@ -1,4 +1,4 @@
-// cdr.v1.ConflictResolution over gRPC (synchronous server). Each handler
+// cdr.v1.ConflictResolutionService over gRPC (synchronous server). Each handler
 // hands the request to the Dispatcher and waits: the numerics run on the
 // worker pool, never on a gRPC thread. The gRPC deadline becomes the search
 // deadline; a cancelled call sets the search's cancel flag. Status codes are
@@ -13,7 +13,7 @@
 
 namespace cdr::server {
 
-class GrpcService final : public v1::ConflictResolution::Service {
+class GrpcService final : public v1::ConflictResolutionService::Service {
  public:
   explicit GrpcService(Dispatcher* dispatcher) : dispatcher_(dispatcher) {}
 
@@ -25,7 +25,8 @@ class GrpcService final : public v1::ConflictResolution::Service {
   // stream with its status.
   grpc::Status ResolveStream(
       grpc::ServerContext* context,
-      grpc::ServerReaderWriter<v1::ResolveResponse, v1::ResolveRequest>* stream) override;
+      grpc::ServerReaderWriter<v1::ResolveStreamResponse, v1::ResolveStreamRequest>* stream)
+      override;
 
  private:
   Dispatcher* dispatcher_;

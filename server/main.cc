@@ -1,4 +1,4 @@
-// cdr-server: cdr.v1.ConflictResolution over gRPC (with health and
+// cdr-server: cdr.v1.ConflictResolutionService over gRPC (with health and
 // reflection), REST/JSON and Prometheus metrics, numerics on a bounded
 // worker pool. See --help and README.md ("Server").
 //
@@ -35,7 +35,7 @@
 namespace cdr::server {
 namespace {
 
-constexpr char kServiceName[] = "cdr.v1.ConflictResolution";
+constexpr char kServiceName[] = "cdr.v1.ConflictResolutionService";
 
 void Say(const std::string& line) { StderrLogSink()("cdr-server: " + line); }
 
@@ -104,7 +104,7 @@ int Run(int argc, char** argv) {
   grpc::HealthCheckServiceInterface* health = grpc_server->GetHealthCheckService();
   health->SetServingStatus(true);
   health->SetServingStatus(kServiceName, true);
-  Say("gRPC (cdr.v1.ConflictResolution, grpc.health.v1, reflection) listening on " +
+  Say("gRPC (cdr.v1.ConflictResolutionService, grpc.health.v1, reflection) listening on " +
       o.grpc.host + ":" + std::to_string(grpc_port) + " (" + security + ")");
 
   int rest_port = -1;

@@ -28,7 +28,7 @@ struct RequestRecord {
   absl::Duration latency;      // receipt to answer
   bool ran = false;            // the engine ran and answered (fields below are set)
   absl::Duration queue_wait;   // submission to the start on a worker
-  std::string termination;     // Resolve: "RESOLVED", ...; empty for Detect
+  std::string termination;     // Resolve: "TERMINATION_RESOLVED", ...; empty for Detect
   uint64_t search_depth = 0;
   uint64_t pc_checks = 0;
   bool conflict = false;       // the current plan conflicts

@@ -59,18 +59,18 @@ struct Flags {
 
 const std::map<std::string, cdr::v1::Algorithm>& Algorithms() {
   static const auto* m = new std::map<std::string, cdr::v1::Algorithm>{
-      {"best-first", cdr::v1::BEST_FIRST},
-      {"cslva", cdr::v1::CSLVA},
-      {"slva", cdr::v1::SLVA},
-      {"brute", cdr::v1::BRUTE}};
+      {"best-first", cdr::v1::ALGORITHM_BEST_FIRST},
+      {"cslva", cdr::v1::ALGORITHM_CSLVA},
+      {"slva", cdr::v1::ALGORITHM_SLVA},
+      {"brute", cdr::v1::ALGORITHM_BRUTE}};
   return *m;
 }
 
 const std::map<std::string, cdr::v1::PcMethod>& PcMethods() {
   static const auto* m = new std::map<std::string, cdr::v1::PcMethod>{
-      {"monte-carlo", cdr::v1::MONTE_CARLO},
-      {"confidence", cdr::v1::MONTE_CARLO_CONFIDENCE},
-      {"exact", cdr::v1::EXACT}};
+      {"monte-carlo", cdr::v1::PC_METHOD_MONTE_CARLO},
+      {"confidence", cdr::v1::PC_METHOD_MONTE_CARLO_CONFIDENCE},
+      {"exact", cdr::v1::PC_METHOD_EXACT}};
   return *m;
 }
 

@@ -29,7 +29,7 @@ absl::StatusOr<Response> Call(const std::string& address, const Request& request
                               absl::Duration timeout, const ClientTls& tls, Method method) {
   absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> creds = ChannelCredentialsFor(tls);
   if (!creds.ok()) return creds.status();
-  auto stub = v1::ConflictResolution::NewStub(grpc::CreateChannel(address, *creds));
+  auto stub = v1::ConflictResolutionService::NewStub(grpc::CreateChannel(address, *creds));
   grpc::ClientContext ctx;
   ctx.set_deadline(absl::ToChronoTime(absl::Now() + timeout));
   Response response;
@@ -63,14 +63,14 @@ absl::StatusOr<v1::ResolveResponse> RemoteResolve(const std::string& address,
                                                   const v1::ResolveRequest& request,
                                                   absl::Duration timeout, const ClientTls& tls) {
   return Call<v1::ResolveResponse>(address, request, timeout, tls,
-                                   &v1::ConflictResolution::Stub::Resolve);
+                                   &v1::ConflictResolutionService::Stub::Resolve);
 }
 
 absl::StatusOr<v1::DetectResponse> RemoteDetect(const std::string& address,
                                                 const v1::DetectRequest& request,
                                                 absl::Duration timeout, const ClientTls& tls) {
   return Call<v1::DetectResponse>(address, request, timeout, tls,
-                                  &v1::ConflictResolution::Stub::Detect);
+                                  &v1::ConflictResolutionService::Stub::Detect);
 }
 
 }  // namespace cdr::cli

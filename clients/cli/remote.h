@@ -29,7 +29,7 @@ struct ClientTls {
 absl::StatusOr<std::shared_ptr<grpc::ChannelCredentials>> ChannelCredentialsFor(
     const ClientTls& tls);
 
-// Calls cdr.v1.ConflictResolution/Resolve (Detect) on `address` (HOST:PORT)
+// Calls cdr.v1.ConflictResolutionService/Resolve (Detect) on `address` (HOST:PORT)
 // with a deadline of `timeout`, over TLS when `tls` is enabled. The server's
 // status is returned unchanged (gRPC codes are absl codes), its message
 // prefixed "server HOST:PORT: ".

@@ -5,9 +5,11 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/string_view.h"
 #include "clients/cli/table.h"
 
 namespace cdr::cli {
@@ -37,9 +39,20 @@ std::string ModeRuns(const v1::PlanAssessment& plan) {
   return runs.empty() ? "(empty)" : absl::StrJoin(runs, ", ");
 }
 
+// An enum value's name without its enum's prefix, as the report prints it:
+// "RESOLVED" for TERMINATION_RESOLVED.
+std::string Unprefixed(const std::string& name, absl::string_view prefix) {
+  return absl::StartsWith(name, prefix) ? name.substr(prefix.size()) : name;
+}
+
 std::string AlertName(v1::AlertLevel level) {
-  const std::string& name = v1::AlertLevel_Name(level);
-  return name.size() > 12 ? name.substr(12) : name;  // drop "ALERT_LEVEL_"
+  return Unprefixed(v1::AlertLevel_Name(level), "ALERT_LEVEL_");
+}
+std::string TerminationName(v1::Termination t) {
+  return Unprefixed(v1::Termination_Name(t), "TERMINATION_");
+}
+std::string StopReasonName(v1::StopReason r) {
+  return Unprefixed(v1::StopReason_Name(r), "STOP_REASON_");
 }
 
 // "alert CORRECTIVE at 35 s (B1)" or "alert NONE".
@@ -78,14 +91,14 @@ std::string OptionsBlock(const v1::ResolveResponse& r) {
   t.AddColumn("plan", Align::kLeft);
   for (const v1::ManeuverOption& o : r.maneuver_options()) {
     const std::string first = absl::StrCat(o.first_mode(), " ", o.first_mode_name());
-    const std::string termination = v1::Termination_Name(o.termination());
+    const std::string termination = TerminationName(o.termination());
     if (o.safe()) {
-      t.AddRow({first, termination + ": safe", FormatCost(o.cost()),
+      t.AddRow({first, termination + ": safe", FormatCost(o.plan().cost()),
                 FormatPc(o.plan().max_pc(), false), AlertName(o.plan().alert_level()),
                 ModeRuns(o.plan())});
     } else {
       t.AddRow({first,
-                o.termination() == v1::LIMIT_REACHED
+                o.termination() == v1::TERMINATION_LIMIT_REACHED
                     ? absl::StrCat(termination, ": none safe below cost ",
                                    absl::StrFormat("%g", o.unsafe_below_cost()))
                     : termination + ": none safe",
@@ -159,16 +172,16 @@ std::string PlanTable(const v1::PlanAssessment& plan, double threshold) {
 }
 
 std::string TerminationLine(const v1::ResolveResponse& r) {
-  const std::string name = v1::Termination_Name(r.termination());
+  const std::string name = TerminationName(r.termination());
   switch (r.termination()) {
-    case v1::NO_CONFLICT:
+    case v1::TERMINATION_NO_CONFLICT:
       return name + " - the current plan is conflict-free; keep it";
-    case v1::RESOLVED:
+    case v1::TERMINATION_RESOLVED:
       return name + " - the cheapest conflict-free maneuver was found";
-    case v1::NO_SAFE_MANEUVER:
+    case v1::TERMINATION_NO_SAFE_MANEUVER:
       return name + " - every maneuver conflicts; the least-risk candidate is shown, UNSAFE";
-    case v1::LIMIT_REACHED:
-      return absl::StrCat(name, " (", r.diagnostics().stop_reason(),
+    case v1::TERMINATION_LIMIT_REACHED:
+      return absl::StrCat(name, " (", StopReasonName(r.diagnostics().stop_reason()),
                           ") - the search stopped early; the least-risk candidate is shown, "
                           "UNSAFE");
     default:
@@ -192,23 +205,22 @@ class KeyValues {
 std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
   KeyValues kv("Diagnostics");
   if (searched) {
-    kv.Add("algorithm", d.algorithm());
+    kv.Add("algorithm", Unprefixed(v1::Algorithm_Name(d.algorithm()), "ALGORITHM_"));
     kv.Add("search depth", absl::StrCat(d.search_depth()));
     kv.Add("paths enumerated", absl::StrCat(d.paths_enumerated()));
     kv.Add("paths rejected without PC", absl::StrCat(d.paths_rejected_without_pc()));
     kv.Add("PC checks", absl::StrCat(d.pc_checks()));
     kv.Add("nodes", absl::StrCat(d.nodes()));
-    if (!d.stop_reason().empty()) kv.Add("stop reason", d.stop_reason());
+    if (d.stop_reason() != v1::STOP_REASON_NONE)
+      kv.Add("stop reason", StopReasonName(d.stop_reason()));
   }
   if (d.options_nodes() > 0)
     kv.Add("options PC checks / nodes",
            absl::StrCat(d.options_pc_checks(), " / ", d.options_nodes()));
-  if (d.pc_method() != v1::PC_METHOD_UNSPECIFIED) {
-    std::string method = v1::PcMethod_Name(d.pc_method());
-    if (d.pc_method() == v1::MONTE_CARLO_CONFIDENCE)
-      absl::StrAppend(&method, " at level ", absl::StrFormat("%g", d.confidence_level()));
-    kv.Add("PC method", method);
-  }
+  std::string method = Unprefixed(v1::PcMethod_Name(d.pc_method()), "PC_METHOD_");
+  if (d.pc_method() == v1::PC_METHOD_MONTE_CARLO_CONFIDENCE)
+    absl::StrAppend(&method, " at level ", absl::StrFormat("%g", d.confidence_level()));
+  kv.Add("PC method", method);
   kv.Add("samples R", absl::StrCat(d.samples()));
   kv.Add("PC threshold", absl::StrFormat("%g", d.pc_threshold()));
   kv.Add("seed", absl::StrCat(d.seed()));
@@ -239,30 +251,26 @@ std::string FormatPc(double pc, bool conflict) {
 
 std::string ResolveReport(const v1::ResolveResponse& r) {
   const double threshold = r.diagnostics().pc_threshold();
-  const bool searched = r.termination() != v1::NO_CONFLICT;
+  const bool searched = r.termination() != v1::TERMINATION_NO_CONFLICT;
   std::string out = absl::StrCat("Termination: ", TerminationLine(r), "\n\n");
 
-  const v1::Maneuver& m = r.maneuver();
-  absl::StrAppend(&out, "Maneuver: ",
-                  searched ? ModeRuns(r.maneuver_plan()) : "keep the current plan",
-                  "\n  cost ", FormatCost(m.cost()), ", max PC ",
-                  FormatPc(r.maneuver_plan().max_pc(), false), ", ",
-                  m.safe() ? "safe" : "NOT SAFE", "\n\n");
+  const v1::PlanAssessment& m = r.maneuver();
+  absl::StrAppend(&out, "Maneuver: ", searched ? ModeRuns(m) : "keep the current plan",
+                  "\n  cost ", FormatCost(m.cost()), ", max PC ", FormatPc(m.max_pc(), false),
+                  ", ", r.safe() ? "safe" : "NOT SAFE", "\n\n");
 
   absl::StrAppend(&out, "Current plan: ", ModeRuns(r.current_plan()), "\n  ",
                   PlanSummary(r.current_plan()), "\n", Legend(r.current_plan(), threshold),
                   PlanTable(r.current_plan(), threshold), "\n");
-  const bool same_plan = r.maneuver_plan().mode_indices().size() ==
-                             r.current_plan().mode_indices().size() &&
-                         std::equal(r.maneuver_plan().mode_indices().begin(),
-                                    r.maneuver_plan().mode_indices().end(),
-                                    r.current_plan().mode_indices().begin());
+  const bool same_plan =
+      m.mode_indices().size() == r.current_plan().mode_indices().size() &&
+      std::equal(m.mode_indices().begin(), m.mode_indices().end(),
+                 r.current_plan().mode_indices().begin());
   if (searched && same_plan) {
     absl::StrAppend(&out, "New plan: the current plan\n\n");
   } else if (searched) {
-    absl::StrAppend(&out, "New plan: ", ModeRuns(r.maneuver_plan()), "\n  ",
-                    PlanSummary(r.maneuver_plan()), "\n", Legend(r.maneuver_plan(), threshold),
-                    PlanTable(r.maneuver_plan(), threshold), "\n");
+    absl::StrAppend(&out, "New plan: ", ModeRuns(m), "\n  ", PlanSummary(m), "\n",
+                    Legend(m, threshold), PlanTable(m, threshold), "\n");
   }
   if (!r.maneuver_options().empty()) absl::StrAppend(&out, OptionsBlock(r));
   absl::StrAppend(&out, DiagnosticsBlock(r.diagnostics(), searched));

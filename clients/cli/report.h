@@ -2,7 +2,8 @@
 // maneuver, per-step PC tables of the current and the new plan (with each
 // intruder's PC upper and error bound where the PC method gives them), the
 // maneuver options, diagnostics and guidance. Pure formatting of the wire
-// messages.
+// messages; enum values are printed without their enum's prefix (RESOLVED for
+// TERMINATION_RESOLVED, BEST_FIRST for ALGORITHM_BEST_FIRST).
 #ifndef CDR_CLIENTS_CLI_REPORT_H_
 #define CDR_CLIENTS_CLI_REPORT_H_
 

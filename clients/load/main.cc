@@ -1,4 +1,4 @@
-// cdr-load: a load generator for cdr-server (cdr.v1.ConflictResolution/Resolve)
+// cdr-load: a load generator for cdr-server (cdr.v1.ConflictResolutionService/Resolve)
 // on gRPC's asynchronous API (CompletionQueue).
 //
 //   cdr-load [--target ADDR[,ADDR...]] [--concurrency C | --rate R]
@@ -186,7 +186,7 @@ class LoadRun {
                    absl::StrFormat("%g", flags_.connect_timeout_s) + " s";
           return false;
         }
-        stubs_.push_back(v1::ConflictResolution::NewStub(channel));
+        stubs_.push_back(v1::ConflictResolutionService::NewStub(channel));
         channel_target_.push_back(ti);
         channels_.push_back(std::move(channel));
       }
@@ -403,7 +403,7 @@ class LoadRun {
   const std::shared_ptr<grpc::ChannelCredentials> credentials_;
   const std::string service_config_;
   std::vector<std::shared_ptr<grpc::Channel>> channels_;
-  std::vector<std::unique_ptr<v1::ConflictResolution::Stub>> stubs_;
+  std::vector<std::unique_ptr<v1::ConflictResolutionService::Stub>> stubs_;
   std::vector<size_t> channel_target_;  // channel -> index into targets_
   std::vector<std::unique_ptr<grpc::CompletionQueue>> cqs_;
   std::vector<Stats> stats_;  // one per completion thread
@@ -419,7 +419,8 @@ class LoadRun {
 int Main(int argc, char** argv) {
   Flags f;
   CLI::App app{
-      "cdr-load: load generator for cdr-server (cdr.v1.ConflictResolution/Resolve, async gRPC).\n"
+      "cdr-load: load generator for cdr-server (cdr.v1.ConflictResolutionService/Resolve,\n"
+      "async gRPC).\n"
       "Closed loop by default (--concurrency callers, each sends its next request when the\n"
       "previous is answered); --rate R switches to open loop (a fixed schedule of R requests/s,\n"
       "latency measured from each scheduled send time: no coordinated omission).\n"
@@ -465,7 +466,8 @@ int Main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--service-config", f.service_config,
                  "gRPC service config of the channels: JSON text, or a file holding it; e.g. a\n"
-                 "retry policy: {\"methodConfig\":[{\"name\":[{\"service\":\"cdr.v1.ConflictResolution\"}],\n"
+                 "retry policy: {\"methodConfig\":[{\"name\":[{\"service\":\n"
+                 "\"cdr.v1.ConflictResolutionService\"}],\n"
                  "\"retryPolicy\":{\"maxAttempts\":5,\"initialBackoff\":\"0.1s\",\"maxBackoff\":\"1s\",\n"
                  "\"backoffMultiplier\":2,\"retryableStatusCodes\":[\"UNAVAILABLE\"]}}]}");
   app.add_option("--tls-ca", f.tls.ca_file, "TLS: PEM CA that signed the server's certificate");

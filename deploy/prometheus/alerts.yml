@@ -43,7 +43,7 @@ groups:
       # Share of resolutions where every candidate plan conflicts.
       - alert: CdrNoSafeManeuverRate
         expr: |
-          sum by (job) (rate(cdr_resolutions_total{termination="NO_SAFE_MANEUVER"}[10m]))
+          sum by (job) (rate(cdr_resolutions_total{termination="TERMINATION_NO_SAFE_MANEUVER"}[10m]))
             /
           sum by (job) (rate(cdr_resolutions_total[10m]))
             > 0.05
@@ -52,7 +52,7 @@ groups:
           severity: warning
         annotations:
           summary: "{{ $value | humanizePercentage }} of cdr resolutions found no safe maneuver (> 5%)"
-          description: "More than 5% of resolutions ended NO_SAFE_MANEUVER for 10 minutes: check the traffic picture or the encounter parameters."
+          description: "More than 5% of resolutions ended TERMINATION_NO_SAFE_MANEUVER for 10 minutes: check the traffic picture or the encounter parameters."
 
       # Queue saturation, part 1: the queue is full and requests are shed
       # (RESOURCE_EXHAUSTED, REST 503).

@@ -91,16 +91,16 @@ tests:
     interval: 1m
     input_series:
       # job hard: 10% NO_SAFE_MANEUVER -> fires.
-      - series: 'cdr_resolutions_total{job="hard",instance="a",termination="RESOLVED"}'
+      - series: 'cdr_resolutions_total{job="hard",instance="a",termination="TERMINATION_RESOLVED"}'
         values: '0+90x40'
-      - series: 'cdr_resolutions_total{job="hard",instance="a",termination="NO_SAFE_MANEUVER"}'
+      - series: 'cdr_resolutions_total{job="hard",instance="a",termination="TERMINATION_NO_SAFE_MANEUVER"}'
         values: '0+10x40'
       # job easy: 1% NO_SAFE_MANEUVER -> silent.
-      - series: 'cdr_resolutions_total{job="easy",instance="b",termination="RESOLVED"}'
+      - series: 'cdr_resolutions_total{job="easy",instance="b",termination="TERMINATION_RESOLVED"}'
         values: '0+98x40'
-      - series: 'cdr_resolutions_total{job="easy",instance="b",termination="LIMIT_REACHED"}'
+      - series: 'cdr_resolutions_total{job="easy",instance="b",termination="TERMINATION_LIMIT_REACHED"}'
         values: '0+1x40'
-      - series: 'cdr_resolutions_total{job="easy",instance="b",termination="NO_SAFE_MANEUVER"}'
+      - series: 'cdr_resolutions_total{job="easy",instance="b",termination="TERMINATION_NO_SAFE_MANEUVER"}'
         values: '0+1x40'
     alert_rule_test:
       - eval_time: 8m
@@ -112,7 +112,7 @@ tests:
           - exp_labels: {alertname: CdrNoSafeManeuverRate, severity: warning, job: hard}
             exp_annotations:
               summary: "10% of cdr resolutions found no safe maneuver (> 5%)"
-              description: "More than 5% of resolutions ended NO_SAFE_MANEUVER for 10 minutes: check the traffic picture or the encounter parameters."
+              description: "More than 5% of resolutions ended TERMINATION_NO_SAFE_MANEUVER for 10 minutes: check the traffic picture or the encounter parameters."
 
   - name: CdrQueueShedding
     interval: 1m

@@ -191,7 +191,7 @@ TEST(ApiConvert, OptionsMapAlgorithmsAndOverrideTheBase) {
   EXPECT_EQ(o->algorithm, Algorithm::kBestFirst);
   EXPECT_EQ(o->samples, 77);
   EXPECT_EQ(o->limits.deadline, absl::InfiniteFuture());
-  proto.set_algorithm(v1::CSLVA);
+  proto.set_algorithm(v1::ALGORITHM_CSLVA);
   proto.set_samples(500);
   proto.set_pc_threshold(0.01);
   proto.set_seed(9);
@@ -210,9 +210,9 @@ TEST(ApiConvert, OptionsMapAlgorithmsAndOverrideTheBase) {
   EXPECT_EQ(o->limits.max_nodes, 30u);
   EXPECT_GT(o->limits.deadline, absl::Now() + absl::Seconds(30));
   EXPECT_LT(o->limits.deadline, absl::Now() + absl::Seconds(61));
-  for (auto [wire, core] : {std::pair{v1::SLVA, Algorithm::kSlva},
-                            std::pair{v1::BRUTE, Algorithm::kBruteForce},
-                            std::pair{v1::BEST_FIRST, Algorithm::kBestFirst}}) {
+  for (auto [wire, core] : {std::pair{v1::ALGORITHM_SLVA, Algorithm::kSlva},
+                            std::pair{v1::ALGORITHM_BRUTE, Algorithm::kBruteForce},
+                            std::pair{v1::ALGORITHM_BEST_FIRST, Algorithm::kBestFirst}}) {
     proto.set_algorithm(wire);
     o = OptionsFromProto(proto, base);
     ASSERT_THAT(o, IsOk());
@@ -240,8 +240,8 @@ TEST(ApiConvert, ResponseCarriesTracksIdsNamesAndDiagnostics) {
   request.mutable_encounter()->mutable_next_waypoint()->set_x_m(50000);
   auto r = ResolveRequestProto(request);
   ASSERT_THAT(r, IsOk());
-  EXPECT_EQ(r->termination(), v1::RESOLVED);
-  EXPECT_TRUE(r->maneuver().safe());
+  EXPECT_EQ(r->termination(), v1::TERMINATION_RESOLVED);
+  EXPECT_TRUE(r->safe());
   EXPECT_EQ(r->maneuver().mode_indices_size(), 6);
   EXPECT_EQ(r->maneuver().mode_names_size(), 6);
   EXPECT_EQ(r->maneuver().mode_indices(5), 0u);  // back to the end mode
@@ -261,14 +261,16 @@ TEST(ApiConvert, ResponseCarriesTracksIdsNamesAndDiagnostics) {
   EXPECT_NEAR(current.track(3).mean().x_m(), 3000.0, 1e-6);
   EXPECT_EQ(current.track(0).std_dev().x_m(), 50.0);
   EXPECT_GT(current.track(6).std_dev().x_m(), 50.0);
-  EXPECT_FALSE(r->maneuver_plan().conflict());
-  EXPECT_EQ(r->maneuver_plan().cost(), r->maneuver().cost());
+  EXPECT_FALSE(r->maneuver().conflict());
+  EXPECT_EQ(r->maneuver().track_size(), 7);
   EXPECT_TRUE(r->has_guidance());
   const v1::Diagnostics& d = r->diagnostics();
-  EXPECT_EQ(d.algorithm(), "best-first");
+  // The defaults used are named, never UNSPECIFIED.
+  EXPECT_EQ(d.algorithm(), v1::ALGORITHM_BEST_FIRST);
+  EXPECT_EQ(d.pc_method(), v1::PC_METHOD_MONTE_CARLO);
   EXPECT_GT(d.search_depth(), 0u);
   EXPECT_GT(d.pc_checks(), 0u);
-  EXPECT_EQ(d.stop_reason(), "");
+  EXPECT_EQ(d.stop_reason(), v1::STOP_REASON_NONE);
   EXPECT_EQ(d.samples(), 1000u);
   EXPECT_EQ(d.pc_threshold(), 1e-3);
   EXPECT_GT(d.timing().total_s(), 0.0);
@@ -279,9 +281,9 @@ TEST(ApiConvert, LimitReachedNamesTheLimitAndIsNotSafe) {
   request.mutable_options()->set_max_pc_checks(3);
   auto r = ResolveRequestProto(request);
   ASSERT_THAT(r, IsOk());
-  EXPECT_EQ(r->termination(), v1::LIMIT_REACHED);
-  EXPECT_FALSE(r->maneuver().safe());
-  EXPECT_EQ(r->diagnostics().stop_reason(), "PC_CHECKS");
+  EXPECT_EQ(r->termination(), v1::TERMINATION_LIMIT_REACHED);
+  EXPECT_FALSE(r->safe());
+  EXPECT_EQ(r->diagnostics().stop_reason(), v1::STOP_REASON_PC_CHECKS);
 }
 
 TEST(ApiConvert, NoConflictKeepsThePlanAndDetectAgrees) {
@@ -290,8 +292,8 @@ TEST(ApiConvert, NoConflictKeepsThePlanAndDetectAgrees) {
       -20000);
   auto r = ResolveRequestProto(request);
   ASSERT_THAT(r, IsOk());
-  EXPECT_EQ(r->termination(), v1::NO_CONFLICT);
-  EXPECT_TRUE(r->maneuver().safe());
+  EXPECT_EQ(r->termination(), v1::TERMINATION_NO_CONFLICT);
+  EXPECT_TRUE(r->safe());
   EXPECT_THAT(r->maneuver().mode_indices(), Each(0u));
 
   v1::DetectRequest detect;
@@ -301,6 +303,39 @@ TEST(ApiConvert, NoConflictKeepsThePlanAndDetectAgrees) {
   EXPECT_TRUE(d->current_plan().conflict());
   EXPECT_EQ(d->current_plan().intruders(0).intruder_id(), "HEAD-ON");
   EXPECT_EQ(d->diagnostics().pc_checks(), 0u);  // no search
+}
+
+TEST(ApiConvert, DiagnosticsNameTheAlgorithmAndPcMethodUsedNeverUnspecified) {
+  struct Case {
+    v1::Algorithm request_algorithm;
+    v1::PcMethod request_method;
+    v1::Algorithm used_algorithm;
+    v1::PcMethod used_method;
+  };
+  for (const Case& c :
+       {Case{v1::ALGORITHM_UNSPECIFIED, v1::PC_METHOD_UNSPECIFIED, v1::ALGORITHM_BEST_FIRST,
+             v1::PC_METHOD_MONTE_CARLO},
+        Case{v1::ALGORITHM_CSLVA, v1::PC_METHOD_EXACT, v1::ALGORITHM_CSLVA, v1::PC_METHOD_EXACT},
+        Case{v1::ALGORITHM_UNSPECIFIED, v1::PC_METHOD_MONTE_CARLO_CONFIDENCE,
+             v1::ALGORITHM_BEST_FIRST, v1::PC_METHOD_MONTE_CARLO_CONFIDENCE}}) {
+    v1::ResolveRequest request = SmallHeadOnRequest();
+    request.mutable_options()->set_algorithm(c.request_algorithm);
+    request.mutable_options()->set_pc_method(c.request_method);
+    v1::DetectRequest detect;
+    *detect.mutable_encounter() = request.encounter();
+    *detect.mutable_options() = request.options();
+    auto r = ResolveRequestProto(request);
+    auto d = DetectRequestProto(detect);
+    ASSERT_THAT(r, IsOk());
+    ASSERT_THAT(d, IsOk());
+    for (const v1::Diagnostics* diag : {&r->diagnostics(), &d->diagnostics()}) {
+      EXPECT_EQ(diag->algorithm(), c.used_algorithm) << v1::Algorithm_Name(c.request_algorithm);
+      EXPECT_EQ(diag->pc_method(), c.used_method) << v1::PcMethod_Name(c.request_method);
+      EXPECT_EQ(diag->stop_reason(), v1::STOP_REASON_NONE);
+      EXPECT_EQ(diag->confidence_level() > 0,
+                c.used_method == v1::PC_METHOD_MONTE_CARLO_CONFIDENCE);
+    }
+  }
 }
 
 TEST(ApiConvert, PlanThatIsNotATrellisPathHasInfiniteCost) {

@@ -20,7 +20,7 @@ std::vector<std::string> Names(const std::vector<FlightMode>& modes) {
 }
 
 TEST(ApiDefaults, PaperHorizontalPresetIsCvThenTurnsInDocumentedOrder) {
-  auto modes = PresetModes(v1::PAPER_HORIZONTAL, v1::PAPER_HORIZONTAL, "p");
+  auto modes = PresetModes(v1::MODE_PRESET_PAPER_HORIZONTAL, v1::MODE_PRESET_PAPER_HORIZONTAL, "p");
   ASSERT_THAT(modes, IsOk());
   EXPECT_THAT(Names(*modes), ElementsAre("CV", "CT+1", "CT-1", "CT+2", "CT-2"));
   std::vector<double> rates;
@@ -32,7 +32,7 @@ TEST(ApiDefaults, PaperHorizontalPresetIsCvThenTurnsInDocumentedOrder) {
 }
 
 TEST(ApiDefaults, PaperVerticalPresetIsChThenClimbsAndDescents) {
-  auto modes = PresetModes(v1::PAPER_VERTICAL, v1::PAPER_HORIZONTAL, "p");
+  auto modes = PresetModes(v1::MODE_PRESET_PAPER_VERTICAL, v1::MODE_PRESET_PAPER_HORIZONTAL, "p");
   ASSERT_THAT(modes, IsOk());
   EXPECT_THAT(Names(*modes), ElementsAre("CH", "CC+10", "CD-10", "CC+20", "CD-20"));
   std::vector<double> rates;
@@ -44,8 +44,9 @@ TEST(ApiDefaults, PaperVerticalPresetIsChThenClimbsAndDescents) {
 }
 
 TEST(ApiDefaults, IntruderPresetsHaveThreeModes) {
-  auto h = PresetModes(v1::INTRUDER_HORIZONTAL, v1::INTRUDER_HORIZONTAL, "p");
-  auto v = PresetModes(v1::INTRUDER_VERTICAL, v1::INTRUDER_HORIZONTAL, "p");
+  auto h =
+      PresetModes(v1::MODE_PRESET_INTRUDER_HORIZONTAL, v1::MODE_PRESET_INTRUDER_HORIZONTAL, "p");
+  auto v = PresetModes(v1::MODE_PRESET_INTRUDER_VERTICAL, v1::MODE_PRESET_INTRUDER_HORIZONTAL, "p");
   ASSERT_THAT(h, IsOk());
   ASSERT_THAT(v, IsOk());
   EXPECT_THAT(Names(*h), ElementsAre("CV", "CT+1", "CT-1"));
@@ -53,8 +54,9 @@ TEST(ApiDefaults, IntruderPresetsHaveThreeModes) {
 }
 
 TEST(ApiDefaults, UnspecifiedPresetResolvesToTheRoleDefault) {
-  auto own = PresetModes(v1::MODE_PRESET_UNSPECIFIED, v1::PAPER_HORIZONTAL, "p");
-  auto intruder = PresetModes(v1::MODE_PRESET_UNSPECIFIED, v1::INTRUDER_HORIZONTAL, "p");
+  auto own = PresetModes(v1::MODE_PRESET_UNSPECIFIED, v1::MODE_PRESET_PAPER_HORIZONTAL, "p");
+  auto intruder =
+      PresetModes(v1::MODE_PRESET_UNSPECIFIED, v1::MODE_PRESET_INTRUDER_HORIZONTAL, "p");
   ASSERT_THAT(own, IsOk());
   ASSERT_THAT(intruder, IsOk());
   EXPECT_EQ(own->size(), 5u);
@@ -62,14 +64,14 @@ TEST(ApiDefaults, UnspecifiedPresetResolvesToTheRoleDefault) {
 }
 
 TEST(ApiDefaults, UnknownPresetValueIsRejectedWithItsPath) {
-  EXPECT_THAT(PresetModes(static_cast<v1::ModePreset>(42), v1::PAPER_HORIZONTAL,
+  EXPECT_THAT(PresetModes(static_cast<v1::ModePreset>(42), v1::MODE_PRESET_PAPER_HORIZONTAL,
                           "encounter.ownship.mode_preset"),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        HasSubstr("encounter.ownship.mode_preset")));
 }
 
 TEST(ApiDefaults, TransitionCostIsEq20ForTurnRates) {
-  auto modes = PresetModes(v1::PAPER_HORIZONTAL, v1::PAPER_HORIZONTAL, "p");
+  auto modes = PresetModes(v1::MODE_PRESET_PAPER_HORIZONTAL, v1::MODE_PRESET_PAPER_HORIZONTAL, "p");
   ASSERT_THAT(modes, IsOk());
   const std::vector<double> c = WeightedTransitionCost(*modes, 1.0, 1.0);
   ASSERT_EQ(c.size(), 25u);
@@ -82,7 +84,7 @@ TEST(ApiDefaults, TransitionCostIsEq20ForTurnRates) {
 }
 
 TEST(ApiDefaults, TransitionCostIsEq22ForVerticalRatesAndWeighted) {
-  auto modes = PresetModes(v1::PAPER_VERTICAL, v1::PAPER_HORIZONTAL, "p");
+  auto modes = PresetModes(v1::MODE_PRESET_PAPER_VERTICAL, v1::MODE_PRESET_PAPER_HORIZONTAL, "p");
   ASSERT_THAT(modes, IsOk());
   EXPECT_EQ(WeightedTransitionCost(*modes, 1.0, 1.0)[1 * 5 + 4], 30.0);  // CC+10 -> CD-20
   EXPECT_EQ(WeightedTransitionCost(*modes, 1.0, 0.1)[1 * 5 + 4], 3.0);

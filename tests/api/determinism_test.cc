@@ -24,7 +24,7 @@ TEST(ApiDeterminism, SameRequestGivesIdenticalJsonApartFromTiming) {
   auto second = ResolveRequestProto(request);
   ASSERT_THAT(first, IsOk());
   ASSERT_THAT(second, IsOk());
-  ASSERT_EQ(first->termination(), v1::RESOLVED);  // a real search, not a trivial answer
+  ASSERT_EQ(first->termination(), v1::TERMINATION_RESOLVED);  // a real search, not a trivial answer
   EXPECT_EQ(JsonWithoutTiming(*first), JsonWithoutTiming(*second));
 }
 
@@ -32,7 +32,7 @@ TEST(ApiDeterminism, EveryAlgorithmReturnsTheSameManeuver) {
   v1::ResolveRequest request = SmallHeadOnRequest();
   auto reference = ResolveRequestProto(request);
   ASSERT_THAT(reference, IsOk());
-  for (v1::Algorithm a : {v1::CSLVA, v1::SLVA, v1::BRUTE}) {
+  for (v1::Algorithm a : {v1::ALGORITHM_CSLVA, v1::ALGORITHM_SLVA, v1::ALGORITHM_BRUTE}) {
     request.mutable_options()->set_algorithm(a);
     auto r = ResolveRequestProto(request);
     ASSERT_THAT(r, IsOk());

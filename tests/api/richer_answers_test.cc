@@ -35,10 +35,10 @@ TEST(SeparationPresets, ExpandToTheirRadiiWithExactUnitConversions) {
     double horizontal_m, vertical_m;
   };
   // 1 NM = 1852 m, 1 ft = 0.3048 m (exact by definition).
-  for (const Case& c : {Case{v1::SEPARATION_PAPER, 5000.0, 1000.0},
-                        Case{v1::SEPARATION_EN_ROUTE, 9260.0, 304.8},
-                        Case{v1::SEPARATION_DO365_WELL_CLEAR, 1219.2, 137.16},
-                        Case{v1::SEPARATION_NMAC, 152.4, 30.48}}) {
+  for (const Case& c : {Case{v1::SEPARATION_PRESET_PAPER, 5000.0, 1000.0},
+                        Case{v1::SEPARATION_PRESET_EN_ROUTE, 9260.0, 304.8},
+                        Case{v1::SEPARATION_PRESET_DO365_WELL_CLEAR, 1219.2, 137.16},
+                        Case{v1::SEPARATION_PRESET_NMAC, 152.4, 30.48}}) {
     v1::Encounter e = SmallHeadOnRequest().encounter();
     e.mutable_zone()->set_preset(c.preset);
     auto got = EncounterFromProto(e);
@@ -56,12 +56,12 @@ TEST(SeparationPresets, ExpandToTheirRadiiWithExactUnitConversions) {
 
 TEST(SeparationPresets, RejectAPresetWithRadiiAndUnknownValuesNamingTheField) {
   v1::Encounter e = SmallHeadOnRequest().encounter();
-  e.mutable_zone()->set_preset(v1::SEPARATION_NMAC);
+  e.mutable_zone()->set_preset(v1::SEPARATION_PRESET_NMAC);
   e.mutable_zone()->set_vertical_m(50);
   EXPECT_THAT(EncounterFromProto(e),
               StatusIs(absl::StatusCode::kInvalidArgument,
                        HasSubstr("encounter.zone.vertical_m: set together with preset "
-                                 "SEPARATION_NMAC")));
+                                 "SEPARATION_PRESET_NMAC")));
   e.mutable_zone()->clear_vertical_m();
   e.mutable_zone()->set_preset(static_cast<v1::SeparationPreset>(42));
   EXPECT_THAT(EncounterFromProto(e),
@@ -74,16 +74,16 @@ TEST(SeparationPresets, AreSelectableByNameInJsonAndChangeTheAnswer) {
   std::string json = MessageToJson(request, false);
   auto paper = ResolveRequestProto(request);
   ASSERT_THAT(paper, IsOk());
-  ASSERT_EQ(paper->termination(), v1::RESOLVED);
+  ASSERT_EQ(paper->termination(), v1::TERMINATION_RESOLVED);
   // The NMAC zone (152 m / 30 m) around an intruder passing 3.5 km abeam: no conflict.
   const std::string with_zone =
-      json.substr(0, json.size() - 2) + ", \"zone\": {\"preset\": \"SEPARATION_NMAC\"}}}";
+      json.substr(0, json.size() - 2) + ", \"zone\": {\"preset\": \"SEPARATION_PRESET_NMAC\"}}}";
   auto parsed = ParseResolveRequestJson(with_zone);
   ASSERT_THAT(parsed, IsOk());
-  EXPECT_EQ(parsed->encounter().zone().preset(), v1::SEPARATION_NMAC);
+  EXPECT_EQ(parsed->encounter().zone().preset(), v1::SEPARATION_PRESET_NMAC);
   auto nmac = ResolveRequestProto(*parsed);
   ASSERT_THAT(nmac, IsOk());
-  EXPECT_EQ(nmac->termination(), v1::NO_CONFLICT);
+  EXPECT_EQ(nmac->termination(), v1::TERMINATION_NO_CONFLICT);
   EXPECT_EQ(nmac->current_plan().max_pc(), 0.0);
 }
 
@@ -95,7 +95,7 @@ TEST(AlertLevelsApi, EachIntruderAndPlanReportTheLevelOfItsPcTable) {
   const double step_s = 5.0;
   // The defaults read directly: warning PC >= 1e-3 within 25 s, corrective
   // PC >= 1e-3 within 55 s, preventive PC >= 1e-4 within 55 s.
-  for (const v1::PlanAssessment* plan : {&r->current_plan(), &r->maneuver_plan()}) {
+  for (const v1::PlanAssessment* plan : {&r->current_plan(), &r->maneuver()}) {
     ASSERT_EQ(plan->intruders_size(), 1);
     const v1::IntruderPc& in = plan->intruders(0);
     v1::AlertLevel want = v1::ALERT_LEVEL_NONE;
@@ -119,7 +119,7 @@ TEST(AlertLevelsApi, EachIntruderAndPlanReportTheLevelOfItsPcTable) {
   // This conflict is at steps 5-6 (25-30 s): the current plan alerts, the
   // resolution does not.
   EXPECT_GE(r->current_plan().alert_level(), v1::ALERT_LEVEL_CORRECTIVE);
-  EXPECT_EQ(r->maneuver_plan().alert_level(), v1::ALERT_LEVEL_NONE);
+  EXPECT_EQ(r->maneuver().alert_level(), v1::ALERT_LEVEL_NONE);
 }
 
 TEST(AlertLevelsApi, ThresholdsFromTheRequestApplyToDetectionAndAreValidated) {
@@ -150,7 +150,7 @@ TEST(AlertLevelsApi, ThresholdsFromTheRequestApplyToDetectionAndAreValidated) {
 // ------------------------------------------------------------ combined 3-D modes
 
 TEST(Combined3dPreset, IsFifteenTurnAndVerticalRatePairsWithWeightedCosts) {
-  auto modes = PresetModes(v1::COMBINED_3D, v1::PAPER_HORIZONTAL, "p");
+  auto modes = PresetModes(v1::MODE_PRESET_COMBINED_3D, v1::MODE_PRESET_PAPER_HORIZONTAL, "p");
   ASSERT_THAT(modes, IsOk());
   ASSERT_EQ(modes->size(), 15u);
   const double turns[] = {0, 1, -1, 2, -2}, climbs[] = {0, 10, -10};
@@ -166,7 +166,7 @@ TEST(Combined3dPreset, IsFifteenTurnAndVerticalRatePairsWithWeightedCosts) {
   EXPECT_EQ((*modes)[0].name, "CV");
   EXPECT_EQ((*modes)[4].name, "CT+1/CC+10");
   v1::Encounter e = SmallHeadOnRequest().encounter();
-  e.mutable_ownship()->set_mode_preset(v1::COMBINED_3D);
+  e.mutable_ownship()->set_mode_preset(v1::MODE_PRESET_COMBINED_3D);
   e.mutable_ownship()->mutable_transition_cost()->set_vertical_weight(0.1);
   auto got = EncounterFromProto(e);
   ASSERT_THAT(got, IsOk());
@@ -190,7 +190,7 @@ TEST(Combined3dScenario, EverySeedNeedsACombinedManeuverNeitherPureSetMatches) {
   text << in.rdbuf();
   auto request = ParseResolveRequestJson(text.str());
   ASSERT_THAT(request, IsOk());
-  auto modes = PresetModes(v1::COMBINED_3D, v1::PAPER_HORIZONTAL, "p");
+  auto modes = PresetModes(v1::MODE_PRESET_COMBINED_3D, v1::MODE_PRESET_PAPER_HORIZONTAL, "p");
   ASSERT_THAT(modes, IsOk());
   auto restricted = [&](bool horizontal) {
     v1::ResolveRequest pure = *request;
@@ -207,9 +207,9 @@ TEST(Combined3dScenario, EverySeedNeedsACombinedManeuverNeitherPureSetMatches) {
     request->mutable_options()->set_seed(seed);
     auto combined = ResolveRequestProto(*request);
     ASSERT_THAT(combined, IsOk());
-    ASSERT_EQ(combined->termination(), v1::RESOLVED);
-    EXPECT_TRUE(combined->maneuver().safe());
-    EXPECT_FALSE(combined->maneuver_plan().conflict());
+    ASSERT_EQ(combined->termination(), v1::TERMINATION_RESOLVED);
+    EXPECT_TRUE(combined->safe());
+    EXPECT_FALSE(combined->maneuver().conflict());
     bool uses_combined_mode = false;
     for (uint32_t m : combined->maneuver().mode_indices())
       uses_combined_mode |= (*modes)[m].turn_rate_deg_s != 0 && (*modes)[m].vertical_rate_mps != 0;
@@ -221,11 +221,11 @@ TEST(Combined3dScenario, EverySeedNeedsACombinedManeuverNeitherPureSetMatches) {
       SCOPED_TRACE(horizontal ? "pure turn" : "pure vertical");
       auto pure = ResolveRequestProto(restricted(horizontal));
       ASSERT_THAT(pure, IsOk());
-      if (pure->termination() == v1::RESOLVED) {
+      if (pure->termination() == v1::TERMINATION_RESOLVED) {
         EXPECT_GE(pure->maneuver().cost(), combined->maneuver().cost() + 2)
             << MessageToJson(pure->maneuver(), false);
       } else {
-        EXPECT_EQ(pure->termination(), v1::NO_SAFE_MANEUVER);
+        EXPECT_EQ(pure->termination(), v1::TERMINATION_NO_SAFE_MANEUVER);
       }
     }
   }
@@ -252,8 +252,8 @@ TEST(ManeuverOptionsApi, OffByDefaultAndOnRequestOneSafePlanPerFirstMode) {
   auto r = ResolveRequestProto(request);
   ASSERT_THAT(r, IsOk());
   // The rest of the answer is unchanged.
+  EXPECT_EQ(r->safe(), plain->safe());
   EXPECT_EQ(MessageToJson(r->maneuver(), false), MessageToJson(plain->maneuver(), false));
-  EXPECT_EQ(MessageToJson(r->maneuver_plan(), false), MessageToJson(plain->maneuver_plan(), false));
   ASSERT_EQ(r->maneuver_options_size(), 5);  // every paper mode may follow CV
   EXPECT_GT(r->diagnostics().options_pc_checks(), 0u);
   const v1::ManeuverOption* cheapest = nullptr;
@@ -263,21 +263,19 @@ TEST(ManeuverOptionsApi, OffByDefaultAndOnRequestOneSafePlanPerFirstMode) {
     EXPECT_EQ(o.first_mode_name(), std::vector<std::string>({"CV", "CT+1", "CT-1", "CT+2",
                                                               "CT-2"})[k]);
     if (!o.safe()) {
-      EXPECT_EQ(o.termination(), v1::NO_SAFE_MANEUVER);
-      EXPECT_TRUE(std::isinf(o.cost()));
+      EXPECT_EQ(o.termination(), v1::TERMINATION_NO_SAFE_MANEUVER);
       EXPECT_FALSE(o.has_plan());
       continue;
     }
-    EXPECT_EQ(o.termination(), v1::RESOLVED);
+    EXPECT_EQ(o.termination(), v1::TERMINATION_RESOLVED);
     ASSERT_EQ(o.plan().mode_indices_size(), 6);
     EXPECT_EQ(o.plan().mode_indices(0), o.first_mode());
     EXPECT_FALSE(o.plan().conflict());
-    EXPECT_EQ(o.plan().cost(), o.cost());
     EXPECT_EQ(o.plan().alert_level(), v1::ALERT_LEVEL_NONE);
-    if (cheapest == nullptr || o.cost() < cheapest->cost()) cheapest = &o;
+    if (cheapest == nullptr || o.plan().cost() < cheapest->plan().cost()) cheapest = &o;
   }
   ASSERT_NE(cheapest, nullptr);
-  EXPECT_EQ(MessageToJson(cheapest->plan(), false), MessageToJson(r->maneuver_plan(), false));
+  EXPECT_EQ(MessageToJson(cheapest->plan(), false), MessageToJson(r->maneuver(), false));
   EXPECT_THAT(MessageToJson(*r, false), HasSubstr("\"maneuverOptions\""));
 }
 
@@ -288,10 +286,10 @@ TEST(ManeuverOptionsApi, AreComputedForAConflictFreeCurrentPlanToo) {
   request.mutable_options()->set_maneuver_options(true);
   auto r = ResolveRequestProto(request);
   ASSERT_THAT(r, IsOk());
-  ASSERT_EQ(r->termination(), v1::NO_CONFLICT);
+  ASSERT_EQ(r->termination(), v1::TERMINATION_NO_CONFLICT);
   ASSERT_EQ(r->maneuver_options_size(), 5);
   for (const v1::ManeuverOption& o : r->maneuver_options()) EXPECT_TRUE(o.safe());
-  EXPECT_EQ(r->maneuver_options(0).cost(), 0.0);  // CV throughout
+  EXPECT_EQ(r->maneuver_options(0).plan().cost(), 0.0);  // CV throughout
 }
 
 }  // namespace

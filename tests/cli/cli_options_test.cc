@@ -92,15 +92,15 @@ void ExpectBoundColumns(const std::string& report, const std::string& title,
 TEST(CliPcMethod, ExactShowsTheUpperAndErrorBoundOfEveryStep) {
   v1::ResolveResponse r;
   const std::string report = RunBoth("resolve " + Scenario("h2-1") + " --pc-method exact", &r);
-  ASSERT_EQ(r.diagnostics().pc_method(), v1::EXACT);
-  ASSERT_EQ(r.termination(), v1::RESOLVED);
+  ASSERT_EQ(r.diagnostics().pc_method(), v1::PC_METHOD_EXACT);
+  ASSERT_EQ(r.termination(), v1::TERMINATION_RESOLVED);
   const double threshold = r.diagnostics().pc_threshold();
   for (const v1::IntruderPc& in : r.current_plan().intruders()) {
     EXPECT_THAT(report, HasSubstr(in.intruder_id() + " upper"));
     EXPECT_THAT(report, HasSubstr(in.intruder_id() + " error"));
   }
   ExpectBoundColumns(report, "Current plan:", r.current_plan(), threshold, true);
-  ExpectBoundColumns(report, "New plan:", r.maneuver_plan(), threshold, true);
+  ExpectBoundColumns(report, "New plan:", r.maneuver(), threshold, true);
   EXPECT_THAT(report, HasSubstr("conflict = upper bound >= "));
   EXPECT_THAT(report, ::testing::ContainsRegex("PC method +EXACT"));
 }
@@ -110,13 +110,13 @@ TEST(CliPcMethod, ConfidenceShowsTheUpperBoundAndTheLevel) {
   const std::string report = RunBoth(
       "resolve " + Scenario("v-1") + " --pc-method confidence --confidence-level 0.9 --samples 3000",
       &r);
-  ASSERT_EQ(r.diagnostics().pc_method(), v1::MONTE_CARLO_CONFIDENCE);
+  ASSERT_EQ(r.diagnostics().pc_method(), v1::PC_METHOD_MONTE_CARLO_CONFIDENCE);
   EXPECT_EQ(r.diagnostics().confidence_level(), 0.9);
   EXPECT_EQ(r.diagnostics().samples(), 3000u);
-  ASSERT_EQ(r.termination(), v1::RESOLVED);
+  ASSERT_EQ(r.termination(), v1::TERMINATION_RESOLVED);
   const double threshold = r.diagnostics().pc_threshold();
   ExpectBoundColumns(report, "Current plan:", r.current_plan(), threshold, false);
-  ExpectBoundColumns(report, "New plan:", r.maneuver_plan(), threshold, false);
+  ExpectBoundColumns(report, "New plan:", r.maneuver(), threshold, false);
   EXPECT_THAT(report, Not(HasSubstr(" error")));
   EXPECT_THAT(report,
               ::testing::ContainsRegex("PC method +MONTE_CARLO_CONFIDENCE at level 0.9"));
@@ -161,19 +161,20 @@ TEST(CliManeuverOptions, ListsEveryFirstManeuverAsTheResponseHasIt) {
     ASSERT_GE(row.size(), 5u);
     EXPECT_EQ(row[0], absl::StrCat(o.first_mode()));
     EXPECT_EQ(row[1], o.first_mode_name());
-    EXPECT_EQ(row[2], v1::Termination_Name(o.termination()) + ":");
+    // The report drops the enum prefix: "RESOLVED:" for TERMINATION_RESOLVED.
+    EXPECT_EQ("TERMINATION_" + row[2], v1::Termination_Name(o.termination()) + ":");
     if (o.safe()) {
       saw_safe = true;
       ASSERT_GE(row.size(), 8u);
       EXPECT_EQ(row[3], "safe");
-      EXPECT_EQ(row[4], absl::StrFormat("%g", o.cost()));
+      EXPECT_EQ(row[4], absl::StrFormat("%g", o.plan().cost()));
       EXPECT_EQ(row[5], absl::StrFormat("%.3f", o.plan().max_pc()));
       EXPECT_EQ(row[7], o.first_mode_name());  // the plan's first run
     } else {
       saw_unsafe = true;
       EXPECT_EQ(row[3], "none");
       EXPECT_EQ(row[4], "safe");
-      if (o.termination() == v1::LIMIT_REACHED)
+      if (o.termination() == v1::TERMINATION_LIMIT_REACHED)
         EXPECT_EQ(row.back(), absl::StrFormat("%g", o.unsafe_below_cost()));
     }
   }
@@ -210,7 +211,7 @@ TEST(CliFlagsOverServer, ServerAnswersWhatTheEmbeddedEngineAnswers) {
         << diff;
     const bool options = flags == "--maneuver-options";
     EXPECT_EQ(b.maneuver_options_size() > 0, options);
-    EXPECT_EQ(b.diagnostics().pc_method() != v1::PC_METHOD_UNSPECIFIED, !options);
+    EXPECT_EQ(b.diagnostics().pc_method() != v1::PC_METHOD_MONTE_CARLO, !options);
   }
 }
 

@@ -82,8 +82,8 @@ TEST_F(CliEndToEnd, ResolveJsonPrintsOnlyTheResponse) {
   EXPECT_THAT(r.out, HasSubstr("\"termination\""));
   cdr::v1::ResolveResponse response;
   ASSERT_THAT(cdr::api::JsonToMessage(r.out, &response), IsOk());
-  EXPECT_EQ(response.termination(), cdr::v1::RESOLVED);
-  EXPECT_EQ(response.diagnostics().algorithm(), "cslva");
+  EXPECT_EQ(response.termination(), cdr::v1::TERMINATION_RESOLVED);
+  EXPECT_EQ(response.diagnostics().algorithm(), cdr::v1::ALGORITHM_CSLVA);
 }
 
 TEST_F(CliEndToEnd, FlagsOverrideTheFileOptions) {
@@ -113,6 +113,9 @@ TEST_F(CliEndToEnd, HumanReportShowsOutcomeTablesAndDiagnostics) {
   EXPECT_THAT(r.out, HasSubstr("*"));  // the current plan's conflict
   EXPECT_THAT(r.out, HasSubstr("PC checks"));
   EXPECT_THAT(r.out, HasSubstr("paths rejected without PC"));
+  // What was used, the defaults included, by the enum value without its prefix.
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("algorithm +BEST_FIRST\n"));
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("PC method +MONTE_CARLO\n"));
   EXPECT_THAT(r.err, IsEmpty());
 }
 

@@ -89,7 +89,7 @@ TEST(FuzzBadInputs, EachIsRejectedNamingItsField) {
     const absl::StatusOr<v1::DetectResponse> detected = DetectRequestProto(detect);
     if (field.empty()) {
       ASSERT_TRUE(resolved.ok()) << name << ": " << resolved.status();
-      EXPECT_EQ(resolved->termination(), v1::NO_CONFLICT) << name;
+      EXPECT_EQ(resolved->termination(), v1::TERMINATION_NO_CONFLICT) << name;
       EXPECT_TRUE(detected.ok()) << name << ": " << detected.status();
       continue;
     }

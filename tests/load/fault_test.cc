@@ -122,7 +122,7 @@ TEST(LoadOverload, BurstOfTenTimesThePoolCapacityForTenSecondsStaysBounded) {
 }
 
 constexpr char kRetryUnavailable[] =
-    R"({"methodConfig":[{"name":[{"service":"cdr.v1.ConflictResolution"}],)"
+    R"({"methodConfig":[{"name":[{"service":"cdr.v1.ConflictResolutionService"}],)"
     R"("retryPolicy":{"maxAttempts":5,"initialBackoff":"0.2s","maxBackoff":"1s",)"
     R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE"]}}]})";
 

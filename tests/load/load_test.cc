@@ -50,8 +50,8 @@ void ExpectAllOk(const LoadResult& r) {
   EXPECT_EQ(status.fields().at("OK").number_value(), r.Number("answered"));
   // Every paper scenario of the default mix resolves.
   const auto& terms = r.Object("terminations");
-  ASSERT_TRUE(terms.fields().count("RESOLVED")) << r.out;
-  EXPECT_EQ(terms.fields().at("RESOLVED").number_value(), r.Number("ok")) << r.out;
+  ASSERT_TRUE(terms.fields().count("TERMINATION_RESOLVED")) << r.out;
+  EXPECT_EQ(terms.fields().at("TERMINATION_RESOLVED").number_value(), r.Number("ok")) << r.out;
 }
 
 TEST(LoadClosedLoop, OneServerForTwoSecondsAnswersEveryCallOk) {

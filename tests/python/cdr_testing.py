@@ -35,7 +35,7 @@ def very_hard_request() -> dict:
     VeryHardRequest() in server_harness.h), for deadline tests."""
     r = load_json(scenario("unavoidable"))
     r["encounter"]["horizonSteps"] = 11
-    r["options"]["algorithm"] = "CSLVA"
+    r["options"]["algorithm"] = "ALGORITHM_CSLVA"
     return r
 
 

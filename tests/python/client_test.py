@@ -21,19 +21,32 @@ class SchemaTest(unittest.TestCase):
     """The typed results cover the whole response schema: a field added to the .proto
     fails here until the dataclass has it."""
 
-    def test_enums_match_the_proto(self):
-        for enum_type, proto in ((Termination, cdr_pb2.Termination),
-                                 (cdr_client.AlertLevel, cdr_pb2.AlertLevel),
-                                 (cdr_client.PcMethod, cdr_pb2.PcMethod)):
-            with self.subTest(enum=enum_type.__name__):
-                self.assertEqual({t.name: t.value for t in enum_type},
-                                 {v.name: v.number for v in proto.DESCRIPTOR.values})
+    def test_every_response_enum_is_a_typed_enum_of_the_generated_values(self):
+        seen, todo = set(), [cdr_pb2.ResolveResponse.DESCRIPTOR, cdr_pb2.DetectResponse.DESCRIPTOR]
+        enums = {}
+        while todo:
+            message = todo.pop()
+            for f in message.fields:
+                if f.enum_type is not None:
+                    enums[f.enum_type.name] = f.enum_type
+                if f.message_type is not None and f.message_type.full_name not in seen:
+                    seen.add(f.message_type.full_name)
+                    todo.append(f.message_type)
+        self.assertEqual(sorted(enums), ["AlertLevel", "Algorithm", "PcMethod", "StopReason",
+                                         "Termination"])
+        for name, descriptor in enums.items():
+            with self.subTest(enum=name):
+                typed = getattr(cdr_client, name)
+                self.assertEqual({t.name: t.value for t in typed},
+                                 {v.name: v.number for v in descriptor.values})
+                for v in descriptor.values:  # equal to the generated module's constants
+                    self.assertEqual(typed[v.name], getattr(cdr_pb2, v.name))
 
     def test_every_response_field_is_a_dataclass_field(self):
-        for cls in (cdr_client.Resolution, cdr_client.Detection, cdr_client.Maneuver,
-                    cdr_client.PlanAssessment, cdr_client.IntruderPc, cdr_client.TrackPoint,
-                    cdr_client.Kinematics, cdr_client.ManeuverOption, cdr_client.Guidance,
-                    cdr_client.Diagnostics, cdr_client.Timing):
+        for cls in (cdr_client.Resolution, cdr_client.Detection, cdr_client.PlanAssessment,
+                    cdr_client.IntruderPc, cdr_client.TrackPoint, cdr_client.Kinematics,
+                    cdr_client.ManeuverOption, cdr_client.Guidance, cdr_client.Diagnostics,
+                    cdr_client.Timing):
             message = {"Resolution": "ResolveResponse", "Detection": "DetectResponse"}.get(
                 cls.__name__, cls.__name__)
             with self.subTest(message=message):
@@ -70,22 +83,24 @@ class ClientTest(unittest.TestCase):
                 r = self.client.resolve(scenario(name))
                 self.assertIsInstance(r, cdr_client.Resolution)
                 self.assert_matches_json(r, cli_json("resolve", scenario(name)))
-                self.assertEqual(r.safe, r.termination in (Termination.RESOLVED,
-                                                           Termination.NO_CONFLICT))
+                self.assertEqual(r.safe, r.termination in (Termination.TERMINATION_RESOLVED,
+                                                           Termination.TERMINATION_NO_CONFLICT))
+                self.assertEqual(r.diagnostics.algorithm, cdr_client.Algorithm.ALGORITHM_BEST_FIRST)
+                self.assertEqual(r.diagnostics.pc_method, cdr_client.PcMethod.PC_METHOD_MONTE_CARLO)
 
     def test_paper_answers(self):
         h12 = self.client.resolve(scenario("h1-2"))
-        self.assertEqual(h12.termination, Termination.RESOLVED)
+        self.assertEqual(h12.termination, Termination.TERMINATION_RESOLVED)
         self.assertEqual(h12.maneuver.cost, 4)
-        self.assertTrue(h12.maneuver.safe)
+        self.assertTrue(h12.safe)
         self.assertTrue(h12.current_plan.conflict)
-        self.assertFalse(h12.maneuver_plan.conflict)
+        self.assertFalse(h12.maneuver.conflict)
         self.assertEqual([i.intruder_id for i in h12.current_plan.intruders], ["B1", "B2"])
         self.assertEqual(len(h12.current_plan.pc("B1")), 10)
         self.assertGreaterEqual(h12.current_plan.max_pc, h12.diagnostics.pc_threshold)
-        self.assertLess(h12.maneuver_plan.max_pc, h12.diagnostics.pc_threshold)
+        self.assertLess(h12.maneuver.max_pc, h12.diagnostics.pc_threshold)
         unavoidable = self.client.resolve(scenario("unavoidable"))
-        self.assertEqual(unavoidable.termination, Termination.NO_SAFE_MANEUVER)
+        self.assertEqual(unavoidable.termination, Termination.TERMINATION_NO_SAFE_MANEUVER)
         self.assertFalse(unavoidable.safe)
 
     def test_every_encounter_form_gives_the_same_resolution(self):
@@ -109,12 +124,12 @@ class ClientTest(unittest.TestCase):
     def test_options_override_the_request_file(self):
         # h1-2 at seed 3 is NO_SAFE_MANEUVER (the scenario's description; README table).
         r = self.client.resolve(scenario("h1-2"), options={"seed": "3"})
-        self.assertEqual(r.termination, Termination.NO_SAFE_MANEUVER)
+        self.assertEqual(r.termination, Termination.TERMINATION_NO_SAFE_MANEUVER)
         self.assertFalse(r.safe)
         self.assert_matches_json(r, cli_json("resolve", scenario("h1-2"), "--seed", "3"))
         cslva = self.client.resolve(scenario("h1-2"),
-                                    options=cdr_pb2.Options(algorithm=cdr_pb2.CSLVA))
-        self.assertEqual(cslva.diagnostics.algorithm, "cslva")
+                                    options=cdr_pb2.Options(algorithm=cdr_pb2.ALGORITHM_CSLVA))
+        self.assertEqual(cslva.diagnostics.algorithm, cdr_client.Algorithm.ALGORITHM_CSLVA)
         self.assert_matches_json(cslva, cli_json("resolve", scenario("h1-2"), "--algorithm", "cslva"))
 
     def test_guidance_when_the_encounter_has_a_next_waypoint(self):
@@ -133,12 +148,13 @@ class ClientTest(unittest.TestCase):
         with_options = load_json(scenario("v-2"))
         with_options["options"]["maneuverOptions"] = True
         confidence = load_json(scenario("h1-2"))
-        confidence["options"].update(pcMethod="MONTE_CARLO_CONFIDENCE", samples=3000)
+        confidence["options"].update(pcMethod="PC_METHOD_MONTE_CARLO_CONFIDENCE", samples=3000)
         r = self.client.resolve(with_options)
         self.assertTrue(any(o.plan is not None for o in r.maneuver_options))
         self.assertTrue(any(o.plan is None for o in r.maneuver_options))
         d = self.client.detect(confidence)
-        self.assertEqual(d.diagnostics.pc_method, cdr_client.PcMethod.MONTE_CARLO_CONFIDENCE)
+        self.assertEqual(d.diagnostics.pc_method,
+                         cdr_client.PcMethod.PC_METHOD_MONTE_CARLO_CONFIDENCE)
         self.assertTrue(d.current_plan.intruders[0].pc_upper_bound)
         with tempfile.TemporaryDirectory() as tmp:
             for command, request, result in (("resolve", with_options, r),
@@ -200,7 +216,7 @@ class ClientTest(unittest.TestCase):
             self.assertEqual(e.exception.code, grpc.StatusCode.DEADLINE_EXCEEDED)
         # The server stopped those searches: a normal call is answered.
         self.assertEqual(self.client.resolve(scenario("h1-1"), timeout=10).termination,
-                         Termination.RESOLVED)
+                         Termination.TERMINATION_RESOLVED)
 
     def test_no_server_is_unavailable(self):
         with socket.socket() as s:  # a port nobody listens on

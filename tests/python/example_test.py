@@ -22,6 +22,14 @@ def load_example():
     return module
 
 
+def unprefixed(name: str) -> str:
+    """A wire enum value as the reports print it: "TERMINATION_RESOLVED" -> "RESOLVED"."""
+    for prefix in ("TERMINATION_", "ALGORITHM_", "PC_METHOD_", "STOP_REASON_"):
+        if name.startswith(prefix):
+            return name[len(prefix):]
+    raise AssertionError(f"not a known enum value: {name!r}")
+
+
 def expand_runs(runs: str) -> list:
     """"CT+2 steps 1-6, CV step 7" -> ["CT+2"] * 6 + ["CV"]."""
     names = []
@@ -100,17 +108,17 @@ class ExampleTest(unittest.TestCase):
             text = self.run_in_process(*args)
         got = parse_report(text)
         want = cli_json("resolve", path, *flags)
-        self.assertEqual(got["termination"], want["termination"])
+        self.assertEqual(got["termination"], unprefixed(want["termination"]))
         self.assertEqual(expand_runs(got["maneuver_line"][len("Maneuver: "):]),
                          want["maneuver"]["modeNames"])
         self.assertEqual(got["cost"], want["maneuver"]["cost"])
-        self.assertEqual(got["safe"], want["maneuver"]["safe"])
-        self.assertAlmostEqual(got["max_pc"], want["maneuverPlan"]["maxPc"], delta=5e-4)
+        self.assertEqual(got["safe"], want["safe"])
+        self.assertAlmostEqual(got["max_pc"], want["maneuver"]["maxPc"], delta=5e-4)
         threshold = want["diagnostics"]["pcThreshold"]
-        for title, key in (("Current", "currentPlan"), ("New", "maneuverPlan")):
+        for title, key in (("Current", "currentPlan"), ("New", "maneuver")):
             if title not in got["plans"]:
                 self.assertEqual(title, "New")  # printed as "New plan: the current plan"
-                self.assertEqual(want["maneuverPlan"]["modeIndices"],
+                self.assertEqual(want["maneuver"]["modeIndices"],
                                  want["currentPlan"]["modeIndices"])
                 continue
             plan = got["plans"][title]
@@ -122,7 +130,8 @@ class ExampleTest(unittest.TestCase):
                     self.assertAlmostEqual(shown, pc, delta=5e-4)
                     self.assertEqual(mark, pc >= threshold)
         d, wd = got["diagnostics"], want["diagnostics"]
-        self.assertEqual(d["algorithm"], wd["algorithm"])
+        self.assertEqual(d["algorithm"], unprefixed(wd["algorithm"]))
+        self.assertEqual(d["PC method"], unprefixed(wd["pcMethod"]))
         self.assertEqual(int(d["search depth"]), int(wd["searchDepth"]))
         self.assertEqual(int(d["PC checks"]), int(wd["pcChecks"]))
         self.assertEqual(int(d["nodes"]), int(wd["nodes"]))
@@ -130,7 +139,7 @@ class ExampleTest(unittest.TestCase):
         self.assertEqual(int(d["seed"]), int(wd["seed"]))
         if not flags:  # the project's reference answer (tests/scenarios/golden)
             golden = load_json(os.path.join(SOURCE_DIR, "tests/scenarios/golden", name + ".json"))
-            self.assertEqual(got["termination"], golden["termination"])
+            self.assertEqual(got["termination"], unprefixed(golden["termination"]))
             self.assertEqual(expand_runs(got["maneuver_line"][len("Maneuver: "):]),
                              golden["maneuver"]["modeNames"])
             self.assertEqual(got["cost"], golden["maneuver"]["cost"])

@@ -9,7 +9,7 @@ import tempfile
 import unittest
 
 from cdr_testing import BINARY_DIR, PYTHON, SOURCE_DIR, ServerProcess, cli_json, example_env
-from example_test import expand_runs, parse_report
+from example_test import expand_runs, parse_report, unprefixed
 
 README = os.environ.get("CDR_README", os.path.join(SOURCE_DIR, "README.md"))
 
@@ -68,11 +68,11 @@ class ReadmeTest(unittest.TestCase):
         scenario = next(t for t in command.split() if t.endswith(".json"))
         want = cli_json("resolve", os.path.join(SOURCE_DIR, scenario))
         got = parse_report(run.stdout)
-        self.assertEqual(got["termination"], want["termination"])
+        self.assertEqual(got["termination"], unprefixed(want["termination"]))
         self.assertEqual(expand_runs(got["maneuver_line"][len("Maneuver: "):]),
                          want["maneuver"]["modeNames"])
         self.assertEqual(got["cost"], want["maneuver"]["cost"])
-        self.assertEqual(got["safe"], want["maneuver"]["safe"])
+        self.assertEqual(got["safe"], want["safe"])
 
     def test_usage_snippet_runs(self):
         snippet = block("python")
@@ -91,7 +91,7 @@ class ReadmeTest(unittest.TestCase):
         self.assertEqual(lines[0], " ".join([want["termination"],
                                              repr(tuple(want["maneuver"]["modeNames"])),
                                              repr(float(want["maneuver"]["cost"])),
-                                             repr(want["maneuver"]["safe"])]))
+                                             repr(want["safe"])]))
         self.assertIn("INVALID_ARGUMENT options.samples - options.samples:", run.stdout)
 
 

@@ -53,9 +53,14 @@ class PaperScenario : public ::testing::TestWithParam<ScenarioCase> {};
 
 TEST_P(PaperScenario, AllAlgorithmsAgreeAndAnswerAsTheFileIsTuned) {
   const ScenarioCase& c = GetParam();
+  // cdr-cli's --algorithm name -> the algorithm the response must name.
+  const std::map<std::string, v1::Algorithm> algorithms = {
+      {"best-first", v1::ALGORITHM_BEST_FIRST},
+      {"cslva", v1::ALGORITHM_CSLVA},
+      {"slva", v1::ALGORITHM_SLVA},
+      {"brute", v1::ALGORITHM_BRUTE}};
   std::map<std::string, v1::ResolveResponse> r;
-  for (const char* algorithm : {"best-first", "cslva", "slva", "brute"})
-    r[algorithm] = Resolve(c.file, algorithm);
+  for (const auto& [algorithm, wire] : algorithms) r[algorithm] = Resolve(c.file, algorithm);
 
   const v1::ResolveResponse& best = r["best-first"];
   EXPECT_EQ(v1::Termination_Name(best.termination()), c.expected_termination);
@@ -67,20 +72,20 @@ TEST_P(PaperScenario, AllAlgorithmsAgreeAndAnswerAsTheFileIsTuned) {
                 ::testing::ElementsAreArray(best.maneuver().mode_indices()));
     EXPECT_EQ(response.maneuver().cost(), best.maneuver().cost());
     EXPECT_EQ(response.diagnostics().search_depth(), best.diagnostics().search_depth());
-    EXPECT_EQ(response.diagnostics().algorithm(), name);
+    EXPECT_EQ(response.diagnostics().algorithm(), algorithms.at(name));
   }
   // SPEC §4: best-first makes exactly cslva's checks; cslva never more than slva.
   EXPECT_EQ(r["best-first"].diagnostics().pc_checks(), r["cslva"].diagnostics().pc_checks());
   EXPECT_LE(r["cslva"].diagnostics().pc_checks(), r["slva"].diagnostics().pc_checks());
   EXPECT_EQ(r["slva"].diagnostics().pc_checks(), r["brute"].diagnostics().pc_checks());
   EXPECT_GE(best.diagnostics().search_depth(), c.min_search_depth);
-  if (best.termination() == v1::RESOLVED) {
-    EXPECT_TRUE(best.maneuver().safe());
-    EXPECT_FALSE(best.maneuver_plan().conflict()) << "the resolved plan must be conflict-free";
-    EXPECT_LT(best.maneuver_plan().max_pc(), 1e-3);
+  if (best.termination() == v1::TERMINATION_RESOLVED) {
+    EXPECT_TRUE(best.safe());
+    EXPECT_FALSE(best.maneuver().conflict()) << "the resolved plan must be conflict-free";
+    EXPECT_LT(best.maneuver().max_pc(), 1e-3);
   } else {
-    EXPECT_FALSE(best.maneuver().safe());
-    EXPECT_TRUE(best.maneuver_plan().conflict());
+    EXPECT_FALSE(best.safe());
+    EXPECT_TRUE(best.maneuver().conflict());
   }
 }
 
@@ -108,13 +113,13 @@ TEST_P(PaperScenario, BestFirstResponseMatchesTheGoldenFile) {
 
 INSTANTIATE_TEST_SUITE_P(
     Files, PaperScenario,
-    ::testing::Values(ScenarioCase{"h1-1.json", "RESOLVED", 100},
-                      ScenarioCase{"h1-2.json", "RESOLVED", 1000},
-                      ScenarioCase{"h2-1.json", "RESOLVED", 100},
-                      ScenarioCase{"h2-2.json", "RESOLVED", 1000},
-                      ScenarioCase{"v-1.json", "RESOLVED", 1},
-                      ScenarioCase{"v-2.json", "RESOLVED", 1},
-                      ScenarioCase{"unavoidable.json", "NO_SAFE_MANEUVER", 1953125}),
+    ::testing::Values(ScenarioCase{"h1-1.json", "TERMINATION_RESOLVED", 100},
+                      ScenarioCase{"h1-2.json", "TERMINATION_RESOLVED", 1000},
+                      ScenarioCase{"h2-1.json", "TERMINATION_RESOLVED", 100},
+                      ScenarioCase{"h2-2.json", "TERMINATION_RESOLVED", 1000},
+                      ScenarioCase{"v-1.json", "TERMINATION_RESOLVED", 1},
+                      ScenarioCase{"v-2.json", "TERMINATION_RESOLVED", 1},
+                      ScenarioCase{"unavoidable.json", "TERMINATION_NO_SAFE_MANEUVER", 1953125}),
     [](const ::testing::TestParamInfo<ScenarioCase>& info) {
       std::string name = info.param.file;
       name = name.substr(0, name.find('.'));

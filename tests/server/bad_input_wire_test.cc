@@ -46,9 +46,9 @@ void ExpectHealthy(const ServerProcess& server) {
   ctx.set_deadline(In(10'000));
   v1::ResolveResponse resp;
   const grpc::Status s =
-      v1::ConflictResolution::NewStub(channel)->Resolve(&ctx, CatalogueBaseRequest(), &resp);
+      v1::ConflictResolutionService::NewStub(channel)->Resolve(&ctx, CatalogueBaseRequest(), &resp);
   ASSERT_TRUE(s.ok()) << s.error_message();
-  EXPECT_EQ(resp.termination(), v1::RESOLVED);
+  EXPECT_EQ(resp.termination(), v1::TERMINATION_RESOLVED);
   auto res = server.Http()->Post("/v1/detect", api::MessageToJson(CatalogueBaseRequest(), false),
                                  "application/json");
   ASSERT_TRUE(res);
@@ -141,7 +141,7 @@ grpc::Status RawResolve(const ServerProcess& server, const std::string& bytes) {
   grpc::ClientContext ctx;
   ctx.set_deadline(In(10'000));
   std::promise<grpc::Status> done;
-  stub.UnaryCall(&ctx, "/cdr.v1.ConflictResolution/Resolve", grpc::StubOptions(), &request,
+  stub.UnaryCall(&ctx, "/cdr.v1.ConflictResolutionService/Resolve", grpc::StubOptions(), &request,
                  &response, [&done](grpc::Status s) { done.set_value(s); });
   return done.get_future().get();
 }

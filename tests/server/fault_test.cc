@@ -92,7 +92,9 @@ TEST(ServerCancel, CancelledStreamStopsItsSearchAndFreesTheWorker) {
   grpc::ClientContext ctx;
   ctx.set_deadline(In(30'000));
   auto stream = stub->ResolveStream(&ctx);
-  ASSERT_TRUE(stream->Write(VeryHardRequest()));  // a multi-second search
+  v1::ResolveStreamRequest message;
+  *message.mutable_request() = VeryHardRequest();
+  ASSERT_TRUE(stream->Write(message));  // a multi-second search
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   ctx.TryCancel();
   EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);

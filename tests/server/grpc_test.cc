@@ -60,16 +60,18 @@ TEST(ServerGrpc, ResolveStreamAnswersTwentyMessagesInOrder) {
   base.mutable_options()->set_samples(200);
   std::vector<v1::ResolveRequest> sent;
   for (int i = 0; i < 20; ++i) {
-    v1::ResolveRequest r = base;
+    v1::ResolveStreamRequest message;
+    v1::ResolveRequest& r = *message.mutable_request();
+    r = base;
     r.mutable_options()->set_seed(100 + i);  // tags the answer (diagnostics.seed)
     r.mutable_encounter()->mutable_ownship()->mutable_state()->mutable_mean()->set_x_m(10.0 * i);
-    ASSERT_TRUE(stream->Write(r));
+    ASSERT_TRUE(stream->Write(message));
     sent.push_back(r);
   }
   stream->WritesDone();
   std::vector<v1::ResolveResponse> got;
-  v1::ResolveResponse response;
-  while (stream->Read(&response)) got.push_back(response);
+  v1::ResolveStreamResponse message;
+  while (stream->Read(&message)) got.push_back(message.response());
   const grpc::Status s = stream->Finish();
   ASSERT_TRUE(s.ok()) << s.error_message();
   ASSERT_EQ(got.size(), 20u);
@@ -86,7 +88,7 @@ TEST(ServerGrpc, HealthIsServing) {
   ServerProcess server;
   ASSERT_TRUE(server.started()) << server.Log();
   auto health = grpc::health::v1::Health::NewStub(server.Channel());
-  for (const char* service : {"", "cdr.v1.ConflictResolution"}) {
+  for (const char* service : {"", "cdr.v1.ConflictResolutionService"}) {
     grpc::ClientContext ctx;
     ctx.set_deadline(In(5'000));
     grpc::health::v1::HealthCheckRequest req;
@@ -114,12 +116,12 @@ TEST(ServerGrpc, ReflectionListsServiceAndResolvesItsMethods) {
   ASSERT_TRUE(stream->Read(&resp));
   std::vector<std::string> services;
   for (const auto& s : resp.list_services_response().service()) services.push_back(s.name());
-  EXPECT_THAT(services, ::testing::Contains("cdr.v1.ConflictResolution"));
+  EXPECT_THAT(services, ::testing::Contains("cdr.v1.ConflictResolutionService"));
   EXPECT_THAT(services, ::testing::Contains("grpc.health.v1.Health"));
 
   // grpcurl's path: the file containing the service, then its methods' types.
   refl::ServerReflectionRequest file;
-  file.set_file_containing_symbol("cdr.v1.ConflictResolution");
+  file.set_file_containing_symbol("cdr.v1.ConflictResolutionService");
   ASSERT_TRUE(stream->Write(file));
   ASSERT_TRUE(stream->Read(&resp));
   ASSERT_TRUE(resp.has_file_descriptor_response()) << resp.DebugString();
@@ -128,13 +130,14 @@ TEST(ServerGrpc, ReflectionListsServiceAndResolvesItsMethods) {
     google::protobuf::FileDescriptorProto fd;
     ASSERT_TRUE(fd.ParseFromString(bytes));
     for (const auto& svc : fd.service()) {
-      if (svc.name() != "ConflictResolution") continue;
+      if (svc.name() != "ConflictResolutionService") continue;
       found = true;
       std::map<std::string, std::string> methods;
       for (const auto& m : svc.method()) methods[m.name()] = m.input_type() + "->" + m.output_type();
       EXPECT_EQ(methods["Detect"], ".cdr.v1.DetectRequest->.cdr.v1.DetectResponse");
       EXPECT_EQ(methods["Resolve"], ".cdr.v1.ResolveRequest->.cdr.v1.ResolveResponse");
-      EXPECT_EQ(methods["ResolveStream"], ".cdr.v1.ResolveRequest->.cdr.v1.ResolveResponse");
+      EXPECT_EQ(methods["ResolveStream"],
+                ".cdr.v1.ResolveStreamRequest->.cdr.v1.ResolveStreamResponse");
       for (const auto& m : svc.method()) {
         if (m.name() == "ResolveStream") {
           EXPECT_TRUE(m.client_streaming() && m.server_streaming());
@@ -144,9 +147,9 @@ TEST(ServerGrpc, ReflectionListsServiceAndResolvesItsMethods) {
   }
   EXPECT_TRUE(found);
 
-  // A method's symbol resolves too (grpcurl describe cdr.v1.ConflictResolution.Resolve).
+  // A method's symbol resolves too (grpcurl describe cdr.v1.ConflictResolutionService.Resolve).
   refl::ServerReflectionRequest method;
-  method.set_file_containing_symbol("cdr.v1.ConflictResolution.Resolve");
+  method.set_file_containing_symbol("cdr.v1.ConflictResolutionService.Resolve");
   ASSERT_TRUE(stream->Write(method));
   ASSERT_TRUE(stream->Read(&resp));
   EXPECT_TRUE(resp.has_file_descriptor_response()) << resp.DebugString();
@@ -173,7 +176,7 @@ TEST(ServerGrpc, OverACapIsInvalidArgumentNamingFieldAndCap) {
   v1::ResolveRequest ok = LoadResolve("h1-1");
   ok.mutable_encounter()->set_horizon_steps(5);
   ok.mutable_options()->set_samples(100);
-  ok.mutable_encounter()->mutable_ownship()->set_mode_preset(v1::PAPER_HORIZONTAL);
+  ok.mutable_encounter()->mutable_ownship()->set_mode_preset(v1::MODE_PRESET_PAPER_HORIZONTAL);
 
   v1::ResolveRequest horizon = ok;
   horizon.mutable_encounter()->set_horizon_steps(10);

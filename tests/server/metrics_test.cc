@@ -95,7 +95,7 @@ TEST(ServerMetrics, ScrapeParsesAndCountersMoveByTheCallsMade) {
   EXPECT_EQ(moved("cdr_queue_wait_seconds_count", {}), kDetects + kResolves + 1);
   EXPECT_EQ(moved("cdr_search_depth_count", {}), kResolves);
   EXPECT_EQ(moved("cdr_pc_checks_count", {}), kResolves);
-  EXPECT_EQ(moved("cdr_resolutions_total", {{"termination", "RESOLVED"}}), kResolves);
+  EXPECT_EQ(moved("cdr_resolutions_total", {{"termination", "TERMINATION_RESOLVED"}}), kResolves);
   EXPECT_EQ(moved("cdr_conflicts_detected_total", {}), kDetects + kResolves);  // h1-1 conflicts
   EXPECT_EQ(Sample(a, "cdr_workers", {}), 2);
   EXPECT_EQ(Sample(a, "cdr_queue_depth", {}), 0);

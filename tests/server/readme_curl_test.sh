@@ -19,6 +19,6 @@ example=$(awk '/^REST \(/{f=1} f&&/^```bash/{g=1;next} g&&/^```/{exit} g{print}'
 echo "$example" | grep -q '^curl ' || { echo "no curl example in README.md"; exit 1; }
 out=$(cd "$src" && eval "${example//127.0.0.1:8080/127.0.0.1:$rest}")
 echo "$out" | head -c 200; echo
-echo "$out" | grep -q '"termination":"RESOLVED"'
+echo "$out" | grep -q '"termination":"TERMINATION_RESOLVED"'
 kill -TERM $pid
 wait $pid

@@ -23,7 +23,8 @@ struct CallResult {
   std::chrono::milliseconds took{0};
 };
 
-CallResult Call(v1::ConflictResolution::Stub* stub, const v1::ResolveRequest& r, int deadline_ms) {
+CallResult Call(v1::ConflictResolutionService::Stub* stub, const v1::ResolveRequest& r,
+                int deadline_ms) {
   CallResult out;
   grpc::ClientContext ctx;
   ctx.set_deadline(In(deadline_ms));
@@ -34,7 +35,7 @@ CallResult Call(v1::ConflictResolution::Stub* stub, const v1::ResolveRequest& r,
 }
 
 // A cheap call, answered promptly only when a worker is free.
-CallResult CheapCall(v1::ConflictResolution::Stub* stub) {
+CallResult CheapCall(v1::ConflictResolutionService::Stub* stub) {
   v1::ResolveRequest r = LoadResolve("h2-1");
   r.mutable_options()->set_samples(200);
   return Call(stub, r, 10'000);

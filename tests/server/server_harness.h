@@ -74,7 +74,7 @@ inline v1::DetectRequest LoadDetect(const std::string& name) {
 // search runs long (~0.5 s) — the "hard request" of the robustness tests.
 inline v1::ResolveRequest HardRequest() {
   v1::ResolveRequest r = LoadResolve("unavoidable");
-  r.mutable_options()->set_algorithm(v1::CSLVA);
+  r.mutable_options()->set_algorithm(v1::ALGORITHM_CSLVA);
   return r;
 }
 
@@ -169,8 +169,8 @@ class ServerProcess {
   std::shared_ptr<grpc::Channel> Channel() const {
     return grpc::CreateChannel(grpc_address(), grpc::InsecureChannelCredentials());
   }
-  std::unique_ptr<v1::ConflictResolution::Stub> Stub() const {
-    return v1::ConflictResolution::NewStub(Channel());
+  std::unique_ptr<v1::ConflictResolutionService::Stub> Stub() const {
+    return v1::ConflictResolutionService::NewStub(Channel());
   }
   // An HTTP client to the REST port (or `port`), with bounded timeouts.
   std::unique_ptr<httplib::Client> Http(int port = 0) const {

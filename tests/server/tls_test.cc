@@ -36,7 +36,7 @@ std::shared_ptr<grpc::Channel> TlsChannel(const ServerProcess& server, const std
 grpc::Status Resolve(const std::shared_ptr<grpc::Channel>& channel, v1::ResolveResponse* resp) {
   grpc::ClientContext ctx;
   ctx.set_deadline(In(5'000));
-  return v1::ConflictResolution::NewStub(channel)->Resolve(&ctx, LoadResolve("h1-1"), resp);
+  return v1::ConflictResolutionService::NewStub(channel)->Resolve(&ctx, LoadResolve("h1-1"), resp);
 }
 
 // An HTTPS client to the REST port trusting the test CA, with a client
@@ -74,7 +74,7 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
   v1::ResolveResponse resp;
   const grpc::Status s = Resolve(channel, &resp);
   ASSERT_TRUE(s.ok()) << s.error_message() << "\n" << server.Log();
-  EXPECT_EQ(resp.termination(), v1::RESOLVED);
+  EXPECT_EQ(resp.termination(), v1::TERMINATION_RESOLVED);
   {
     grpc::ClientContext ctx;
     ctx.set_deadline(In(5'000));
@@ -89,7 +89,7 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
   auto res = https->Post("/v1/resolve", ReadFile(ScenarioPath("h1-1")), "application/json");
   ASSERT_TRUE(res) << httplib::to_string(res.error()) << "\n" << server.Log();
   EXPECT_EQ(res->status, 200) << res->body;
-  EXPECT_THAT(res->body, HasSubstr("\"termination\":\"RESOLVED\""));
+  EXPECT_THAT(res->body, HasSubstr("\"termination\":\"TERMINATION_RESOLVED\""));
 
   // cdr-cli --server with its TLS flags prints the same report.
   const std::string cli = std::string(CDR_CLI_PATH) + " resolve " + ScenarioPath("h1-1") +
@@ -103,7 +103,7 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
   for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
   const int status = ::pclose(p);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
-  EXPECT_THAT(out, HasSubstr("\"termination\": \"RESOLVED\""));
+  EXPECT_THAT(out, HasSubstr("\"termination\": \"TERMINATION_RESOLVED\""));
 
   // The metrics port stays plaintext HTTP.
   auto metrics = server.Http(server.metrics_port());
@@ -155,7 +155,7 @@ TEST(ServerTls, TlsWithoutClientCaServesPlainTlsClientsAndRefusesPlaintext) {
   v1::ResolveResponse resp;
   grpc::Status s = Resolve(TlsChannel(server, pki.CertPem("ca")), &resp);
   ASSERT_TRUE(s.ok()) << s.error_message();
-  EXPECT_EQ(resp.termination(), v1::RESOLVED);
+  EXPECT_EQ(resp.termination(), v1::TERMINATION_RESOLVED);
   auto res = Https(server, pki)->Post("/v1/detect", ReadFile(ScenarioPath("h1-1")),
                                       "application/json");
   ASSERT_TRUE(res) << httplib::to_string(res.error());

@@ -5,18 +5,20 @@ resolution, proto/cdr/v1/cdr.proto).
     with Client("127.0.0.1:50051", timeout=5) as client:
         r = client.resolve("clients/scenarios/paper/h1-2.json")
         print(r.termination.name, r.maneuver.mode_names, r.maneuver.cost, r.safe)
+        # TERMINATION_RESOLVED ('CT+2', ...) 4.0 True
 
 The generated stubs (cdr.v1.cdr_pb2, cdr_pb2_grpc) come from the build: put the
-build tree's clients/python on PYTHONPATH. Errors raise CdrError (gRPC code + message).
+build tree's clients/python on PYTHONPATH; the result enums (Termination, ...) are
+IntEnums built from them. Errors raise CdrError (gRPC code + message).
 """
 from .client import Client
 from .errors import CdrError
 from .requests import EncounterLike, OptionsLike, build_request, load_request
-from .results import (AlertLevel, Detection, Diagnostics, Guidance, IntruderPc, Kinematics,
-                      Maneuver, ManeuverOption, PcMethod, PlanAssessment, Resolution, Termination,
-                      Timing, TrackPoint, mode_runs)
+from .results import (AlertLevel, Algorithm, Detection, Diagnostics, Guidance, IntruderPc,
+                      Kinematics, ManeuverOption, PcMethod, PlanAssessment, Resolution,
+                      StopReason, Termination, Timing, TrackPoint, mode_runs)
 
 __all__ = ["Client", "CdrError", "EncounterLike", "OptionsLike", "build_request", "load_request",
-           "AlertLevel", "Detection", "Diagnostics", "Guidance", "IntruderPc", "Kinematics",
-           "Maneuver", "ManeuverOption", "PcMethod", "PlanAssessment", "Resolution", "Termination",
-           "Timing", "TrackPoint", "mode_runs"]
+           "AlertLevel", "Algorithm", "Detection", "Diagnostics", "Guidance", "IntruderPc",
+           "Kinematics", "ManeuverOption", "PcMethod", "PlanAssessment", "Resolution",
+           "StopReason", "Termination", "Timing", "TrackPoint", "mode_runs"]

@@ -1,4 +1,4 @@
-"""Client: typed, blocking calls to a cdr-server's cdr.v1.ConflictResolution."""
+"""Client: typed, blocking calls to a cdr-server's cdr.v1.ConflictResolutionService."""
 from __future__ import annotations
 
 import grpc
@@ -25,7 +25,7 @@ class Client:
         self.target = target
         self.timeout = timeout
         self._channel = channel if channel is not None else grpc.insecure_channel(target)
-        self._stub = cdr_pb2_grpc.ConflictResolutionStub(self._channel)
+        self._stub = cdr_pb2_grpc.ConflictResolutionServiceStub(self._channel)
 
     def resolve(self, encounter: EncounterLike, *, timeout: float | None = None,
                 options: OptionsLike = None) -> Resolution:
@@ -34,7 +34,8 @@ class Client:
         `encounter`: see cdr_client.EncounterLike (message, dict, or request file path).
         `options`: fields that override the request's options. `timeout`: this call's
         deadline in seconds (None = the client's). "No safe maneuver" is a Resolution
-        with termination NO_SAFE_MANEUVER, not an error. Raises CdrError on failure.
+        with termination TERMINATION_NO_SAFE_MANEUVER, not an error. Raises CdrError on
+        failure.
         """
         request = build_request(encounter, options, cdr_pb2.ResolveRequest)
         return Resolution.from_proto(self._call(self._stub.Resolve, request, timeout))

@@ -19,8 +19,9 @@ from .errors import CdrError
 #  - a str or os.PathLike: the path of a request JSON file (clients/scenarios/paper/*.json).
 EncounterLike = Union[cdr_pb2.Encounter, cdr_pb2.ResolveRequest, cdr_pb2.DetectRequest,
                       Mapping[str, Any], str, os.PathLike]
-# Options: a cdr.v1.Options message or its JSON-mapping dict, e.g. {"algorithm": "CSLVA",
-# "seed": 3}. Fields set here override the request's (as cdr-cli's flags override a file's).
+# Options: a cdr.v1.Options message or its JSON-mapping dict, e.g.
+# {"algorithm": "ALGORITHM_CSLVA", "seed": 3}. Fields set here override the request's
+# (as cdr-cli's flags override a file's).
 OptionsLike = Union[cdr_pb2.Options, Mapping[str, Any], None]
 
 Request = TypeVar("Request", cdr_pb2.ResolveRequest, cdr_pb2.DetectRequest)

@@ -13,30 +13,22 @@ from dataclasses import dataclass, field
 from cdr.v1 import cdr_pb2
 
 
-class Termination(enum.Enum):
-    """How a resolution ended (cdr.v1.Termination)."""
-    TERMINATION_UNSPECIFIED = 0
-    NO_CONFLICT = 1       # the current plan is conflict-free; maneuver = plan
-    RESOLVED = 2          # maneuver is the cheapest conflict-free plan
-    NO_SAFE_MANEUVER = 3  # every plan conflicts; maneuver = least-risk, unsafe
-    LIMIT_REACHED = 4     # a limit stopped the search; maneuver = least-risk, unsafe
+def _proto_enum(wrapper) -> type[enum.IntEnum]:
+    """An IntEnum with the values of a generated protobuf enum (names and numbers from
+    its descriptor, never a copy): members compare equal to cdr_pb2's int constants."""
+    descriptor = wrapper.DESCRIPTOR
+    members = {v.name: v.number for v in descriptor.values}
+    out = enum.IntEnum(descriptor.name, members, module=__name__)
+    out.__doc__ = f"cdr.v1.{descriptor.name} (from the generated cdr_pb2 module)."
+    return out
 
 
-class AlertLevel(enum.Enum):
-    """An intruder's or plan's alert level (cdr.v1.AlertLevel; DO-365's names), lowest first."""
-    ALERT_LEVEL_UNSPECIFIED = 0  # never in a response
-    ALERT_LEVEL_NONE = 1
-    ALERT_LEVEL_PREVENTIVE = 2
-    ALERT_LEVEL_CORRECTIVE = 3
-    ALERT_LEVEL_WARNING = 4
-
-
-class PcMethod(enum.Enum):
-    """How PC was computed (cdr.v1.PcMethod)."""
-    PC_METHOD_UNSPECIFIED = 0
-    MONTE_CARLO = 1             # hits / R >= pc_threshold (the paper's test)
-    MONTE_CARLO_CONFIDENCE = 2  # Clopper-Pearson upper bound at confidence_level
-    EXACT = 3                   # exact mixture with a rigorous error bound
+# The response enums: e.g. Termination.TERMINATION_RESOLVED, PcMethod.PC_METHOD_EXACT.
+Termination = _proto_enum(cdr_pb2.Termination)  # how a resolution ended
+AlertLevel = _proto_enum(cdr_pb2.AlertLevel)    # DO-365's alert levels, lowest first
+PcMethod = _proto_enum(cdr_pb2.PcMethod)        # how PC was computed
+Algorithm = _proto_enum(cdr_pb2.Algorithm)      # the search algorithm
+StopReason = _proto_enum(cdr_pb2.StopReason)    # which limit stopped the search
 
 
 def mode_runs(mode_names: Sequence[str]) -> str:
@@ -133,31 +125,17 @@ class ManeuverOption:
     (requested with options {"maneuverOptions": true})."""
     first_mode: int
     first_mode_name: str
-    termination: Termination    # RESOLVED: `plan` is that plan; else no plan
-    safe: bool
-    cost: float                 # inf when none
-    plan: PlanAssessment | None  # the evidence, when safe
-    unsafe_below_cost: float    # LIMIT_REACHED: every plan with this first mode cheaper than this conflicts
+    termination: Termination     # TERMINATION_RESOLVED: `plan` is that plan; else no plan
+    safe: bool                   # termination == TERMINATION_RESOLVED
+    plan: PlanAssessment | None  # the plan and its evidence (cost, PC, track), when safe
+    # TERMINATION_LIMIT_REACHED: every plan with this first mode cheaper than this conflicts.
+    unsafe_below_cost: float
 
     @classmethod
     def from_proto(cls, m: cdr_pb2.ManeuverOption) -> ManeuverOption:
-        return cls(m.first_mode, m.first_mode_name, Termination(m.termination), m.safe, m.cost,
+        return cls(m.first_mode, m.first_mode_name, Termination(m.termination), m.safe,
                    PlanAssessment.from_proto(m.plan) if m.HasField("plan") else None,
                    m.unsafe_below_cost)
-
-
-@dataclass(frozen=True)
-class Maneuver:
-    """The answer: the ownship mode at steps 1..N. `safe` is False for the least-risk
-    candidate of NO_SAFE_MANEUVER / LIMIT_REACHED."""
-    mode_indices: tuple[int, ...]
-    mode_names: tuple[str, ...]
-    cost: float
-    safe: bool
-
-    @classmethod
-    def from_proto(cls, m: cdr_pb2.Maneuver) -> Maneuver:
-        return cls(tuple(m.mode_indices), tuple(m.mode_names), m.cost, m.safe)
 
 
 @dataclass(frozen=True)
@@ -188,53 +166,50 @@ class Timing:
 
 @dataclass(frozen=True)
 class Diagnostics:
-    """What the search did (cdr.v1.Diagnostics)."""
-    algorithm: str                  # "best-first", "cslva", "slva", "brute"
+    """What the answer was computed with and what the search did (cdr.v1.Diagnostics)."""
+    algorithm: Algorithm            # the options' search algorithm
     search_depth: int               # rank of the answer in (cost, lexicographic) order
     paths_enumerated: int
     paths_rejected_without_pc: int
     pc_checks: int
     nodes: int
-    stop_reason: str                # LIMIT_REACHED: which limit
-    samples: int
-    pc_threshold: float
-    seed: int
-    timing: Timing = field(compare=False)  # wall times differ from run to run
+    stop_reason: StopReason         # TERMINATION_LIMIT_REACHED: which limit; else STOP_REASON_NONE
     options_pc_checks: int          # PC checks of the maneuver-options search
     options_nodes: int
     pc_method: PcMethod             # the method used
-    confidence_level: float         # MONTE_CARLO_CONFIDENCE only
+    samples: int                    # Monte Carlo runs R
+    pc_threshold: float
+    confidence_level: float         # PC_METHOD_MONTE_CARLO_CONFIDENCE only
+    seed: int
+    timing: Timing = field(compare=False)  # wall times differ from run to run
 
     @classmethod
     def from_proto(cls, m: cdr_pb2.Diagnostics) -> Diagnostics:
-        return cls(m.algorithm, m.search_depth, m.paths_enumerated, m.paths_rejected_without_pc,
-                   m.pc_checks, m.nodes, m.stop_reason, m.samples, m.pc_threshold, m.seed,
-                   Timing.from_proto(m.timing), m.options_pc_checks, m.options_nodes,
-                   PcMethod(m.pc_method), m.confidence_level)
+        return cls(Algorithm(m.algorithm), m.search_depth, m.paths_enumerated,
+                   m.paths_rejected_without_pc, m.pc_checks, m.nodes, StopReason(m.stop_reason),
+                   m.options_pc_checks, m.options_nodes, PcMethod(m.pc_method), m.samples,
+                   m.pc_threshold, m.confidence_level, m.seed, Timing.from_proto(m.timing))
 
 
 @dataclass(frozen=True)
 class Resolution:
-    """The answer of resolve(): termination, maneuver, both plans' evidence, diagnostics."""
+    """The answer of resolve(): termination, the maneuver with its evidence, the current
+    plan's, diagnostics."""
     termination: Termination
-    maneuver: Maneuver
+    # The maneuver keeps every PC below the threshold (termination TERMINATION_NO_CONFLICT
+    # or TERMINATION_RESOLVED); False for the least-risk plan of an unsafe outcome.
+    safe: bool
+    maneuver: PlanAssessment        # the plan to fly: modes, cost, PC, track
     current_plan: PlanAssessment
-    maneuver_plan: PlanAssessment
     guidance: Guidance | None       # None unless the encounter has a next_waypoint
     diagnostics: Diagnostics
     maneuver_options: tuple[ManeuverOption, ...]  # with options {"maneuverOptions": true}
     raw: cdr_pb2.ResolveResponse = field(repr=False, compare=False)
 
-    @property
-    def safe(self) -> bool:
-        """True when the maneuver keeps every PC below the threshold."""
-        return self.maneuver.safe
-
     @classmethod
     def from_proto(cls, m: cdr_pb2.ResolveResponse) -> Resolution:
-        return cls(Termination(m.termination), Maneuver.from_proto(m.maneuver),
+        return cls(Termination(m.termination), m.safe, PlanAssessment.from_proto(m.maneuver),
                    PlanAssessment.from_proto(m.current_plan),
-                   PlanAssessment.from_proto(m.maneuver_plan),
                    Guidance.from_proto(m.guidance) if m.HasField("guidance") else None,
                    Diagnostics.from_proto(m.diagnostics),
                    tuple(ManeuverOption.from_proto(o) for o in m.maneuver_options), m)

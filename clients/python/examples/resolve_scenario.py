@@ -12,21 +12,34 @@ search diagnostics. Exit codes: 0 answered; 2 bad input (the message names the
 field); 1 any other error (unreachable server, deadline, ...).
 """
 import argparse
+import enum
 import math
+import re
 import sys
 
 import grpc
 
-from cdr_client import CdrError, Client, PlanAssessment, Resolution, Termination, mode_runs
+from cdr_client import (Algorithm, CdrError, Client, PlanAssessment, Resolution, StopReason,
+                        Termination, mode_runs)
 
-ALGORITHMS = {"best-first": "BEST_FIRST", "cslva": "CSLVA", "slva": "SLVA", "brute": "BRUTE"}
+ALGORITHMS = {"best-first": Algorithm.ALGORITHM_BEST_FIRST, "cslva": Algorithm.ALGORITHM_CSLVA,
+              "slva": Algorithm.ALGORITHM_SLVA, "brute": Algorithm.ALGORITHM_BRUTE}
 
 OUTCOMES = {
-    Termination.NO_CONFLICT: "the current plan is conflict-free; keep it",
-    Termination.RESOLVED: "the cheapest conflict-free maneuver was found",
-    Termination.NO_SAFE_MANEUVER: "every maneuver conflicts; the least-risk candidate is shown, UNSAFE",
-    Termination.LIMIT_REACHED: "the search stopped early; the least-risk candidate is shown, UNSAFE",
+    Termination.TERMINATION_NO_CONFLICT: "the current plan is conflict-free; keep it",
+    Termination.TERMINATION_RESOLVED: "the cheapest conflict-free maneuver was found",
+    Termination.TERMINATION_NO_SAFE_MANEUVER:
+        "every maneuver conflicts; the least-risk candidate is shown, UNSAFE",
+    Termination.TERMINATION_LIMIT_REACHED:
+        "the search stopped early; the least-risk candidate is shown, UNSAFE",
 }
+
+
+def short(value: enum.Enum) -> str:
+    """An enum value without its enum's prefix, as cdr-cli prints it: RESOLVED for
+    Termination.TERMINATION_RESOLVED."""
+    prefix = re.sub(r"(?<!^)(?=[A-Z])", "_", type(value).__name__).upper() + "_"
+    return value.name.removeprefix(prefix)
 
 
 def cost_text(cost: float) -> str:
@@ -57,30 +70,31 @@ def plan_block(title: str, plan: PlanAssessment, threshold: float) -> str:
 
 def report(r: Resolution) -> str:
     d = r.diagnostics
-    searched = r.termination != Termination.NO_CONFLICT
+    searched = r.termination != Termination.TERMINATION_NO_CONFLICT
     outcome = OUTCOMES.get(r.termination, "")
-    if r.termination == Termination.LIMIT_REACHED:
-        outcome = f"({d.stop_reason}) - {outcome}"
+    if r.termination == Termination.TERMINATION_LIMIT_REACHED:
+        outcome = f"({short(d.stop_reason)}) - {outcome}"
     else:
         outcome = f"- {outcome}"
     m = r.maneuver
-    out = [f"Termination: {r.termination.name} {outcome}", "",
+    out = [f"Termination: {short(r.termination)} {outcome}", "",
            f"Maneuver: {mode_runs(m.mode_names) if searched else 'keep the current plan'}",
-           f"  cost {cost_text(m.cost)}, max PC {r.maneuver_plan.max_pc:.3f}, "
-           f"{'safe' if m.safe else 'NOT SAFE'}", "",
+           f"  cost {cost_text(m.cost)}, max PC {m.max_pc:.3f}, "
+           f"{'safe' if r.safe else 'NOT SAFE'}", "",
            plan_block("Current plan", r.current_plan, d.pc_threshold)]
-    if searched and r.maneuver_plan.mode_indices != r.current_plan.mode_indices:
-        out.append(plan_block("New plan", r.maneuver_plan, d.pc_threshold))
+    if searched and m.mode_indices != r.current_plan.mode_indices:
+        out.append(plan_block("New plan", m, d.pc_threshold))
     elif searched:
         out += ["New plan: the current plan", ""]
     out.append("Diagnostics")
-    items = [("algorithm", d.algorithm), ("search depth", d.search_depth),
+    items = [("algorithm", short(d.algorithm)), ("search depth", d.search_depth),
              ("paths enumerated", d.paths_enumerated),
              ("paths rejected without PC", d.paths_rejected_without_pc),
              ("PC checks", d.pc_checks), ("nodes", d.nodes)] if searched else []
-    if d.stop_reason:
-        items.append(("stop reason", d.stop_reason))
-    items += [("samples R", d.samples), ("PC threshold", f"{d.pc_threshold:g}"), ("seed", d.seed),
+    if d.stop_reason != StopReason.STOP_REASON_NONE:
+        items.append(("stop reason", short(d.stop_reason)))
+    items += [("PC method", short(d.pc_method)), ("samples R", d.samples),
+              ("PC threshold", f"{d.pc_threshold:g}"), ("seed", d.seed),
               ("wall time (ms)", f"total {d.timing.total_s * 1e3:.3f}")]
     out += [f"  {key:<27} {value}" for key, value in items]
     if r.guidance is not None:
@@ -103,7 +117,7 @@ def main(argv=None) -> int:
     if args.seed is not None:
         options["seed"] = str(args.seed)
     if args.algorithm:
-        options["algorithm"] = ALGORITHMS[args.algorithm]
+        options["algorithm"] = ALGORITHMS[args.algorithm].name
     try:
         with Client(args.target, timeout=args.timeout) as client:
             resolution = client.resolve(args.scenario, options=options)

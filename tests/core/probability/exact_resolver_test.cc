@@ -170,7 +170,7 @@ TEST(PcMethodOptions, MapFromTheWireWithTheirDefaults) {
   ASSERT_THAT(mc, testing::IsOk());
   EXPECT_EQ(mc->pc_method, PcMethod::kMonteCarlo);
   EXPECT_EQ(mc->samples, 1000);
-  wire.set_pc_method(v1::MONTE_CARLO_CONFIDENCE);
+  wire.set_pc_method(v1::PC_METHOD_MONTE_CARLO_CONFIDENCE);
   auto conf = api::OptionsFromProto(wire, ResolverOptions{});
   ASSERT_THAT(conf, testing::IsOk());
   EXPECT_EQ(conf->pc_method, PcMethod::kMonteCarloConfidence);
@@ -186,7 +186,7 @@ TEST(PcMethodOptions, MapFromTheWireWithTheirDefaults) {
   EXPECT_THAT(api::OptionsFromProto(wire, ResolverOptions{}),
               testing::StatusIs(absl::StatusCode::kInvalidArgument));
   v1::Options exact;
-  exact.set_pc_method(v1::EXACT);
+  exact.set_pc_method(v1::PC_METHOD_EXACT);
   auto e = api::OptionsFromProto(exact, ResolverOptions{});
   ASSERT_THAT(e, testing::IsOk());
   EXPECT_EQ(e->pc_method, PcMethod::kExact);
@@ -200,21 +200,21 @@ TEST(PcMethodOptions, ResponseCarriesTheBounds) {
   text << in.rdbuf();
   auto request = api::ParseResolveRequestJson(text.str());
   ASSERT_THAT(request, testing::IsOk());
-  request->mutable_options()->set_pc_method(v1::EXACT);
+  request->mutable_options()->set_pc_method(v1::PC_METHOD_EXACT);
   auto response = api::ResolveRequestProto(*request);
   ASSERT_THAT(response, testing::IsOk());
-  EXPECT_EQ(response->diagnostics().pc_method(), v1::EXACT);
-  const v1::IntruderPc& pc = response->maneuver_plan().intruders(0);
+  EXPECT_EQ(response->diagnostics().pc_method(), v1::PC_METHOD_EXACT);
+  const v1::IntruderPc& pc = response->maneuver().intruders(0);
   ASSERT_EQ(pc.pc_error_bound_size(), pc.pc_size());
   ASSERT_EQ(pc.pc_upper_bound_size(), pc.pc_size());
   for (int n = 0; n < pc.pc_size(); ++n)
     EXPECT_DOUBLE_EQ(pc.pc_upper_bound(n), std::min(1.0, pc.pc(n) + pc.pc_error_bound(n)));
-  // The default method adds no bound fields and echoes no method.
+  // The default method adds no bound fields and is named in the answer.
   request->mutable_options()->clear_pc_method();
   auto mc = api::ResolveRequestProto(*request);
   ASSERT_THAT(mc, testing::IsOk());
-  EXPECT_EQ(mc->diagnostics().pc_method(), v1::PC_METHOD_UNSPECIFIED);
-  EXPECT_EQ(mc->maneuver_plan().intruders(0).pc_upper_bound_size(), 0);
+  EXPECT_EQ(mc->diagnostics().pc_method(), v1::PC_METHOD_MONTE_CARLO);
+  EXPECT_EQ(mc->maneuver().intruders(0).pc_upper_bound_size(), 0);
 }
 
 }  // namespace
