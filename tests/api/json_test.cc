@@ -43,6 +43,22 @@ TEST(ApiJson, UnknownFieldsAndMalformedJsonAreInvalidArgument) {
               StatusIs(absl::StatusCode::kInvalidArgument));
 }
 
+TEST(ApiJson, EnumValuesAreSpelledWithTheirPrefix) {
+  auto r = ParseResolveRequestJson(
+      R"({"encounter": {"ownship": {"modePreset": "MODE_PRESET_PAPER_VERTICAL"}},
+          "options": {"algorithm": "ALGORITHM_CSLVA", "pcMethod": "PC_METHOD_EXACT"}})");
+  ASSERT_THAT(r, IsOk());
+  EXPECT_EQ(r->encounter().ownship().mode_preset(), v1::MODE_PRESET_PAPER_VERTICAL);
+  EXPECT_EQ(r->options().algorithm(), v1::ALGORITHM_CSLVA);
+  EXPECT_EQ(r->options().pc_method(), v1::PC_METHOD_EXACT);
+  // The unprefixed spellings of before the v1 freeze are not values.
+  for (const char* old : {R"({"options": {"algorithm": "CSLVA"}})",
+                          R"({"options": {"pcMethod": "EXACT"}})",
+                          R"({"encounter": {"ownship": {"modePreset": "PAPER_VERTICAL"}}})"})
+    EXPECT_THAT(ParseResolveRequestJson(old), StatusIs(absl::StatusCode::kInvalidArgument))
+        << old;
+}
+
 TEST(ApiJson, ResponsePrintsZeroCountsAndLowerCamelCase) {
   v1::DetectRequest request;
   *request.mutable_encounter() = SmallHeadOnRequest().encounter();
