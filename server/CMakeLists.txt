@@ -13,7 +13,7 @@ cdr_cc_library(NAME server_options
 cdr_cc_library(NAME server_metrics
   SRCS metrics.cc
   HDRS metrics.h
-  DEPS prometheus-cpp::core prometheus-cpp::pull absl::statusor absl::time)
+  DEPS cdr::server_options prometheus-cpp::core prometheus-cpp::pull absl::statusor absl::time)
 
 cdr_cc_library(NAME server_dispatcher
   SRCS dispatcher.cc
@@ -31,13 +31,17 @@ cdr_cc_library(NAME server_tls
   HDRS tls.h
   DEPS cdr::server_options gRPC::grpc++ OpenSSL::SSL OpenSSL::Crypto absl::statusor)
 
-# cpp-httplib's pkg-config flags carry CPPHTTPLIB_OPENSSL_SUPPORT (Debian builds
-# the library with it): PkgConfig::HTTPLIB gives this target the same
-# definitions as the .so, so SSLServer's layout matches.
+# HTTP/1.1 with hard limits on Boost.Beast (header-only) + OpenSSL; no gRPC.
+cdr_cc_library(NAME server_http
+  SRCS http_server.cc
+  HDRS http_server.h
+  DEPS cdr::server_options Boost::headers OpenSSL::SSL OpenSSL::Crypto Threads::Threads
+       absl::statusor absl::strings absl::time)
+
 cdr_cc_library(NAME server_rest
   SRCS rest_gateway.cc
   HDRS rest_gateway.h
-  DEPS cdr::server_dispatcher cdr::api PkgConfig::HTTPLIB absl::strings)
+  DEPS cdr::server_http cdr::server_dispatcher cdr::server_tls cdr::api absl::strings)
 
 add_executable(cdr-server main.cc)
 target_compile_definitions(cdr-server PRIVATE CDR_VERSION="${PROJECT_VERSION}")

@@ -5,6 +5,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <random>
 
 #include "absl/strings/str_format.h"
 #include "api/engine.h"
@@ -68,10 +69,36 @@ absl::Status CheckCaps(const Request& request, const LimitOptions& limits) {
 LogSink StderrLogSink() {
   static std::mutex mu;
   return [](const std::string& line) {
+    const std::string stamp =
+        absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone());
     std::lock_guard<std::mutex> lock(mu);
-    std::fprintf(stderr, "%s\n", line.c_str());
+    std::fprintf(stderr, "%s %s\n", stamp.c_str(), line.c_str());
     std::fflush(stderr);
   };
+}
+
+std::string NewRequestId() {
+  static const uint32_t prefix = std::random_device{}();
+  static std::atomic<uint64_t> next{1};
+  return absl::StrFormat("%08x-%d", prefix, next.fetch_add(1));
+}
+
+std::string RequestLogLine(const RequestRecord& rec, const CallContext& ctx,
+                           const absl::Status& status, const std::string& refused) {
+  std::string error;  // one line: quotes and line breaks escaped
+  for (char c : status.message()) {
+    if (c == '"' || c == '\\') error += '\\';
+    if (c == '\n') error += "\\n";
+    else error += c;
+  }
+  return absl::StrFormat(
+      "cdr-server: request method=%s code=%s latency_ms=%.3f queue_ms=%.3f termination=%s "
+      "search_depth=%d pc_checks=%d peer=%s request_id=%s%s%s",
+      rec.method, rec.code, absl::ToDoubleMilliseconds(rec.latency),
+      absl::ToDoubleMilliseconds(rec.queue_wait), rec.termination.empty() ? "-" : rec.termination,
+      rec.search_depth, rec.pc_checks, ctx.peer.empty() ? "-" : ctx.peer,
+      ctx.request_id.empty() ? "-" : ctx.request_id, refused.empty() ? "" : " refused=" + refused,
+      status.ok() ? "" : " error=\"" + error + "\"");
 }
 
 Dispatcher::Dispatcher(WorkerPool* pool, Metrics* metrics, const LimitOptions& limits, LogSink log)
@@ -165,14 +192,10 @@ absl::StatusOr<Response> Dispatcher::Run(const std::string& method, const Reques
   inflight_.fetch_sub(1);
   metrics_->SetInflight(inflight_.load());
   if (log_) {
-    log_(absl::StrFormat(
-        "cdr-server: request method=%s code=%s latency_ms=%.3f queue_ms=%.3f termination=%s "
-        "search_depth=%d pc_checks=%d peer=%s%s",
-        method, rec.code, absl::ToDoubleMilliseconds(rec.latency),
-        absl::ToDoubleMilliseconds(rec.queue_wait),
-        rec.termination.empty() ? "-" : rec.termination, rec.search_depth, rec.pc_checks,
-        ctx.peer.empty() ? "-" : ctx.peer,
-        out.ok() ? "" : " error=\"" + std::string(out.status().message()) + "\""));
+    CallContext logged;
+    logged.peer = ctx.peer;
+    logged.request_id = ctx.request_id.empty() ? NewRequestId() : ctx.request_id;
+    log_(RequestLogLine(rec, logged, out.status()));
   }
   return out;
 }

@@ -27,11 +27,27 @@ struct CallContext {
   // Polled while the call waits; true = the client went away (may be empty).
   std::function<bool()> is_cancelled;
   std::string peer;  // for the log line
+  // For the log line; empty = the dispatcher makes one (NewRequestId()).
+  std::string request_id;
 };
 
 // Writes one line (no trailing newline) somewhere; must be thread-safe.
 using LogSink = std::function<void(const std::string&)>;
+// Standard error, each line prefixed with its RFC 3339 UTC time
+// ("2025-01-31T12:00:00.123Z ").
 LogSink StderrLogSink();
+
+// A request id unique in this process and unlikely to repeat across
+// restarts: 8 hex digits fixed at startup, '-', a counter ("3f2a9c01-42").
+std::string NewRequestId();
+
+// The one log line of a request, for every transport:
+//   cdr-server: request method=M code=C latency_ms=.. queue_ms=.. termination=T
+//   search_depth=.. pc_checks=.. peer=P request_id=ID [refused=R] [error="..."]
+// `refused` names why a request was refused before the dispatcher (e.g.
+// "body_too_large"); empty for a dispatched one.
+std::string RequestLogLine(const RequestRecord& rec, const CallContext& ctx,
+                           const absl::Status& status, const std::string& refused = "");
 
 class Dispatcher {
  public:

@@ -4,10 +4,12 @@
 //
 // Startup prints one line per port; SIGTERM/SIGINT drains: readiness and
 // health go false, new calls get UNAVAILABLE, in-flight calls finish within
-// --grace-period-s, then exit 0. Exit 1 when a port cannot be bound, 2 on bad
+// --grace-period-s, then exit 0. Exit 2 when the REST or health port cannot
+// be bound (in use: the message names it), 1 for the other ports, 2 on bad
 // flags or unreadable / invalid TLS files (--tls-cert, --tls-key, --tls-client-ca).
 #include <malloc.h>
 #include <signal.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -39,14 +41,27 @@ constexpr char kServiceName[] = "cdr.v1.ConflictResolution";
 
 void Say(const std::string& line) { StderrLogSink()("cdr-server: " + line); }
 
-bool WritePortFile(const std::string& path, int grpc, int rest, int metrics) {
+bool WritePortFile(const std::string& path, int grpc, int rest, int metrics, int health) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
-    out << "grpc=" << grpc << "\nrest=" << rest << "\nmetrics=" << metrics << "\n";
+    out << "grpc=" << grpc << "\nrest=" << rest << "\nmetrics=" << metrics
+        << "\nhealth=" << health << "\n";
     if (!out) return false;
   }
   return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+// REST connections that fit the file-descriptor limit with room for gRPC,
+// metrics and the process itself (half of what is left after 128).
+int FitConnectionsToFdLimit(int wanted) {
+  rlimit r{};
+  if (getrlimit(RLIMIT_NOFILE, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return wanted;
+  const int64_t fit = std::max<int64_t>(8, (static_cast<int64_t>(r.rlim_cur) - 128) / 2);
+  if (wanted <= fit) return wanted;
+  Say("--rest-max-connections " + std::to_string(wanted) + " lowered to " + std::to_string(fit) +
+      " to leave file descriptors for gRPC (ulimit -n " + std::to_string(r.rlim_cur) + ")");
+  return static_cast<int>(fit);
 }
 
 int Run(int argc, char** argv) {
@@ -89,7 +104,7 @@ int Run(int argc, char** argv) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int grpc_port = 0;
-  builder.AddListeningPort(o.grpc.host + ":" + std::to_string(o.grpc.port),
+  builder.AddListeningPort(JoinHostPort(o.grpc.host, o.grpc.port),
                            GrpcServerCredentials(*tls), &grpc_port);
   // gRPC itself refuses (RESOURCE_EXHAUSTED) only beyond twice the cap, so that
   // a message over the cap gets the dispatcher's INVALID_ARGUMENT naming it.
@@ -110,18 +125,40 @@ int Run(int argc, char** argv) {
   int rest_port = -1;
   std::unique_ptr<RestGateway> rest;
   if (o.rest.port >= 0) {
-    rest = std::make_unique<RestGateway>(&dispatcher, o.rest, o.limits.max_message_bytes,
-                                         [&dispatcher] { return !dispatcher.draining(); }, o.tls);
+    RestOptions rest_options = o.rest;
+    rest_options.max_connections = FitConnectionsToFdLimit(o.rest.max_connections);
+    rest = std::make_unique<RestGateway>(
+        &dispatcher, &metrics, RestHttpOptions(rest_options, o.limits.max_message_bytes, *tls),
+        [&dispatcher] { return !dispatcher.draining(); }, StderrLogSink(),
+        RestGateway::Routes::kAll, pool.workers() + pool.queue_capacity() + 4);
     absl::StatusOr<int> port = rest->Start();
     if (!port.ok()) {
       Say(std::string(port.status().message()));
       grpc_server->Shutdown();
-      return 1;
+      return 2;
     }
     rest_port = *port;
     Say(std::string("REST (POST /v1/detect /v1/resolve, GET /healthz /readyz) listening on ") +
-        (o.tls.enabled() ? "https://" : "http://") + o.rest.host + ":" +
-        std::to_string(rest_port) + " (" + security + ")");
+        (o.tls.enabled() ? "https://" : "http://") + JoinHostPort(o.rest.host, rest_port) + " (" +
+        security + ", at most " + std::to_string(rest_options.max_connections) + " connections)");
+  }
+
+  int health_port = -1;
+  std::unique_ptr<RestGateway> health_http;
+  if (o.health.port >= 0) {
+    health_http = std::make_unique<RestGateway>(
+        nullptr, &metrics, HealthHttpOptions(o.health, o.rest),
+        [&dispatcher] { return !dispatcher.draining(); }, StderrLogSink(),
+        RestGateway::Routes::kProbesOnly);
+    absl::StatusOr<int> port = health_http->Start();
+    if (!port.ok()) {
+      Say(std::string(port.status().message()));
+      grpc_server->Shutdown();
+      return 2;
+    }
+    health_port = *port;
+    Say("health (GET /healthz /readyz) listening on http://" +
+        JoinHostPort(o.health.host, health_port) + " (plaintext)");
   }
 
   int metrics_port = -1;
@@ -133,12 +170,12 @@ int Run(int argc, char** argv) {
       return 1;
     }
     metrics_port = *port;
-    Say("metrics listening on http://" + o.metrics.host + ":" + std::to_string(metrics_port) +
+    Say("metrics listening on http://" + JoinHostPort(o.metrics.host, metrics_port) +
         "/metrics (plaintext)");
   }
   Say("ready: " + std::to_string(pool.workers()) + " workers, queue capacity " +
       std::to_string(pool.queue_capacity()) + ", version " + CDR_VERSION);
-  if (!o.port_file.empty() && !WritePortFile(o.port_file, grpc_port, rest_port, metrics_port)) {
+  if (!o.port_file.empty() && !WritePortFile(o.port_file, grpc_port, rest_port, metrics_port, health_port)) {
     Say("cannot write --port-file " + o.port_file);
     grpc_server->Shutdown();
     return 1;
@@ -157,6 +194,7 @@ int Run(int argc, char** argv) {
   // Calls still open past the grace period are cancelled by gRPC.
   grpc_server->Shutdown(absl::ToChronoTime(std::max(give_up, absl::Now() + absl::Milliseconds(200))));
   if (rest) rest->Stop();
+  if (health_http) health_http->Stop();
   pool.Shutdown();
   Say("stopped");
   return 0;

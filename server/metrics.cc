@@ -8,6 +8,8 @@
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
 
+#include "server/options.h"
+
 namespace cdr::server {
 namespace {
 
@@ -37,6 +39,10 @@ Metrics::Metrics(const std::string& version) : registry_(std::make_shared<promet
                       .Name("cdr_resolutions_total")
                       .Help("Resolutions answered, by termination")
                       .Register(r);
+  refusals_ = &prometheus::BuildCounter()
+                   .Name("cdr_http_refusals_total")
+                   .Help("REST requests and connections refused before the dispatcher, by reason")
+                   .Register(r);
   queue_wait_ = &prometheus::BuildHistogram()
                      .Name("cdr_queue_wait_seconds")
                      .Help("Time a request waited for a worker, seconds")
@@ -96,21 +102,27 @@ void Metrics::Record(const RequestRecord& rec) {
   }
 }
 
+void Metrics::RecordRefusal(const std::string& method, const std::string& code,
+                            const std::string& reason) {
+  requests_->Add({{"method", method}, {"code", code}}).Increment();
+  refusals_->Add({{"reason", reason}}).Increment();
+}
+
 void Metrics::SetQueueDepth(double n) { queue_depth_->Set(n); }
 void Metrics::SetInflight(double n) { inflight_->Set(n); }
 void Metrics::SetWorkers(double n) { workers_->Set(n); }
 
 absl::StatusOr<int> Metrics::Serve(const std::string& host, int port) {
   try {
-    exposer_ = std::make_unique<prometheus::Exposer>(host + ":" + std::to_string(port));
+    exposer_ = std::make_unique<prometheus::Exposer>(JoinHostPort(host, port));
     exposer_->RegisterCollectable(registry_);
     const std::vector<int> ports = exposer_->GetListeningPorts();
     if (ports.empty()) return absl::UnavailableError("metrics: no listening port");
     return ports.front();
   } catch (const std::exception& e) {
     exposer_.reset();
-    return absl::UnavailableError(std::string("metrics: cannot listen on ") + host + ":" +
-                                  std::to_string(port) + ": " + e.what());
+    return absl::UnavailableError("metrics: cannot listen on " + JoinHostPort(host, port) + ": " +
+                                  e.what());
   }
 }
 

@@ -41,6 +41,12 @@ class Metrics {
   ~Metrics();
 
   void Record(const RequestRecord& r);
+  // A request refused before it reached the dispatcher (REST: bad JSON, 404,
+  // 405, 413, 431, 408, 503 at the connection cap): one more
+  // cdr_requests_total{method, code} (method "http" when the path names no
+  // RPC) and cdr_http_refusals_total{reason} (reason e.g. "body_too_large").
+  void RecordRefusal(const std::string& method, const std::string& code,
+                     const std::string& reason);
   void SetQueueDepth(double n);
   void SetInflight(double n);
   void SetWorkers(double n);
@@ -56,6 +62,7 @@ class Metrics {
   prometheus::Family<prometheus::Counter>* requests_;
   prometheus::Family<prometheus::Histogram>* duration_;
   prometheus::Family<prometheus::Counter>* resolutions_;
+  prometheus::Family<prometheus::Counter>* refusals_;
   prometheus::Histogram* queue_wait_;
   prometheus::Histogram* search_depth_;
   prometheus::Histogram* pc_checks_;

@@ -50,10 +50,11 @@ std::string Str(absl::Duration d) {
 const std::vector<Flag>& Flags() {
   static const ServerOptions d;
   static const auto* flags = new std::vector<Flag>{
-      {"host", "CDR_HOST", d.grpc.host, "bind address of every port (container: 0.0.0.0)",
+      {"host", "CDR_HOST", d.grpc.host,
+       "bind address of every port (container: 0.0.0.0; IPv6: ::1 or [::1])",
        [](const std::string& v, ServerOptions& o) {
          if (v.empty()) return false;
-         o.grpc.host = o.rest.host = o.metrics.host = v;
+         o.grpc.host = o.rest.host = o.metrics.host = o.health.host = UnbracketHost(v);
          return true;
        }},
       {"grpc-port", "CDR_GRPC_PORT", Str(d.grpc.port), "gRPC port (0 = ephemeral)",
@@ -61,12 +62,42 @@ const std::vector<Flag>& Flags() {
       {"rest-port", "CDR_REST_PORT", Str(d.rest.port), "REST/JSON port (0 = ephemeral, -1 = off)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.port, -1); }},
       {"rest-threads", "CDR_REST_THREADS", Str(d.rest.threads),
-       "HTTP I/O threads (each open connection holds one)",
+       "REST event-loop threads (shared by every connection)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.threads, 1); }},
+      {"rest-max-connections", "CDR_REST_MAX_CONNECTIONS", Str(d.rest.max_connections),
+       "REST: open connections; beyond, 503 at once (lowered to fit ulimit -n)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.max_connections, 1);
+       }},
+      {"rest-max-header-bytes", "CDR_REST_MAX_HEADER_BYTES", Str(d.rest.max_header_bytes),
+       "REST: request line + header fields, bytes; beyond, 431",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.max_header_bytes, 1024);
+       }},
+      {"rest-max-headers", "CDR_REST_MAX_HEADERS", Str(d.rest.max_header_count),
+       "REST: header fields per request; beyond, 431",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.max_header_count, 8);
+       }},
       {"rest-idle-timeout-s", "CDR_REST_IDLE_TIMEOUT_S", Str(d.rest.idle_timeout_s),
-       "REST: close a connection that sends nothing for this many seconds",
+       "REST: close a connection with no request in progress after this many silent seconds",
        [](const std::string& v, ServerOptions& o) {
          return SetInt(v, o.rest.idle_timeout_s, 1);
+       }},
+      {"rest-request-timeout-s", "CDR_REST_REQUEST_TIMEOUT_S", Str(d.rest.request_timeout_s),
+       "REST: a request must arrive whole within this many seconds; else 408",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.request_timeout_s, 1);
+       }},
+      {"health-port", "CDR_HEALTH_PORT", Str(d.health.port),
+       "plaintext GET /healthz /readyz port, for probes when TLS is on (0 = ephemeral, -1 = off)",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.health.port, -1); }},
+      {"health-host", "CDR_HEALTH_HOST", "",
+       "bind address of the (always plaintext) health port; default: --host",
+       [](const std::string& v, ServerOptions& o) {
+         if (v.empty()) return false;
+         o.health.host = UnbracketHost(v);
+         return true;
        }},
       {"metrics-port", "CDR_METRICS_PORT", Str(d.metrics.port),
        "Prometheus /metrics port (0 = ephemeral, -1 = off)",
@@ -75,7 +106,7 @@ const std::vector<Flag>& Flags() {
        "bind address of the (always plaintext) metrics port; default: --host",
        [](const std::string& v, ServerOptions& o) {
          if (v.empty()) return false;
-         o.metrics.host = v;
+         o.metrics.host = UnbracketHost(v);
          return true;
        }},
       {"tls-cert", "CDR_TLS_CERT", d.tls.cert_file,
@@ -142,7 +173,7 @@ const std::vector<Flag>& Flags() {
          return SetInt(v, o.limits.max_message_bytes, 1024);
        }},
       {"port-file", "CDR_PORT_FILE", d.port_file,
-       "write \"grpc=P rest=P metrics=P\" lines here once listening",
+       "write \"grpc=P rest=P metrics=P health=P\" lines here once listening",
        [](const std::string& v, ServerOptions& o) {
          o.port_file = v;
          return true;
@@ -197,16 +228,23 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {
     if (env != nullptr && !f.set(env, parsed.options))
       return absl::InvalidArgumentError(std::string(f.env) + ": malformed value '" + env + "'");
   }
-  const char* metrics_host = std::getenv("CDR_METRICS_HOST");
-  std::string metrics_host_value = metrics_host != nullptr ? metrics_host : "";
+  auto env_or_empty = [](const char* name) {
+    const char* v = std::getenv(name);
+    return std::string(v != nullptr ? v : "");
+  };
+  std::string metrics_host_value = env_or_empty("CDR_METRICS_HOST");
+  std::string health_host_value = env_or_empty("CDR_HEALTH_HOST");
   for (const auto& [f, value] : given) {
     if (!f->set(value, parsed.options))
       return absl::InvalidArgumentError(std::string("--") + f->name + ": malformed value '" +
                                         value + "'");
     if (std::string(f->name) == "metrics-host") metrics_host_value = value;
+    if (std::string(f->name) == "health-host") health_host_value = value;
   }
   ServerOptions& o = parsed.options;
-  if (!metrics_host_value.empty()) o.metrics.host = metrics_host_value;  // over --host
+  // Over --host, whatever the order.
+  if (!metrics_host_value.empty()) o.metrics.host = UnbracketHost(metrics_host_value);
+  if (!health_host_value.empty()) o.health.host = UnbracketHost(health_host_value);
   if (o.tls.cert_file.empty() != o.tls.key_file.empty())
     return absl::InvalidArgumentError(o.tls.cert_file.empty()
                                           ? "--tls-key needs --tls-cert"
@@ -215,6 +253,18 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {
     return absl::InvalidArgumentError(
         "--tls-client-ca needs --tls-cert and --tls-key (mutual TLS is TLS first)");
   return parsed;
+}
+
+std::string UnbracketHost(const std::string& host) {
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    return host.substr(1, host.size() - 2);
+  return host;
+}
+
+std::string JoinHostPort(const std::string& host, int port) {
+  const std::string h = UnbracketHost(host);
+  const bool v6 = h.find(':') != std::string::npos;
+  return (v6 ? "[" + h + "]" : h) + ":" + std::to_string(port);
 }
 
 std::string HelpText() {

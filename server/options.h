@@ -23,15 +23,30 @@ struct GrpcOptions {
 struct RestOptions {
   std::string host = "127.0.0.1";
   int port = 8080;  // 0 = ephemeral; < 0 = no REST gateway
-  // HTTP I/O threads (they only parse and wait; numerics run on the pool).
-  // Each open connection holds one while it is served or idle, so at most
-  // this many clients are served at once; others wait for a free thread.
-  int threads = 8;
-  // Seconds (>= 1): a connection that sends nothing for this long (before its
-  // first request, between keep-alive requests, or in the middle of one) is
-  // closed, so a client that connects and never sends holds an I/O thread at
-  // most this long.
+  // Event-loop threads: they parse and write; numerics run on the pool. Any
+  // number of connections share them (an idle connection holds no thread).
+  int threads = 2;
+  // Open connections; a new one beyond this gets 503 at once (TLS: is
+  // closed) without costing a thread. Lowered at startup to leave file
+  // descriptors for gRPC when `ulimit -n` is small.
+  int max_connections = 256;
+  int max_header_bytes = 16 << 10;  // request line + header fields; beyond: 431
+  int max_header_count = 100;       // header fields; beyond: 431
+  // Seconds (>= 1): a connection with no request in progress that sends
+  // nothing for this long (before its first request, between keep-alive
+  // requests) is closed.
   int idle_timeout_s = 5;
+  // Seconds (>= 1): a request must arrive whole (first byte to last, body
+  // included) within this long, else 408 and close (slow senders).
+  int request_timeout_s = 10;
+};
+
+// A plaintext listener for /healthz and /readyz only, on its own bind: for
+// Docker HEALTHCHECK and Kubernetes httpGet probes when REST and gRPC are
+// TLS-only.
+struct HealthOptions {
+  std::string host = "127.0.0.1";
+  int port = -1;  // 0 = ephemeral; < 0 = off
 };
 
 // The metrics endpoint is always plaintext HTTP, on its own bind address (a
@@ -70,11 +85,13 @@ struct ServerOptions {
   GrpcOptions grpc;
   RestOptions rest;
   MetricsOptions metrics;
+  HealthOptions health;
   TlsOptions tls;
   PoolOptions pool;
   LimitOptions limits;
   absl::Duration grace_period = absl::Seconds(10);  // SIGTERM: time for in-flight work
-  std::string port_file;  // written once every port is listening: "grpc=P\nrest=P\nmetrics=P\n"
+  // Written once every port is listening: "grpc=P\nrest=P\nmetrics=P\nhealth=P\n".
+  std::string port_file;
 };
 
 // The engine options every request starts from: caps, max_samples and the
@@ -87,8 +104,9 @@ struct ParsedFlags {
 };
 
 // Parses argv (`--name=value` or `--name value`), falling back to the
-// environment variable of each flag, then to its default. --metrics-host wins
-// over --host for the metrics port, whatever their order.
+// environment variable of each flag, then to its default. --metrics-host and
+// --health-host win over --host for their ports, whatever the order. Hosts
+// are stored unbracketed ("[::1]" becomes "::1").
 // Errors: kInvalidArgument naming the flag (or variable) for an unknown flag,
 // a malformed value, or TLS flags that do not go together (--tls-cert without
 // --tls-key or the reverse, --tls-client-ca without --tls-cert). The files
@@ -97,6 +115,12 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv);
 
 // Every flag with its environment variable, default and meaning.
 std::string HelpText();
+
+// "host:port", an IPv6 address in brackets ("[::1]:8080") whether or not
+// `host` came bracketed: the form gRPC, civetweb and messages want.
+std::string JoinHostPort(const std::string& host, int port);
+// "::1" for "[::1]"; anything else unchanged (the form resolvers want).
+std::string UnbracketHost(const std::string& host);
 
 }  // namespace cdr::server
 

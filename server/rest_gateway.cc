@@ -1,14 +1,79 @@
 #include "server/rest_gateway.h"
 
-#include <httplib.h>
-
+#include <algorithm>
+#include <condition_variable>
+#include <deque>
 #include <exception>
+#include <mutex>
+#include <thread>
+#include <vector>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/match.h"
 #include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
 #include "api/json.h"
 
 namespace cdr::server {
+
+// Runs blocking dispatcher calls off the event loop: up to `max` threads,
+// started when needed and kept; TryRun refuses beyond that. Stop() lets the
+// queued and running jobs finish, then joins.
+class BlockingRunner {
+ public:
+  explicit BlockingRunner(int max) : max_(std::max(1, max)) {}
+  ~BlockingRunner() { Stop(); }
+
+  bool TryRun(std::function<void()> job) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (stopping_) return false;
+    if (idle_ > 0) {
+      --idle_;
+    } else if (static_cast<int>(threads_.size()) < max_) {
+      threads_.emplace_back([this] { Loop(); });
+    } else {
+      return false;
+    }
+    jobs_.push_back(std::move(job));
+    cv_.notify_one();
+    return true;
+  }
+
+  void Stop() {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      stopping_ = true;
+    }
+    cv_.notify_all();
+    for (std::thread& t : threads_) t.join();
+    threads_.clear();
+  }
+
+ private:
+  void Loop() {
+    std::unique_lock<std::mutex> lock(mu_);
+    for (;;) {
+      cv_.wait(lock, [this] { return stopping_ || !jobs_.empty(); });
+      if (jobs_.empty()) return;
+      std::function<void()> job = std::move(jobs_.front());
+      jobs_.pop_front();
+      lock.unlock();
+      job();
+      job = nullptr;
+      lock.lock();
+      ++idle_;
+    }
+  }
+
+  const int max_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::function<void()>> jobs_;
+  std::vector<std::thread> threads_;
+  int idle_ = 0;
+  bool stopping_ = false;
+};
+
 namespace {
 
 std::string JsonEscape(const std::string& s) {
@@ -31,19 +96,56 @@ std::string JsonEscape(const std::string& s) {
   return out;
 }
 
-void SendError(httplib::Response& res, const absl::Status& s) {
-  res.status = HttpStatusFor(s.code());
-  if (s.code() == absl::StatusCode::kResourceExhausted ||
-      s.code() == absl::StatusCode::kUnavailable)
-    res.set_header("Retry-After", "1");
-  res.set_content("{\"code\": \"" + absl::StatusCodeToString(s.code()) + "\", \"message\": \"" +
-                      JsonEscape(std::string(s.message())) + "\"}\n",
-                  "application/json");
+HttpResponse Json(int status, std::string body, const std::string& request_id) {
+  HttpResponse r;
+  r.status = status;
+  r.body = std::move(body);
+  r.headers.emplace_back("X-Request-Id", request_id);
+  return r;
 }
 
-void SendJson(httplib::Response& res, int status, const std::string& body) {
-  res.status = status;
-  res.set_content(body, "application/json");
+HttpResponse Error(const absl::Status& s, const std::string& request_id) {
+  HttpResponse r = Json(HttpStatusFor(s.code()),
+                        "{\"code\": \"" + absl::StatusCodeToString(s.code()) +
+                            "\", \"message\": \"" + JsonEscape(std::string(s.message())) + "\"}\n",
+                        request_id);
+  if (s.code() == absl::StatusCode::kResourceExhausted ||
+      s.code() == absl::StatusCode::kUnavailable)
+    r.headers.emplace_back("Retry-After", "1");
+  return r;
+}
+
+// The client's X-Request-Id when it is short and plain, else a new one.
+std::string RequestIdOf(const HttpRequest& req) {
+  const std::string* id = req.Header("X-Request-Id");
+  if (id != nullptr && !id->empty() && id->size() <= 64 &&
+      std::all_of(id->begin(), id->end(), [](char c) {
+        return absl::ascii_isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' ||
+               c == '.' || c == ':';
+      }))
+    return *id;
+  return NewRequestId();
+}
+
+// The RPC a path names, for the metrics' method label; "http" for none.
+std::string MethodOf(const std::string& path) {
+  if (path == "/v1/detect") return "Detect";
+  if (path == "/v1/resolve") return "Resolve";
+  return "http";
+}
+
+// The server's own refusals as status codes (caller's mistakes but the
+// connection cap, which is the server's capacity) and the flags that set them.
+absl::Status RefusalStatus(const HttpRefusal& r) {
+  if (r.reason == "too_many_connections")
+    return absl::UnavailableError(r.detail + " (--rest-max-connections); retry later");
+  if (r.reason == "request_timeout")
+    return absl::CancelledError(r.detail + " (--rest-request-timeout-s)");
+  if (r.reason == "body_too_large")
+    return absl::InvalidArgumentError(r.detail + " (--max-message-bytes)");
+  if (r.reason == "headers_too_large")
+    return absl::InvalidArgumentError(r.detail + " (--rest-max-headers, --rest-max-header-bytes)");
+  return absl::InvalidArgumentError(r.detail);
 }
 
 }  // namespace
@@ -80,120 +182,170 @@ absl::StatusOr<absl::Duration> ParseTimeout(const std::string& text) {
   return absl::Seconds(v * scale);
 }
 
-RestGateway::RestGateway(Dispatcher* dispatcher, const RestOptions& options, int max_body_bytes,
-                         std::function<bool()> ready, const TlsOptions& tls)
+HttpServerOptions RestHttpOptions(const RestOptions& rest, int max_body_bytes,
+                                  const TlsMaterial& tls) {
+  HttpServerOptions o;
+  o.name = "rest";
+  o.host = rest.host;
+  o.port = rest.port;
+  o.threads = rest.threads;
+  o.limits.max_connections = rest.max_connections;
+  o.limits.max_header_bytes = rest.max_header_bytes;
+  o.limits.max_header_count = rest.max_header_count;
+  o.limits.max_body_bytes = max_body_bytes;
+  o.limits.idle_timeout = absl::Seconds(rest.idle_timeout_s);
+  o.limits.request_timeout = absl::Seconds(rest.request_timeout_s);
+  o.tls.cert_pem = tls.cert_pem;
+  o.tls.key_pem = tls.key_pem;
+  o.tls.client_ca_pem = tls.client_ca_pem;
+  return o;
+}
+
+HttpServerOptions HealthHttpOptions(const HealthOptions& health, const RestOptions& rest) {
+  HttpServerOptions o;
+  o.name = "health";
+  o.host = health.host;
+  o.port = health.port;
+  o.threads = 1;
+  o.limits.max_connections = 16;
+  o.limits.max_header_bytes = 8 << 10;
+  o.limits.max_header_count = 32;
+  o.limits.max_body_bytes = 1024;
+  o.limits.idle_timeout = absl::Seconds(rest.idle_timeout_s);
+  o.limits.request_timeout = absl::Seconds(rest.request_timeout_s);
+  return o;
+}
+
+RestGateway::RestGateway(Dispatcher* dispatcher, Metrics* metrics, HttpServerOptions http,
+                         std::function<bool()> ready, LogSink log, Routes routes, int max_calls)
     : dispatcher_(dispatcher),
-      options_(options),
-      max_body_bytes_(max_body_bytes),
+      metrics_(metrics),
       ready_(std::move(ready)),
-      http_(tls.enabled()
-                ? std::make_unique<httplib::SSLServer>(
-                      tls.cert_file.c_str(), tls.key_file.c_str(),
-                      tls.mutual() ? tls.client_ca_file.c_str() : nullptr)
-                : std::make_unique<httplib::Server>()) {}
+      log_(std::move(log)),
+      routes_(routes),
+      runner_(std::make_unique<BlockingRunner>(max_calls)) {
+  http_ = std::make_unique<HttpServer>(
+      std::move(http),
+      [this](std::shared_ptr<HttpCall> call, HttpResponder respond) {
+        try {
+          Handle(std::move(call), std::move(respond));
+        } catch (const std::exception& e) {
+          // Handle() answers before anything that can throw returns; a
+          // responder dropped here closes the connection.
+          if (log_) log_(std::string("cdr-server: rest: internal error: ") + e.what());
+        }
+      },
+      [this](const HttpRefusal& r) {
+        return Refuse(r.status, RefusalStatus(r), MethodOf(r.path), r.reason, r.peer,
+                      NewRequestId());
+      });
+}
 
 RestGateway::~RestGateway() { Stop(); }
 
-absl::StatusOr<int> RestGateway::Start() {
-  httplib::Server& h = *http_;
-  if (!h.is_valid())
-    return absl::InvalidArgumentError("rest: cannot load the TLS certificate, key or client CA");
-  h.set_tcp_nodelay(true);
-  // A silent client is dropped after the idle timeout: before its first
-  // request and between requests (keep-alive wait), and within one (reads).
-  h.set_keep_alive_timeout(options_.idle_timeout_s);
-  h.set_read_timeout(options_.idle_timeout_s, 0);
-  h.set_payload_max_length(static_cast<size_t>(max_body_bytes_));
-  const int threads = options_.threads;
-  h.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
-  h.set_exception_handler([](const httplib::Request&, httplib::Response& res, std::exception_ptr) {
-    SendError(res, absl::InternalError("internal error"));
-  });
-  auto route = [this](const char* method) {
-    return [this, method](const httplib::Request& req, httplib::Response& res) {
-      try {
-        Route(method, req, res);
-      } catch (const std::exception& e) {
-        SendError(res, absl::InternalError(std::string("internal error: ") + e.what()));
-      } catch (...) {
-        SendError(res, absl::InternalError("internal error"));
-      }
-    };
-  };
-  h.Get(".*", route("GET"));
-  h.Post(".*", route("POST"));
-  h.Put(".*", route("PUT"));
-  h.Patch(".*", route("PATCH"));
-  h.Delete(".*", route("DELETE"));
-  h.Options(".*", route("OPTIONS"));
-
-  int port = options_.port;
-  if (port == 0) {
-    port = h.bind_to_any_port(options_.host);
-    if (port < 0) return absl::UnavailableError("rest: cannot bind " + options_.host);
-  } else if (!h.bind_to_port(options_.host, port)) {
-    return absl::UnavailableError("rest: cannot bind " + options_.host + ":" + std::to_string(port));
-  }
-  thread_ = std::thread([this] { http_->listen_after_bind(); });
-  // stop() before the listener runs would be lost: wait until it does.
-  for (int i = 0; i < 5000 && !http_->is_running(); ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  return port;
-}
+absl::StatusOr<int> RestGateway::Start() { return http_->Start(); }
 
 void RestGateway::Stop() {
-  if (thread_.joinable()) {
-    http_->stop();
-    thread_.join();
-  }
+  runner_->Stop();
+  // The answers of the last calls are on their way out: let them go.
+  for (int i = 0; i < 1000 && http_->calls_in_progress() > 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  http_->Stop();
 }
 
-void RestGateway::Route(const char* method, const httplib::Request& req, httplib::Response& res) {
-  const std::string m = method;
-  const std::string& path = req.path;
-  const bool api = path == "/v1/detect" || path == "/v1/resolve";
-  const bool probe = path == "/healthz" || path == "/readyz";
-  if (!api && !probe)
-    return SendError(res, absl::NotFoundError("no such path: " + path +
-                                              " (POST /v1/detect, POST /v1/resolve, GET /healthz, "
-                                              "GET /readyz)"));
-  const char* want = api ? "POST" : "GET";
-  if (m != want) {
-    res.set_header("Allow", want);
-    SendError(res, absl::InvalidArgumentError(m + " " + path + ": method not allowed; use " + want));
-    res.status = 405;
-    return;
+HttpResponse RestGateway::Refuse(int status, const absl::Status& error, const std::string& method,
+                                 const std::string& reason, const std::string& peer,
+                                 const std::string& request_id) {
+  RequestRecord rec;
+  rec.method = method;
+  rec.code = absl::StatusCodeToString(error.code());
+  if (metrics_ != nullptr) metrics_->RecordRefusal(rec.method, rec.code, reason);
+  if (log_) {
+    CallContext ctx;
+    ctx.peer = peer;
+    ctx.request_id = request_id;
+    log_(RequestLogLine(rec, ctx, error, reason));
   }
-  if (path == "/healthz") return SendJson(res, 200, "{\"status\": \"live\"}\n");
+  HttpResponse r = Error(error, request_id);
+  r.status = status;
+  return r;
+}
+
+void RestGateway::Handle(std::shared_ptr<HttpCall> call, HttpResponder respond) {
+  const HttpRequest& req = call->request;
+  const std::string request_id = RequestIdOf(req);
+  const std::string& path = req.path;
+  const bool api = routes_ == Routes::kAll && (path == "/v1/detect" || path == "/v1/resolve");
+  const bool probe = path == "/healthz" || path == "/readyz";
+  const std::string method = routes_ == Routes::kAll ? MethodOf(path) : "http";
+  auto refuse = [&](int status, const absl::Status& s, const std::string& reason) {
+    respond(Refuse(status, s, method, reason, req.peer, request_id));
+  };
+  if (!api && !probe) {
+    return refuse(404,
+                  absl::NotFoundError(
+                      "no such path: " + path +
+                      (routes_ == Routes::kAll
+                           ? " (POST /v1/detect, POST /v1/resolve, GET /healthz, GET /readyz)"
+                           : " (the health port serves GET /healthz and GET /readyz)")),
+                  "not_found");
+  }
+  const bool method_ok = api ? req.method == "POST" : req.method == "GET" || req.method == "HEAD";
+  if (!method_ok) {
+    const std::string allow = api ? "POST" : "GET, HEAD";
+    HttpResponse r = Refuse(405,
+                            absl::InvalidArgumentError(req.method + " " + path +
+                                                       ": method not allowed; use " + allow),
+                            method, "method_not_allowed", req.peer, request_id);
+    r.headers.emplace_back("Allow", allow);
+    return respond(std::move(r));
+  }
+  if (path == "/healthz") return respond(Json(200, "{\"status\": \"live\"}\n", request_id));
   if (path == "/readyz") {
-    if (ready_ && ready_()) return SendJson(res, 200, "{\"status\": \"ready\"}\n");
-    res.set_header("Retry-After", "1");
-    return SendJson(res, 503, "{\"status\": \"not ready\"}\n");
+    if (ready_ && ready_()) return respond(Json(200, "{\"status\": \"ready\"}\n", request_id));
+    HttpResponse r = Json(503, "{\"status\": \"not ready\"}\n", request_id);
+    r.headers.emplace_back("Retry-After", "1");
+    return respond(std::move(r));
   }
 
   CallContext ctx;
-  ctx.peer = "ipv4:" + req.remote_addr + ":" + std::to_string(req.remote_port);
-  std::string timeout;
-  if (req.has_param("timeout")) timeout = req.get_param_value("timeout");
-  else if (req.has_header("Timeout")) timeout = req.get_header_value("Timeout");
-  if (!timeout.empty()) {
-    absl::StatusOr<absl::Duration> d = ParseTimeout(timeout);
-    if (!d.ok()) return SendError(res, d.status());
+  ctx.peer = req.peer;
+  ctx.request_id = request_id;
+  ctx.is_cancelled = [call] { return call->client_gone(); };
+  std::optional<std::string> timeout = req.Query("timeout");
+  if (!timeout && req.Header("Timeout") != nullptr) timeout = *req.Header("Timeout");
+  if (timeout && !timeout->empty()) {
+    absl::StatusOr<absl::Duration> d = ParseTimeout(*timeout);
+    if (!d.ok()) return refuse(400, d.status(), "bad_request");
     ctx.deadline = absl::Now() + *d;
   }
 
-  if (path == "/v1/resolve") {
-    absl::StatusOr<v1::ResolveRequest> request = api::ParseResolveRequestJson(req.body);
-    if (!request.ok()) return SendError(res, request.status());
-    absl::StatusOr<v1::ResolveResponse> r = dispatcher_->Resolve(*request, ctx);
-    if (!r.ok()) return SendError(res, r.status());
-    return SendJson(res, 200, api::MessageToJson(*r, false));
-  }
-  absl::StatusOr<v1::DetectRequest> request = api::ParseDetectRequestJson(req.body);
-  if (!request.ok()) return SendError(res, request.status());
-  absl::StatusOr<v1::DetectResponse> r = dispatcher_->Detect(*request, ctx);
-  if (!r.ok()) return SendError(res, r.status());
-  SendJson(res, 200, api::MessageToJson(*r, false));
+  // Parsing (up to the body cap) and the wait run on a runner thread, never
+  // on the event loop.
+  const bool resolve = path == "/v1/resolve";
+  std::function<void()> job = [this, call, respond, ctx, request_id, method, resolve] {
+    auto answer = [&](const auto& out) {
+      respond(out.ok() ? Json(200, api::MessageToJson(*out, false), request_id)
+                       : Error(out.status(), request_id));
+    };
+    try {
+      const std::string& body = call->request.body;
+      if (resolve) {
+        absl::StatusOr<v1::ResolveRequest> r = api::ParseResolveRequestJson(body);
+        if (!r.ok()) return respond(Refuse(400, r.status(), method, "bad_json", ctx.peer, request_id));
+        answer(dispatcher_->Resolve(*r, ctx));
+      } else {
+        absl::StatusOr<v1::DetectRequest> r = api::ParseDetectRequestJson(body);
+        if (!r.ok()) return respond(Refuse(400, r.status(), method, "bad_json", ctx.peer, request_id));
+        answer(dispatcher_->Detect(*r, ctx));
+      }
+    } catch (const std::exception& e) {
+      respond(Error(absl::InternalError(std::string("internal error: ") + e.what()), request_id));
+    }
+  };
+  if (!runner_->TryRun(std::move(job)))
+    return refuse(503, absl::ResourceExhaustedError("too many REST calls in flight; retry later"),
+                  "too_many_calls");
 }
 
 }  // namespace cdr::server
