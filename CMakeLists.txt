@@ -36,8 +36,6 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(Boost 1.74 CONFIG REQUIRED)  # headers only: Beast + Asio (server/http_server)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -58,6 +56,7 @@ if(CDR_FUZZ)
 endif()
 if(CDR_BUILD_TESTS)
   find_package(GTest CONFIG REQUIRED)
+  find_package(CURL REQUIRED)  # the tests' HTTP(S) client (tests/server/http_client.h)
   # Last directory added, so these reach tests/ and nothing else.
   add_compile_options(${CDR_TEST_COMPILE_OPTIONS})
   add_subdirectory(tests)

@@ -13,7 +13,7 @@ cdr_cc_library(NAME server_options
 cdr_cc_library(NAME server_metrics
   SRCS metrics.cc
   HDRS metrics.h
-  DEPS cdr::server_options prometheus-cpp::core prometheus-cpp::pull absl::statusor absl::time)
+  DEPS cdr::server_http prometheus-cpp::core absl::statusor absl::time)
 
 cdr_cc_library(NAME server_dispatcher
   SRCS dispatcher.cc

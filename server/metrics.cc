@@ -1,14 +1,12 @@
 #include "server/metrics.h"
 
-#include <exception>
-
 #include <prometheus/counter.h>
-#include <prometheus/exposer.h>
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
+#include <prometheus/text_serializer.h>
 
-#include "server/options.h"
+#include "server/http_server.h"
 
 namespace cdr::server {
 namespace {
@@ -113,17 +111,39 @@ void Metrics::SetInflight(double n) { inflight_->Set(n); }
 void Metrics::SetWorkers(double n) { workers_->Set(n); }
 
 absl::StatusOr<int> Metrics::Serve(const std::string& host, int port) {
-  try {
-    exposer_ = std::make_unique<prometheus::Exposer>(JoinHostPort(host, port));
-    exposer_->RegisterCollectable(registry_);
-    const std::vector<int> ports = exposer_->GetListeningPorts();
-    if (ports.empty()) return absl::UnavailableError("metrics: no listening port");
-    return ports.front();
-  } catch (const std::exception& e) {
-    exposer_.reset();
-    return absl::UnavailableError("metrics: cannot listen on " + JoinHostPort(host, port) + ": " +
-                                  e.what());
-  }
+  HttpServerOptions o;
+  o.name = "metrics";
+  o.host = host;
+  o.port = port;
+  o.threads = 1;
+  o.limits.max_connections = 32;
+  o.limits.max_header_bytes = 8 << 10;
+  o.limits.max_header_count = 64;
+  o.limits.max_body_bytes = 1024;
+  std::shared_ptr<prometheus::Registry> registry = registry_;
+  auto text = [](int status, std::string body) {
+    HttpResponse r;
+    r.status = status;
+    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    r.body = std::move(body);
+    return r;
+  };
+  http_ = std::make_unique<HttpServer>(
+      o,
+      [registry, text](std::shared_ptr<HttpCall> call, HttpResponder respond) {
+        const HttpRequest& req = call->request;
+        if (req.path != "/metrics") return respond(text(404, "only GET /metrics here\n"));
+        if (req.method != "GET" && req.method != "HEAD") {
+          HttpResponse r = text(405, "use GET /metrics\n");
+          r.headers.emplace_back("Allow", "GET, HEAD");
+          return respond(std::move(r));
+        }
+        respond(text(200, prometheus::TextSerializer().Serialize(registry->Collect())));
+      },
+      [text](const HttpRefusal& r) { return text(r.status, r.detail + "\n"); });
+  absl::StatusOr<int> bound = http_->Start();
+  if (!bound.ok()) http_.reset();
+  return bound;
 }
 
 }  // namespace cdr::server

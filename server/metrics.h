@@ -12,7 +12,6 @@
 
 namespace prometheus {
 class Registry;
-class Exposer;
 class Gauge;
 class Histogram;
 template <typename T> class Family;
@@ -20,6 +19,8 @@ class Counter;
 }  // namespace prometheus
 
 namespace cdr::server {
+
+class HttpServer;
 
 // What one finished request contributes.
 struct RequestRecord {
@@ -51,14 +52,14 @@ class Metrics {
   void SetInflight(double n);
   void SetWorkers(double n);
 
-  // Serves /metrics on host:port (0 = ephemeral) until destruction (which may
-  // block ~2 s: civetweb's poll interval). Returns the bound port.
-  // Errors: kUnavailable when the port cannot be bound.
+  // Serves GET /metrics (Prometheus text format) on host:port (0 = ephemeral;
+  // IPv6 too) until destruction, on server/http_server.h with small caps.
+  // Returns the bound port. Errors: kUnavailable when the port cannot be bound.
   absl::StatusOr<int> Serve(const std::string& host, int port);
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
-  std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<HttpServer> http_;
   prometheus::Family<prometheus::Counter>* requests_;
   prometheus::Family<prometheus::Histogram>* duration_;
   prometheus::Family<prometheus::Counter>* resolutions_;

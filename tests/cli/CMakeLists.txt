@@ -10,7 +10,7 @@ add_dependencies(cli_test cdr-cli)
 # (a real cdr-server on 127.0.0.1, tests/server/server_harness.h).
 cdr_cc_test(NAME cli_options_test
   SRCS cli_options_test.cc
-  DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing absl::strings)
+  DEPS cdr::api cdr::proto cdr_server_test_http cdr::testing absl::strings)
 target_compile_definitions(cli_options_test PRIVATE
   CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>"
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"

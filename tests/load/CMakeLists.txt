@@ -10,7 +10,7 @@ cdr_cc_test(NAME load_histogram_test SRCS histogram_test.cc DEPS cdr::testing)
 if(TARGET cdr-load)
 cdr_cc_test(NAME load_test
   SRCS load_test.cc fault_test.cc
-  DEPS cdr::api cdr::proto PkgConfig::HTTPLIB cdr::testing
+  DEPS cdr::api cdr::proto cdr_server_test_http cdr::testing
   LABELS capacity)
 target_compile_definitions(load_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"

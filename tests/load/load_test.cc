@@ -21,10 +21,7 @@ namespace {
 // Sum of a server's cdr_requests_total{method="Resolve",...} over codes, from
 // its /metrics; -1 when the scrape fails.
 double ResolveRequestsTotal(const ServerProcess& server) {
-  httplib::Client c("127.0.0.1", server.metrics_port());
-  c.set_connection_timeout(5);
-  c.set_read_timeout(5);
-  auto res = c.Get("/metrics");
+  auto res = server.Http(server.metrics_port())->Get("/metrics");
   if (!res || res->status != 200) return -1;
   double total = 0;
   std::istringstream in(res->body);

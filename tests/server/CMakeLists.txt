@@ -25,6 +25,12 @@ protobuf_generate(TARGET cdr_server_test_proto LANGUAGE grpc
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}/proto
   PROTOC_OUT_DIR ${_gen})
 
+# The tests' HTTP(S) client (libcurl), for every test that includes
+# server_harness.h (tests/load and tests/cli too).
+add_library(cdr_server_test_http STATIC http_client.cc http_client.h)
+target_include_directories(cdr_server_test_http PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(cdr_server_test_http PUBLIC CURL::libcurl)
+
 find_program(CDR_PROMTOOL promtool)
 if(NOT CDR_PROMTOOL)
   set(CDR_PROMTOOL "")
@@ -32,8 +38,8 @@ endif()
 
 cdr_cc_test(NAME server_test
   SRCS grpc_test.cc rest_test.cc robustness_test.cc metrics_test.cc cli_server_test.cc
-       tls_test.cc bad_input_wire_test.cc fault_test.cc
-  DEPS cdr::api cdr::server_options cdr_server_test_proto PkgConfig::HTTPLIB cdr::testing)
+       tls_test.cc bad_input_wire_test.cc fault_test.cc http_limits_test.cc
+  DEPS cdr::api cdr::server_options cdr_server_test_proto cdr_server_test_http cdr::testing)
 target_compile_definitions(server_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
   CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>"

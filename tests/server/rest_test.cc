@@ -1,4 +1,4 @@
-// cdr-server's REST/JSON gateway over real HTTP (httplib::Client).
+// cdr-server's REST/JSON gateway over real HTTP (libcurl).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ TEST(ServerRest, DetectAndResolveEqualInProcessEngineForEveryPaperScenario) {
     SCOPED_TRACE(name);
     const std::string body = ReadFile(ScenarioPath(name));
     auto res = http->Post("/v1/resolve", body, "application/json");
-    ASSERT_TRUE(res) << httplib::to_string(res.error());
+    ASSERT_TRUE(res) << http->error();
     ASSERT_EQ(res->status, 200) << res->body;
     EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
     v1::ResolveResponse got;

@@ -6,6 +6,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/resource.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,11 +22,11 @@
 
 #include <google/protobuf/util/message_differencer.h>
 #include <grpcpp/grpcpp.h>
-#include <httplib.h>
 
 #include "absl/status/statusor.h"
 #include "api/json.h"
 #include "cdr/v1/cdr.grpc.pb.h"
+#include "tests/server/http_client.h"
 
 namespace cdr::server_test {
 
@@ -104,7 +105,8 @@ class ServerProcess {
  public:
   // Starts cdr-server with test defaults (2 workers, no metrics port) and
   // `extra` flags (later flags win). Waits up to 10 s for the port file.
-  explicit ServerProcess(const std::vector<std::string>& extra = {}) {
+  // `max_open_files` > 0: the server's `ulimit -n`.
+  explicit ServerProcess(const std::vector<std::string>& extra = {}, int max_open_files = 0) {
     char tmpl[] = "/tmp/cdr_server_test_XXXXXX";
     if (::mkdtemp(tmpl) == nullptr) std::abort();
     dir_ = tmpl;
@@ -117,6 +119,10 @@ class ServerProcess {
     args.insert(args.end(), extra.begin(), extra.end());
     pid_ = ::fork();
     if (pid_ == 0) {
+      if (max_open_files > 0) {
+        const rlimit r{static_cast<rlim_t>(max_open_files), static_cast<rlim_t>(max_open_files)};
+        ::setrlimit(RLIMIT_NOFILE, &r);
+      }
       const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(fd, 1);
       ::dup2(fd, 2);
@@ -138,6 +144,7 @@ class ServerProcess {
           if (key == "grpc") grpc_port_ = port;
           if (key == "rest") rest_port_ = port;
           if (key == "metrics") metrics_port_ = port;
+          if (key == "health") health_port_ = port;
         }
         if (grpc_port_ > 0) return;
       }
@@ -163,6 +170,7 @@ class ServerProcess {
   int grpc_port() const { return grpc_port_; }
   int rest_port() const { return rest_port_; }
   int metrics_port() const { return metrics_port_; }
+  int health_port() const { return health_port_; }
   std::string grpc_address() const { return "127.0.0.1:" + std::to_string(grpc_port_); }
   std::string Log() const { return ReadFile(log_path_); }
 
@@ -173,12 +181,8 @@ class ServerProcess {
     return v1::ConflictResolution::NewStub(Channel());
   }
   // An HTTP client to the REST port (or `port`), with bounded timeouts.
-  std::unique_ptr<httplib::Client> Http(int port = 0) const {
-    auto c = std::make_unique<httplib::Client>("127.0.0.1", port != 0 ? port : rest_port_);
-    c->set_connection_timeout(5);
-    c->set_read_timeout(30);
-    c->set_write_timeout(5);
-    return c;
+  std::unique_ptr<HttpClient> Http(int port = 0) const {
+    return std::make_unique<HttpClient>("127.0.0.1", port != 0 ? port : rest_port_);
   }
 
   void Signal(int sig) const {
@@ -201,7 +205,7 @@ class ServerProcess {
  private:
   std::string dir_, log_path_;
   pid_t pid_ = -1;
-  int grpc_port_ = 0, rest_port_ = 0, metrics_port_ = 0;
+  int grpc_port_ = 0, rest_port_ = 0, metrics_port_ = 0, health_port_ = 0;
 };
 
 // A deadline `ms` from now, for ClientContext::set_deadline.

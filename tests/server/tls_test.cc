@@ -41,18 +41,17 @@ grpc::Status Resolve(const std::shared_ptr<grpc::Channel>& channel, v1::ResolveR
 
 // An HTTPS client to the REST port trusting the test CA, with a client
 // certificate when `client` names one (see TestPki).
-std::unique_ptr<httplib::SSLClient> Https(const ServerProcess& server, const TestPki& pki,
-                                          const std::string& client = "",
-                                          const std::string& trust = "ca") {
-  auto c = client.empty() ? std::make_unique<httplib::SSLClient>("127.0.0.1", server.rest_port())
-                          : std::make_unique<httplib::SSLClient>(
-                                "127.0.0.1", server.rest_port(), pki.Cert(client), pki.Key(client));
-  c->set_ca_cert_path(pki.Cert(trust).c_str());
-  c->enable_server_certificate_verification(true);
-  c->set_connection_timeout(5);
-  c->set_read_timeout(10);
-  c->set_write_timeout(5);
-  return c;
+std::unique_ptr<HttpClient> Https(const ServerProcess& server, const TestPki& pki,
+                                  const std::string& client = "", const std::string& trust = "ca") {
+  HttpClientOptions o;
+  o.https = true;
+  o.ca_file = pki.Cert(trust);
+  if (!client.empty()) {
+    o.cert_file = pki.Cert(client);
+    o.key_file = pki.Key(client);
+  }
+  o.timeout_s = 10;
+  return std::make_unique<HttpClient>("127.0.0.1", server.rest_port(), o);
 }
 
 std::vector<std::string> MutualTlsFlags(const TestPki& pki) {
@@ -87,7 +86,7 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
   // REST over HTTPS with the client certificate.
   auto https = Https(server, pki, "client");
   auto res = https->Post("/v1/resolve", ReadFile(ScenarioPath("h1-1")), "application/json");
-  ASSERT_TRUE(res) << httplib::to_string(res.error()) << "\n" << server.Log();
+  ASSERT_TRUE(res) << https->error() << "\n" << server.Log();
   EXPECT_EQ(res->status, 200) << res->body;
   EXPECT_THAT(res->body, HasSubstr("\"termination\":\"RESOLVED\""));
 
@@ -156,9 +155,9 @@ TEST(ServerTls, TlsWithoutClientCaServesPlainTlsClientsAndRefusesPlaintext) {
   grpc::Status s = Resolve(TlsChannel(server, pki.CertPem("ca")), &resp);
   ASSERT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(resp.termination(), v1::RESOLVED);
-  auto res = Https(server, pki)->Post("/v1/detect", ReadFile(ScenarioPath("h1-1")),
-                                      "application/json");
-  ASSERT_TRUE(res) << httplib::to_string(res.error());
+  auto tls_client = Https(server, pki);
+  auto res = tls_client->Post("/v1/detect", ReadFile(ScenarioPath("h1-1")), "application/json");
+  ASSERT_TRUE(res) << tls_client->error();
   EXPECT_EQ(res->status, 200) << res->body;
 
   // Plaintext is refused; so is a client that does not trust the server's CA.
