@@ -11,7 +11,7 @@ RUN apt-get update \
       cmake ninja-build g++ pkg-config \
       libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler \
       libabsl-dev libeigen3-dev libcli11-dev \
-      libcpp-httplib-dev prometheus-cpp-dev \
+      libboost-dev prometheus-cpp-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -22,13 +22,12 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 
 FROM debian:bookworm-slim AS runtime
 # Runtime libraries only (package per NEEDED soname; the rest come in as
-# their dependencies): gRPC, protobuf, Abseil, prometheus-cpp (+ civetweb),
-# cpp-httplib (+ brotli, OpenSSL), c-ares, RE2, zlib.
+# their dependencies): gRPC, protobuf, Abseil, prometheus-cpp core, OpenSSL,
+# c-ares, RE2, zlib (the HTTP server, Boost.Beast, is header-only).
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 \
-      libprometheus-cpp-core1.0 libprometheus-cpp-pull1.0 libcivetweb1 \
-      libcpp-httplib0.11 libbrotli1 \
+      libprometheus-cpp-core1.0 \
       libc-ares2 libre2-9 libssl3 zlib1g libstdc++6 \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --system --gid 10001 cdr \
@@ -41,14 +40,16 @@ ENV CDR_HOST=0.0.0.0 \
     CDR_GRPC_PORT=50051 \
     CDR_REST_PORT=8080 \
     CDR_METRICS_PORT=9090 \
+    CDR_HEALTH_PORT=8081 \
     CDR_GRACE_PERIOD_S=10
-EXPOSE 50051 8080 9090
+EXPOSE 50051 8080 8081 9090
 USER 10001:10001
 
-# Liveness from bash's /dev/tcp against REST GET /healthz: nothing extra in
-# the image (no curl). Exec form, because /bin/sh (dash) has no /dev/tcp.
+# Liveness from bash's /dev/tcp against GET /healthz on the health port,
+# which stays plaintext when REST and gRPC are TLS-only: nothing extra in the
+# image (no curl). Exec form, because /bin/sh (dash) has no /dev/tcp.
 HEALTHCHECK --interval=10s --timeout=3s --start-period=5s --retries=3 \
-  CMD ["bash", "-c", "exec 3<>/dev/tcp/127.0.0.1/${CDR_REST_PORT:-8080} && printf 'GET /healthz HTTP/1.0\\r\\nHost: localhost\\r\\n\\r\\n' >&3 && head -n1 <&3 | grep -q ' 200 '"]
+  CMD ["bash", "-c", "exec 3<>/dev/tcp/127.0.0.1/${CDR_HEALTH_PORT:-8081} && printf 'GET /healthz HTTP/1.0\\r\\nHost: localhost\\r\\n\\r\\n' >&3 && head -n1 <&3 | grep -q ' 200 '"]
 
 # SIGTERM drains: not ready, new calls UNAVAILABLE, in-flight work gets
 # CDR_GRACE_PERIOD_S, then exit 0. Give `docker stop -t` more than that.

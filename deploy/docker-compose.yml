@@ -22,7 +22,8 @@ services:
     stop_signal: SIGTERM
     stop_grace_period: 15s
     restart: unless-stopped
-    # The image's HEALTHCHECK (REST /healthz over bash /dev/tcp) applies.
+    # The image's HEALTHCHECK (GET /healthz on the plaintext health port
+    # 8081, over bash /dev/tcp) applies, with TLS on or off.
 
   prometheus:
     image: prom/prometheus:v2.53.0

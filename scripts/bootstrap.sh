@@ -9,7 +9,9 @@ cd "$(dirname "$0")/.."
 packages=(cmake ninja-build g++ pkg-config
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  libcpp-httplib-dev prometheus-cpp-dev
+  libboost-dev  # Boost.Beast + Asio, header-only: the HTTP server (server/http_server)
+  prometheus-cpp-dev
+  libcurl4-openssl-dev  # the server tests' HTTP(S) client (tests/server/http_client)
   prometheus  # promtool: the server's metrics test and tests/deploy use it
   python3-yaml  # tests/deploy: YAML well-formedness of deploy/ (/usr/bin/python3)
   python3-grpcio python3-protobuf  # clients/python (/usr/bin/python3)

@@ -56,6 +56,9 @@ spec:
             - name: http
               containerPort: 8080
               protocol: TCP
+            - name: health
+              containerPort: 8081
+              protocol: TCP
             - name: metrics
               containerPort: 9090
               protocol: TCP
@@ -68,6 +71,10 @@ spec:
               value: "8080"
             - name: CDR_METRICS_PORT
               value: "9090"
+            # Plaintext GET /healthz /readyz only, for the probes below: they
+            # work whether or not gRPC and REST are TLS-only.
+            - name: CDR_HEALTH_PORT
+              value: "8081"
             - name: CDR_GRACE_PERIOD_S
               value: "10"
             # One worker per CPU of the limit (the default, hardware threads,
@@ -86,18 +93,20 @@ spec:
             limits:
               cpu: "2"
               memory: 1Gi
-          # Native gRPC probes (Kubernetes >= 1.24) on grpc.health.v1.Health,
-          # overall status (service ""). On SIGTERM the server reports
-          # NOT_SERVING, so the pod leaves the Service endpoints at once.
+          # HTTP probes on the plaintext health port (native gRPC probes
+          # cannot speak TLS). On SIGTERM /readyz answers 503, so the pod
+          # leaves the Service endpoints at once; /healthz stays 200.
           readinessProbe:
-            grpc:
-              port: 50051
+            httpGet:
+              path: /readyz
+              port: health
             periodSeconds: 5
             timeoutSeconds: 2
             failureThreshold: 2
           livenessProbe:
-            grpc:
-              port: 50051
+            httpGet:
+              path: /healthz
+              port: health
             initialDelaySeconds: 5
             periodSeconds: 10
             timeoutSeconds: 3

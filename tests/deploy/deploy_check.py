@@ -9,7 +9,8 @@
   deploy_check.py scrape SRC SERVER        start SERVER, one REST resolve, scrape
                                            /metrics: every metric the dashboard and
                                            the alert rules query exists; the
-                                           Dockerfile HEALTHCHECK passes against it
+                                           Dockerfile HEALTHCHECK passes against
+                                           its health port
 
 Run with /usr/bin/python3 (Debian's, which has python3-yaml).
 """
@@ -121,12 +122,15 @@ def check_yaml(src):
         if tgps <= grace + pre_stop:
             fail(f"terminationGracePeriodSeconds {tgps} leaves no margin over preStop {pre_stop} + grace {grace}")
         ports = {p["name"]: p["containerPort"] for p in c["ports"]}
-        for probe in ("readinessProbe", "livenessProbe"):
-            g = c.get(probe, {}).get("grpc")
+        # HTTP probes on the plaintext health port (gRPC probes cannot speak TLS).
+        if str(ports.get("health")) != env.get("CDR_HEALTH_PORT"):
+            fail(f"Deployment: container port health {ports.get('health')} is not CDR_HEALTH_PORT")
+        for probe, path in (("readinessProbe", "/readyz"), ("livenessProbe", "/healthz")):
+            g = c.get(probe, {}).get("httpGet")
             if not g:
-                fail(f"Deployment: {probe} is not a grpc probe")
-            elif g["port"] != ports.get("grpc"):
-                fail(f"Deployment: {probe} port {g['port']} is not the grpc port")
+                fail(f"Deployment: {probe} is not an httpGet probe")
+            elif g.get("port") not in ("health", ports.get("health")) or g.get("path") != path:
+                fail(f"Deployment: {probe} is not GET {path} on the health port: {g}")
         for r in ("requests", "limits"):
             if not c.get("resources", {}).get(r, {}).get("cpu"):
                 fail(f"Deployment: no resources.{r}.cpu (the HPA needs requests)")
@@ -227,7 +231,7 @@ def soname_packages(sonames):
 BASE_IMAGE_PACKAGES = {"libc6", "libgcc-s1"}
 # Packages only the tests (or the Python client, which the image does not ship) need.
 TEST_ONLY = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "prometheus", "python3-yaml",
-             "python3-grpcio", "python3-protobuf", "openssl"}
+             "python3-grpcio", "python3-protobuf", "openssl", "libcurl4-openssl-dev"}
 
 
 def check_dockerfile(src, binaries):
@@ -275,8 +279,10 @@ def check_dockerfile(src, binaries):
     if not any(c.startswith(("10001", "cdr")) for c in words.get("USER", [])):
         fail("runtime stage: no non-root USER")
     exposed = set(" ".join(words.get("EXPOSE", [])).split())
-    if exposed != {"50051", "8080", "9090"}:
-        fail(f"runtime stage EXPOSE {sorted(exposed)}, want 50051 8080 9090")
+    if exposed != {"50051", "8080", "8081", "9090"}:
+        fail(f"runtime stage EXPOSE {sorted(exposed)}, want 50051 8080 8081 9090")
+    if not any(re.search(r"CDR_HEALTH_PORT=8081", e) for e in words.get("ENV", [])):
+        fail("runtime stage: no ENV CDR_HEALTH_PORT=8081 (the HEALTHCHECK's port)")
     if not any(re.search(r"CDR_HOST=0\.0\.0\.0", e) for e in words.get("ENV", [])):
         fail("runtime stage: no ENV CDR_HOST=0.0.0.0")
     if words.get("STOPSIGNAL") != ["SIGTERM"]:
@@ -318,7 +324,7 @@ def check_scrape(src, server):
     port_file = os.path.join(tmp, "ports")
     log = open(os.path.join(tmp, "log"), "w+")
     proc = subprocess.Popen([server, "--grpc-port", "0", "--rest-port", "0", "--metrics-port", "0",
-                             "--workers", "1", "--port-file", port_file],
+                             "--health-port", "0", "--workers", "1", "--port-file", port_file],
                             stdout=log, stderr=subprocess.STDOUT)
     try:
         deadline = time.time() + 10
@@ -328,14 +334,14 @@ def check_scrape(src, server):
                 with open(port_file) as f:
                     text = f.read()
                 ports = dict(line.split("=", 1) for line in text.splitlines() if "=" in line)
-                if {"grpc", "rest", "metrics"} <= ports.keys() and text.endswith("\n"):
+                if {"grpc", "rest", "metrics", "health"} <= ports.keys() and text.endswith("\n"):
                     break
             time.sleep(0.02)
-        if not {"grpc", "rest", "metrics"} <= ports.keys():
+        if not {"grpc", "rest", "metrics", "health"} <= ports.keys():
             log.seek(0)
             fail("cdr-server wrote no complete port file: " + log.read())
             done("scrape")
-        rest, metrics = int(ports["rest"]), int(ports["metrics"])
+        rest, metrics, health = int(ports["rest"]), int(ports["metrics"]), int(ports["health"])
 
         with open(os.path.join(src, "clients/scenarios/paper/h1-2.json"), "rb") as f:
             body = f.read()
@@ -369,7 +375,7 @@ def check_scrape(src, server):
         if not cmd:
             fail("Dockerfile has no exec-form HEALTHCHECK CMD")
         else:
-            env = dict(os.environ, CDR_REST_PORT=str(rest))
+            env = dict(os.environ, CDR_HEALTH_PORT=str(health))
             r = subprocess.run(cmd, env=env, timeout=5, capture_output=True, text=True)
             if r.returncode != 0:
                 fail(f"HEALTHCHECK fails against a live server: rc {r.returncode} {r.stderr}")
@@ -379,7 +385,7 @@ def check_scrape(src, server):
         proc.kill()
         proc.wait()
     if cmd:
-        r = subprocess.run(cmd, env=dict(os.environ, CDR_REST_PORT=str(rest)), timeout=5,
+        r = subprocess.run(cmd, env=dict(os.environ, CDR_HEALTH_PORT=str(health)), timeout=5,
                            capture_output=True, text=True)
         if r.returncode == 0:
             fail("HEALTHCHECK passes with the server gone")
