@@ -565,7 +565,7 @@ int HttpServer::calls_in_progress() const { return impl_->answering.load(); }
 absl::StatusOr<int> HttpServer::Start() {
   Impl& m = *impl_;
   const HttpServerOptions& o = m.options;
-  const std::string where = JoinHostPort(o.host, o.port);
+  const std::string where = HostPort(o.host, o.port);
   if (o.tls.enabled()) {
     m.tls.emplace(ssl::context::tls_server);
     m.tls->set_options(ssl::context::default_workarounds | ssl::context::no_sslv2 |
@@ -586,7 +586,10 @@ absl::StatusOr<int> HttpServer::Start() {
   }
   error_code ec;
   tcp::resolver resolver(m.ioc);
-  const auto results = resolver.resolve(UnbracketHost(o.host), std::to_string(o.port),
+  std::string host = o.host;
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    host = host.substr(1, host.size() - 2);
+  const auto results = resolver.resolve(host, std::to_string(o.port),
                                         tcp::resolver::passive | tcp::resolver::numeric_service,
                                         ec);
   if (ec || results.empty())

@@ -87,15 +87,18 @@ struct HttpResponse {
 // One request being answered.
 class HttpCall {
  public:
-  explicit HttpCall(HttpRequest request) : request(std::move(request)) {}
+  explicit HttpCall(HttpRequest request)
+      : request(std::move(request)), gone_(std::make_shared<std::atomic<bool>>(false)) {}
   HttpRequest request;
   // True once the client closed (or reset) its connection: the answer can
   // go nowhere. Thread-safe.
-  bool client_gone() const { return gone_.load(); }
-  void set_client_gone() { gone_.store(true); }
+  bool client_gone() const { return gone_->load(); }
+  void set_client_gone() { gone_->store(true); }
+  // The same flag, for an API that takes a shared cancel flag.
+  const std::shared_ptr<std::atomic<bool>>& gone_flag() const { return gone_; }
 
  private:
-  std::atomic<bool> gone_{false};
+  std::shared_ptr<std::atomic<bool>> gone_;
 };
 
 // Sends the answer to one call. Call it exactly once, from any thread, before

@@ -104,7 +104,7 @@ int Run(int argc, char** argv) {
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int grpc_port = 0;
-  builder.AddListeningPort(JoinHostPort(o.grpc.host, o.grpc.port),
+  builder.AddListeningPort(HostPort(o.grpc.host, o.grpc.port),
                            GrpcServerCredentials(*tls), &grpc_port);
   // gRPC itself refuses (RESOURCE_EXHAUSTED) only beyond twice the cap, so that
   // a message over the cap gets the dispatcher's INVALID_ARGUMENT naming it.
@@ -139,7 +139,7 @@ int Run(int argc, char** argv) {
     }
     rest_port = *port;
     Say(std::string("REST (POST /v1/detect /v1/resolve, GET /healthz /readyz) listening on ") +
-        (o.tls.enabled() ? "https://" : "http://") + JoinHostPort(o.rest.host, rest_port) + " (" +
+        (o.tls.enabled() ? "https://" : "http://") + HostPort(o.rest.host, rest_port) + " (" +
         security + ", at most " + std::to_string(rest_options.max_connections) + " connections)");
   }
 
@@ -158,7 +158,7 @@ int Run(int argc, char** argv) {
     }
     health_port = *port;
     Say("health (GET /healthz /readyz) listening on http://" +
-        JoinHostPort(o.health.host, health_port) + " (plaintext)");
+        HostPort(o.health.host, health_port) + " (plaintext)");
   }
 
   int metrics_port = -1;
@@ -170,7 +170,7 @@ int Run(int argc, char** argv) {
       return 1;
     }
     metrics_port = *port;
-    Say("metrics listening on http://" + JoinHostPort(o.metrics.host, metrics_port) +
+    Say("metrics listening on http://" + HostPort(o.metrics.host, metrics_port) +
         "/metrics (plaintext)");
   }
   Say("ready: " + std::to_string(pool.workers()) + " workers, queue capacity " +

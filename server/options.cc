@@ -39,6 +39,13 @@ bool SetSeconds(const std::string& v, absl::Duration& out) {
   return true;
 }
 
+// A bind address: "::1" and "[::1]" both give "::1".
+std::string UnbracketHost(const std::string& host) {
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    return host.substr(1, host.size() - 2);
+  return host;
+}
+
 std::string Str(int x) { return std::to_string(x); }
 std::string Str(uint64_t x) { return std::to_string(x); }
 std::string Str(absl::Duration d) {
@@ -255,16 +262,9 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {
   return parsed;
 }
 
-std::string UnbracketHost(const std::string& host) {
-  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
-    return host.substr(1, host.size() - 2);
-  return host;
-}
-
-std::string JoinHostPort(const std::string& host, int port) {
-  const std::string h = UnbracketHost(host);
-  const bool v6 = h.find(':') != std::string::npos;
-  return (v6 ? "[" + h + "]" : h) + ":" + std::to_string(port);
+std::string HostPort(const std::string& host, int port) {
+  const bool v6 = host.find(':') != std::string::npos;
+  return (v6 ? "[" + host + "]" : host) + ":" + std::to_string(port);
 }
 
 std::string HelpText() {

@@ -116,11 +116,9 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv);
 // Every flag with its environment variable, default and meaning.
 std::string HelpText();
 
-// "host:port", an IPv6 address in brackets ("[::1]:8080") whether or not
-// `host` came bracketed: the form gRPC, civetweb and messages want.
-std::string JoinHostPort(const std::string& host, int port);
-// "::1" for "[::1]"; anything else unchanged (the form resolvers want).
-std::string UnbracketHost(const std::string& host);
+// "host:port", with the host in brackets when it is an IPv6 address
+// ("[::1]:50051"). Hosts are kept without brackets ("--host [::1]" = "::1").
+std::string HostPort(const std::string& host, int port);
 
 }  // namespace cdr::server
 

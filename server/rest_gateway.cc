@@ -246,6 +246,7 @@ RestGateway::~RestGateway() { Stop(); }
 absl::StatusOr<int> RestGateway::Start() { return http_->Start(); }
 
 void RestGateway::Stop() {
+  stopping_.store(true);
   runner_->Stop();
   // The answers of the last calls are on their way out: let them go.
   for (int i = 0; i < 1000 && http_->calls_in_progress() > 0; ++i)
@@ -311,7 +312,7 @@ void RestGateway::Handle(std::shared_ptr<HttpCall> call, HttpResponder respond) 
   CallContext ctx;
   ctx.peer = req.peer;
   ctx.request_id = request_id;
-  ctx.is_cancelled = [call] { return call->client_gone(); };
+  ctx.is_cancelled = [this, call] { return call->client_gone() || stopping_.load(); };
   std::optional<std::string> timeout = req.Query("timeout");
   if (!timeout && req.Header("Timeout") != nullptr) timeout = *req.Header("Timeout");
   if (timeout && !timeout->empty()) {

@@ -22,6 +22,7 @@
 #ifndef CDR_SERVER_REST_GATEWAY_H_
 #define CDR_SERVER_REST_GATEWAY_H_
 
+#include <atomic>
 #include <functional>
 #include <memory>
 #include <string>
@@ -57,8 +58,9 @@ class RestGateway {
   // bound; kInvalidArgument when the TLS material cannot be used.
   absl::StatusOr<int> Start();
 
-  // Waits for the calls in flight to be answered, then closes every
-  // connection. Idempotent.
+  // Cancels the calls in flight (they answer 499 within milliseconds, their
+  // engine work stops on the cancel flag), lets the answers go out, then
+  // closes every connection. Idempotent.
   void Stop();
 
  private:
@@ -73,6 +75,7 @@ class RestGateway {
   std::function<bool()> ready_;
   LogSink log_;
   Routes routes_;
+  std::atomic<bool> stopping_{false};
   std::unique_ptr<BlockingRunner> runner_;
   std::unique_ptr<HttpServer> http_;
 };

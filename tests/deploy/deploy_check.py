@@ -23,6 +23,7 @@ import subprocess
 import sys
 import tempfile
 import time
+import urllib.error
 import urllib.request
 
 import yaml
@@ -350,6 +351,13 @@ def check_scrape(src, server):
         with urllib.request.urlopen(req, timeout=15) as r:
             answer = json.load(r)
         print(f"  resolve: termination {answer.get('termination')}")
+        # One refusal (404), so that cdr_http_refusals_total has a series.
+        try:
+            urllib.request.urlopen(f"http://127.0.0.1:{rest}/nowhere", timeout=5)
+            fail("GET /nowhere was not refused")
+        except urllib.error.HTTPError as e:
+            if e.code != 404:
+                fail(f"GET /nowhere: {e.code}, want 404")
         with urllib.request.urlopen(f"http://127.0.0.1:{metrics}/metrics", timeout=5) as r:
             scrape = r.read().decode()
 

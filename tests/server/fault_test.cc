@@ -64,7 +64,7 @@ TEST(ServerFault, SilentConnectionsDoNotStopOthersAndRestClosesThemAfterTheIdleT
     grpc_silent.push_back(std::make_unique<SilentConnection>(server.grpc_port()));
     ASSERT_TRUE(grpc_silent.back()->connected());
   }
-  for (int i = 0; i < 3; ++i) {  // fewer than the REST I/O threads
+  for (int i = 0; i < 3; ++i) {
     rest_silent.push_back(std::make_unique<SilentConnection>(server.rest_port()));
     ASSERT_TRUE(rest_silent.back()->connected());
   }
@@ -75,10 +75,10 @@ TEST(ServerFault, SilentConnectionsDoNotStopOthersAndRestClosesThemAfterTheIdleT
   for (auto& c : rest_silent) EXPECT_TRUE(c->ClosedByServerWithin(5'000));
   EXPECT_TRUE(CheapResolveOk(server));
 
-  // As many silent connections as REST I/O threads: a new REST client waits
-  // for the idle timeout to free a thread, then is served.
+  // More silent connections than REST event-loop threads: they hold no
+  // thread, a new REST client is served.
   rest_silent.clear();
-  for (int i = 0; i < 4; ++i) rest_silent.push_back(std::make_unique<SilentConnection>(server.rest_port()));
+  for (int i = 0; i < 8; ++i) rest_silent.push_back(std::make_unique<SilentConnection>(server.rest_port()));
   EXPECT_TRUE(CheapResolveOk(server)) << "gRPC is not held up by REST's threads";
   EXPECT_EQ(RestDetectStatus(server), 200);
   for (auto& c : rest_silent) EXPECT_TRUE(c->ClosedByServerWithin(5'000));

@@ -289,6 +289,26 @@ TEST(ServerHttpLimits, ThreePipelinedRequestsGetThreeAnswersInOrder) {
   EXPECT_THAT(got.substr(b, d - b), HasSubstr("\"currentPlan\""));
 }
 
+TEST(ServerHttpLimits, ClientClosingItsConnectionCancelsItsCall) {
+  ServerProcess server({"--workers=1", "--queue-capacity=4"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  const std::string hard = api::MessageToJson(VeryHardRequest(), false);  // ~3 s of search
+  {
+    Raw c(server.rest_port());
+    ASSERT_TRUE(c.ok());
+    c.Exchange("POST /v1/resolve HTTP/1.1\r\nHost: t\r\nContent-Type: application/json\r\n"
+               "Content-Length: " + std::to_string(hard.size()) + "\r\n\r\n" + hard,
+               std::chrono::milliseconds(300));
+  }  // closed, unanswered
+  for (int i = 0; i < 200 && server.Log().find("code=CANCELLED") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_THAT(server.Log(), HasSubstr("method=Resolve code=CANCELLED"));
+  // The only worker is free again.
+  auto res = server.Http()->Post("/v1/detect", ReadFile(ScenarioPath("h1-1")), "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200) << res->body;
+}
+
 // Runs cdr-server with `flags` (it must exit at once); its exit code and output.
 std::pair<int, std::string> RunServerExpectingExit(const std::string& flags) {
   const std::string cmd = std::string("timeout -s KILL 10 ") + CDR_SERVER_PATH +
@@ -442,7 +462,7 @@ TEST(ServerHttpLimits, SilentRestConnectionsLeaveFileDescriptorsForGrpc) {
     auto stub = v1::ConflictResolution::NewStub(grpc::CreateCustomChannel(
         server.grpc_address(), grpc::InsecureChannelCredentials(), args));
     grpc::ClientContext ctx;
-    ctx.set_deadline(In(10'000));
+    ctx.set_deadline(In(3'000));  // generous: the call takes milliseconds
     v1::DetectResponse resp;
     return stub->Detect(&ctx, LoadDetect("h1-1"), &resp);
   };

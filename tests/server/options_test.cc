@@ -53,6 +53,44 @@ TEST(ServerFlags, ErrorsNameTheFlagOrVariable) {
   ::unsetenv("CDR_QUEUE_CAPACITY");
 }
 
+TEST(ServerFlags, RestLimitsAndHealthPortHaveDefaultsAndFlags) {
+  const char* none[] = {"cdr-server"};
+  auto d = ParseFlags(1, none);
+  ASSERT_TRUE(d.ok());
+  EXPECT_EQ(d->options.rest.max_connections, 256);
+  EXPECT_EQ(d->options.rest.max_header_bytes, 16384);
+  EXPECT_EQ(d->options.rest.max_header_count, 100);
+  EXPECT_EQ(d->options.rest.request_timeout_s, 10);
+  EXPECT_EQ(d->options.health.port, -1);
+  const char* argv[] = {"cdr-server", "--health-host=0.0.0.0", "--host=::1",
+                        "--rest-max-connections=9", "--rest-max-header-bytes=2048",
+                        "--rest-max-headers=20", "--rest-request-timeout-s=3",
+                        "--health-port=8081"};
+  auto f = ParseFlags(8, argv);
+  ASSERT_TRUE(f.ok()) << f.status();
+  EXPECT_EQ(f->options.rest.max_connections, 9);
+  EXPECT_EQ(f->options.rest.max_header_bytes, 2048);
+  EXPECT_EQ(f->options.rest.max_header_count, 20);
+  EXPECT_EQ(f->options.rest.request_timeout_s, 3);
+  EXPECT_EQ(f->options.health.port, 8081);
+  EXPECT_EQ(f->options.health.host, "0.0.0.0") << "--health-host wins over a later --host";
+  EXPECT_EQ(f->options.rest.host, "::1");
+  const char* zero[] = {"cdr-server", "--rest-max-connections=0"};
+  EXPECT_THAT(ParseFlags(2, zero), StatusIs(absl::StatusCode::kInvalidArgument,
+                                            HasSubstr("--rest-max-connections")));
+}
+
+TEST(ServerFlags, Ipv6HostsWithOrWithoutBrackets) {
+  const char* argv[] = {"cdr-server", "--host=[::1]"};
+  auto f = ParseFlags(2, argv);
+  ASSERT_TRUE(f.ok());
+  EXPECT_EQ(f->options.grpc.host, "::1");
+  EXPECT_EQ(f->options.metrics.host, "::1");
+  EXPECT_EQ(HostPort("::1", 50051), "[::1]:50051");
+  EXPECT_EQ(HostPort("127.0.0.1", 8080), "127.0.0.1:8080");
+  EXPECT_EQ(HostPort("localhost", 1), "localhost:1");
+}
+
 TEST(ServerFlags, HelpListsEveryFlagWithItsVariableAndDefault) {
   const char* argv[] = {"cdr-server", "--help"};
   auto f = ParseFlags(2, argv);
@@ -64,6 +102,10 @@ TEST(ServerFlags, HelpListsEveryFlagWithItsVariableAndDefault) {
                         "--queue-capacity (CDR_QUEUE_CAPACITY)", "--grace-period-s",
                         "--max-intruders", "--max-horizon-steps", "--max-modes",
                         "--max-samples", "--max-search-depth", "--max-message-bytes",
+                        "--rest-max-connections (CDR_REST_MAX_CONNECTIONS)",
+                        "--rest-max-header-bytes", "--rest-max-headers",
+                        "--rest-request-timeout-s", "--health-port (CDR_HEALTH_PORT)",
+                        "--health-host (CDR_HEALTH_HOST)",
                         "default: 127.0.0.1", "default: 50051"})
     EXPECT_THAT(help, HasSubstr(s));
 }
