@@ -229,7 +229,12 @@ class Session : public std::enable_shared_from_this<Session<Stream>> {
   }
 
  private:
-  enum class Phase { kHandshake, kIdle, kReading, kCalling, kWriting, kAfterWrite, kLinger, kClosed };
+  // kIdle: no request begun (idle timeout); kReading: one begun (request
+  // timeout); kCalling: the handler has it (no timeout, the peer watched);
+  // kWriting: its answer going out; kAfterWrite: waiting for the watch read.
+  enum class Phase {
+    kHandshake, kIdle, kReading, kCalling, kWriting, kAfterWrite, kLinger, kClosed
+  };
 
   tcp::socket& Socket() { return beast::get_lowest_layer(stream_); }
   const HttpLimits& limits() const { return impl_->options.limits; }

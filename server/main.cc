@@ -175,7 +175,8 @@ int Run(int argc, char** argv) {
   }
   Say("ready: " + std::to_string(pool.workers()) + " workers, queue capacity " +
       std::to_string(pool.queue_capacity()) + ", version " + CDR_VERSION);
-  if (!o.port_file.empty() && !WritePortFile(o.port_file, grpc_port, rest_port, metrics_port, health_port)) {
+  if (!o.port_file.empty() &&
+      !WritePortFile(o.port_file, grpc_port, rest_port, metrics_port, health_port)) {
     Say("cannot write --port-file " + o.port_file);
     grpc_server->Shutdown();
     return 1;

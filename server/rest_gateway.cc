@@ -329,15 +329,18 @@ void RestGateway::Handle(std::shared_ptr<HttpCall> call, HttpResponder respond) 
       respond(out.ok() ? Json(200, api::MessageToJson(*out, false), request_id)
                        : Error(out.status(), request_id));
     };
+    auto bad_json = [&](const absl::Status& s) {
+      respond(Refuse(400, s, method, "bad_json", ctx.peer, request_id));
+    };
     try {
       const std::string& body = call->request.body;
       if (resolve) {
         absl::StatusOr<v1::ResolveRequest> r = api::ParseResolveRequestJson(body);
-        if (!r.ok()) return respond(Refuse(400, r.status(), method, "bad_json", ctx.peer, request_id));
+        if (!r.ok()) return bad_json(r.status());
         answer(dispatcher_->Resolve(*r, ctx));
       } else {
         absl::StatusOr<v1::DetectRequest> r = api::ParseDetectRequestJson(body);
-        if (!r.ok()) return respond(Refuse(400, r.status(), method, "bad_json", ctx.peer, request_id));
+        if (!r.ok()) return bad_json(r.status());
         answer(dispatcher_->Detect(*r, ctx));
       }
     } catch (const std::exception& e) {
