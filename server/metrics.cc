@@ -1,12 +1,12 @@
 #include "server/metrics.h"
 
-#include <exception>
-
 #include <prometheus/counter.h>
-#include <prometheus/exposer.h>
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
 #include <prometheus/registry.h>
+#include <prometheus/text_serializer.h>
+
+#include "server/http_server.h"
 
 namespace cdr::server {
 namespace {
@@ -37,6 +37,10 @@ Metrics::Metrics(const std::string& version) : registry_(std::make_shared<promet
                       .Name("cdr_resolutions_total")
                       .Help("Resolutions answered, by termination")
                       .Register(r);
+  refusals_ = &prometheus::BuildCounter()
+                   .Name("cdr_http_refusals_total")
+                   .Help("REST requests and connections refused before the dispatcher, by reason")
+                   .Register(r);
   queue_wait_ = &prometheus::BuildHistogram()
                      .Name("cdr_queue_wait_seconds")
                      .Help("Time a request waited for a worker, seconds")
@@ -96,22 +100,50 @@ void Metrics::Record(const RequestRecord& rec) {
   }
 }
 
+void Metrics::RecordRefusal(const std::string& method, const std::string& code,
+                            const std::string& reason) {
+  requests_->Add({{"method", method}, {"code", code}}).Increment();
+  refusals_->Add({{"reason", reason}}).Increment();
+}
+
 void Metrics::SetQueueDepth(double n) { queue_depth_->Set(n); }
 void Metrics::SetInflight(double n) { inflight_->Set(n); }
 void Metrics::SetWorkers(double n) { workers_->Set(n); }
 
 absl::StatusOr<int> Metrics::Serve(const std::string& host, int port) {
-  try {
-    exposer_ = std::make_unique<prometheus::Exposer>(host + ":" + std::to_string(port));
-    exposer_->RegisterCollectable(registry_);
-    const std::vector<int> ports = exposer_->GetListeningPorts();
-    if (ports.empty()) return absl::UnavailableError("metrics: no listening port");
-    return ports.front();
-  } catch (const std::exception& e) {
-    exposer_.reset();
-    return absl::UnavailableError(std::string("metrics: cannot listen on ") + host + ":" +
-                                  std::to_string(port) + ": " + e.what());
-  }
+  HttpServerOptions o;
+  o.name = "metrics";
+  o.host = host;
+  o.port = port;
+  o.threads = 1;
+  o.limits.max_connections = 32;
+  o.limits.max_header_bytes = 8 << 10;
+  o.limits.max_header_count = 64;
+  o.limits.max_body_bytes = 1024;
+  std::shared_ptr<prometheus::Registry> registry = registry_;
+  auto text = [](int status, std::string body) {
+    HttpResponse r;
+    r.status = status;
+    r.content_type = "text/plain; version=0.0.4; charset=utf-8";
+    r.body = std::move(body);
+    return r;
+  };
+  http_ = std::make_unique<HttpServer>(
+      o,
+      [registry, text](std::shared_ptr<HttpCall> call, HttpResponder respond) {
+        const HttpRequest& req = call->request;
+        if (req.path != "/metrics") return respond(text(404, "only GET /metrics here\n"));
+        if (req.method != "GET" && req.method != "HEAD") {
+          HttpResponse r = text(405, "use GET /metrics\n");
+          r.headers.emplace_back("Allow", "GET, HEAD");
+          return respond(std::move(r));
+        }
+        respond(text(200, prometheus::TextSerializer().Serialize(registry->Collect())));
+      },
+      [text](const HttpRefusal& r) { return text(r.status, r.detail + "\n"); });
+  absl::StatusOr<int> bound = http_->Start();
+  if (!bound.ok()) http_.reset();
+  return bound;
 }
 
 }  // namespace cdr::server
