@@ -1,15 +1,30 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages cdr builds with (as root, or with sudo),
-# configures and builds into ./build. Safe to run again.
-# Usage: scripts/bootstrap.sh [CMAKE_ARG...]   (extra configure arguments,
-# e.g. -DCDR_TEST_COMPILE_OPTIONS=-O1 as .ci/run passes; they stay cached)
+# configures ./build and builds the named targets: by default only cdr-cli, what
+# the README's first command runs (scripts/test.sh builds everything). Safe to
+# run again.
+# Usage: scripts/bootstrap.sh [-DNAME=VALUE...] [TARGET...|all]
+#   -D...   extra configure arguments, e.g. -DCDR_TEST_COMPILE_OPTIONS=-O1 as
+#           .ci/run passes (they stay cached)
+#   TARGET  what to build (default cdr-cli); "all" builds every target
 set -euo pipefail
 cd "$(dirname "$0")/.."
+cmake_args=()
+targets=()
+for a in "$@"; do
+  case "$a" in
+    -*) cmake_args+=("$a") ;;
+    *) targets+=("$a") ;;
+  esac
+done
+[ ${#targets[@]} -gt 0 ] || targets=(cdr-cli)
 
 packages=(cmake ninja-build g++ pkg-config
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
   libabsl-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
-  libcpp-httplib-dev prometheus-cpp-dev
+  libboost-dev  # Boost.Beast + Asio, header-only: the HTTP server (server/http_server)
+  prometheus-cpp-dev
+  libcurl4-openssl-dev  # the server tests' HTTP(S) client (tests/server/http_client)
   prometheus  # promtool: the server's metrics test and tests/deploy use it
   python3-yaml  # tests/deploy: YAML well-formedness of deploy/ (/usr/bin/python3)
   python3-grpcio python3-protobuf  # clients/python (/usr/bin/python3)
@@ -27,5 +42,5 @@ fi
 
 launcher=()
 command -v ccache >/dev/null && launcher=(-DCMAKE_CXX_COMPILER_LAUNCHER=ccache)
-cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "$@"
-cmake --build build -j"$(nproc)"
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "${launcher[@]}" "${cmake_args[@]}"
+cmake --build build -j"$(nproc)" --target "${targets[@]}"

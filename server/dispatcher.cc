@@ -7,6 +7,7 @@
 #include <mutex>
 #include <new>
 #include <optional>
+#include <random>
 #include <thread>
 
 #include "absl/strings/str_format.h"
@@ -28,11 +29,12 @@ void Describe(const v1::DetectResponse& r, RequestRecord* rec) {
   rec->conflict = r.current_plan().conflict();
 }
 
-// Which limit stopped a LIMIT_REACHED search ("" otherwise).
-std::string SearchStop(const v1::ResolveResponse& r) {
-  return r.termination() == v1::LIMIT_REACHED ? r.diagnostics().stop_reason() : "";
+// Which limit stopped a LIMIT_REACHED search (STOP_REASON_NONE otherwise).
+v1::StopReason SearchStop(const v1::ResolveResponse& r) {
+  return r.termination() == v1::TERMINATION_LIMIT_REACHED ? r.diagnostics().stop_reason()
+                                                          : v1::STOP_REASON_NONE;
 }
-std::string SearchStop(const v1::DetectResponse&) { return ""; }
+v1::StopReason SearchStop(const v1::DetectResponse&) { return v1::STOP_REASON_NONE; }
 
 template <typename Request>
 absl::Status CheckCaps(const Request& request, const LimitOptions& limits) {
@@ -63,15 +65,17 @@ absl::Time EngineDeadline(absl::Time start, absl::Time deadline) {
 LogSink StderrLogSink() {
   static std::mutex mu;
   return [](const std::string& line) {
+    const std::string stamp =
+        absl::FormatTime("%Y-%m-%dT%H:%M:%E3SZ", absl::Now(), absl::UTCTimeZone());
     std::lock_guard<std::mutex> lock(mu);
-    std::fprintf(stderr, "%s\n", line.c_str());
+    std::fprintf(stderr, "%s %s\n", stamp.c_str(), line.c_str());
     std::fflush(stderr);
   };
 }
 
 // One admitted (or refused) call.
 struct Dispatcher::Call {
-  std::string method, peer;
+  std::string method, peer, request_id;
   absl::Time start, deadline;  // deadline: the caller's, or the default
   std::shared_ptr<std::atomic<bool>> cancelled;
   std::atomic<bool> shutdown{false};  // cancelled by CancelAll
@@ -97,6 +101,30 @@ struct Dispatcher::Call {
     return absl::DeadlineExceededError("deadline: no time left to answer (" + what + ")");
   }
 };
+
+std::string NewRequestId() {
+  static const uint32_t prefix = std::random_device{}();
+  static std::atomic<uint64_t> next{1};
+  return absl::StrFormat("%08x-%d", prefix, next.fetch_add(1));
+}
+
+std::string RequestLogLine(const RequestRecord& rec, const CallContext& ctx,
+                           const absl::Status& status, const std::string& refused) {
+  std::string error;  // one line: quotes and line breaks escaped
+  for (char c : status.message()) {
+    if (c == '"' || c == '\\') error += '\\';
+    if (c == '\n') error += "\\n";
+    else error += c;
+  }
+  return absl::StrFormat(
+      "cdr-server: request method=%s code=%s latency_ms=%.3f queue_ms=%.3f termination=%s "
+      "search_depth=%d pc_checks=%d cost_mib=%.1f peer=%s request_id=%s%s%s",
+      rec.method, rec.code, absl::ToDoubleMilliseconds(rec.latency),
+      absl::ToDoubleMilliseconds(rec.queue_wait), rec.termination.empty() ? "-" : rec.termination,
+      rec.search_depth, rec.pc_checks, Mib(rec.cost_bytes), ctx.peer.empty() ? "-" : ctx.peer,
+      ctx.request_id.empty() ? "-" : ctx.request_id, refused.empty() ? "" : " refused=" + refused,
+      status.ok() ? "" : " error=\"" + error + "\"");
+}
 
 Dispatcher::Dispatcher(WorkerPool* pool, Metrics* metrics, const LimitOptions& limits, LogSink log)
     : pool_(pool),
@@ -155,6 +183,7 @@ void Dispatcher::Finish(const Call& call, const absl::Status& status, RequestRec
   rec->ran = call.ran;
   rec->queue_wait = call.queue_wait;
   rec->latency = now - call.start;
+  rec->cost_bytes = call.cost_bytes;
   metrics_->Record(*rec);
   if (!log_) return;
   if (!call.ran && (status.code() == absl::StatusCode::kResourceExhausted ||
@@ -179,14 +208,10 @@ void Dispatcher::Finish(const Call& call, const absl::Status& status, RequestRec
     }
     if (!summary.empty()) log_(summary);
   }
-  log_(absl::StrFormat(
-      "cdr-server: request method=%s code=%s latency_ms=%.3f queue_ms=%.3f termination=%s "
-      "search_depth=%d pc_checks=%d cost_mib=%.1f peer=%s%s",
-      call.method, rec->code, absl::ToDoubleMilliseconds(rec->latency),
-      absl::ToDoubleMilliseconds(rec->queue_wait),
-      rec->termination.empty() ? "-" : rec->termination, rec->search_depth, rec->pc_checks,
-      Mib(call.cost_bytes), call.peer.empty() ? "-" : call.peer,
-      status.ok() ? "" : " error=\"" + std::string(status.message()) + "\""));
+  CallContext logged;
+  logged.peer = call.peer;
+  logged.request_id = call.request_id.empty() ? NewRequestId() : call.request_id;
+  log_(RequestLogLine(*rec, logged, status));
 }
 
 template <typename Response, typename Request, typename Convert, typename Run>
@@ -195,6 +220,7 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
   auto call = std::make_shared<Call>();
   call->method = method;
   call->peer = ctx.peer;
+  call->request_id = ctx.request_id;
   call->start = absl::Now();
   call->cancelled = ctx.cancelled ? ctx.cancelled : std::make_shared<std::atomic<bool>>(false);
   call->deadline = ctx.deadline;
@@ -266,9 +292,9 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
                           r.status().code() == absl::StatusCode::kDeadlineExceeded)) {
             r = call->StopError(std::string(r.status().message()));
           } else if (r.ok()) {
-            const std::string stop = SearchStop(*r);
-            if (stop == "CANCELLED") r = call->StopError("search stopped");
-            else if (stop == "DEADLINE" && absl::Now() >= call->deadline)
+            const v1::StopReason stop = SearchStop(*r);
+            if (stop == v1::STOP_REASON_CANCELLED) r = call->StopError("search stopped");
+            else if (stop == v1::STOP_REASON_DEADLINE && absl::Now() >= call->deadline)
               r = absl::DeadlineExceededError("deadline exceeded; the answer was not ready in time");
           }
         }

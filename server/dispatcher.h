@@ -46,6 +46,8 @@ struct CallContext {
   // the call's deadline fires (may be null: the dispatcher makes one).
   std::shared_ptr<std::atomic<bool>> cancelled;
   std::string peer;  // for the log line
+  // For the log line; empty = the dispatcher makes one (NewRequestId()).
+  std::string request_id;
 };
 
 // The engine's deadline for a call with `deadline` received at `start`: a
@@ -55,7 +57,22 @@ absl::Time EngineDeadline(absl::Time start, absl::Time deadline);
 
 // Writes one line (no trailing newline) somewhere; must be thread-safe.
 using LogSink = std::function<void(const std::string&)>;
+// Standard error, each line prefixed with its RFC 3339 UTC time
+// ("2025-01-31T12:00:00.123Z ").
 LogSink StderrLogSink();
+
+// A request id unique in this process and unlikely to repeat across
+// restarts: 8 hex digits fixed at startup, '-', a counter ("3f2a9c01-42").
+std::string NewRequestId();
+
+// The one log line of a request, for every transport:
+//   cdr-server: request method=M code=C latency_ms=.. queue_ms=.. termination=T
+//   search_depth=.. pc_checks=.. cost_mib=.. peer=P request_id=ID [refused=R] [error="..."]
+// cost_mib is the admission's memory estimate (0.0 for a call refused before it).
+// `refused` names why a request was refused before the dispatcher (e.g.
+// "body_too_large"); empty for a dispatched one.
+std::string RequestLogLine(const RequestRecord& rec, const CallContext& ctx,
+                           const absl::Status& status, const std::string& refused = "");
 
 class Dispatcher {
  public:

@@ -201,15 +201,18 @@ class GrpcService::StreamCall {
   }
   void Run() {
     state_ = kRunning;
-    v1::ResolveRequest parsed;
+    v1::ResolveStreamRequest parsed;
     if (absl::Status s = Parse(&request_, &parsed); !s.ok()) {
       service_->dispatcher_->RecordRefusal("ResolveStream", s, ctx_call_.peer);
       return Finish(ToGrpcStatus(s));
     }
     service_->dispatcher_->ResolveAsync(
-        parsed, ctx_call_, "ResolveStream", [this](absl::StatusOr<v1::ResolveResponse> r) {
+        parsed.request(), ctx_call_, "ResolveStream",
+        [this](absl::StatusOr<v1::ResolveResponse> r) {
           if (!r.ok()) return Finish(ToGrpcStatus(r.status()));
-          Serialize(*r, &response_);
+          v1::ResolveStreamResponse out;
+          *out.mutable_response() = std::move(*r);
+          Serialize(out, &response_);
           state_ = kWriting;
           stream_.Write(response_, &op_);
         });
@@ -460,7 +463,7 @@ class GrpcService::UnknownCall {
 };
 
 int GrpcService::ServingStatusOf(const std::string& service) const {
-  if (service != "" && service != v1::ConflictResolution::service_full_name())
+  if (service != "" && service != v1::ConflictResolutionService::service_full_name())
     return kServiceUnknown;
   return serving_.load() ? kServing : kNotServing;
 }

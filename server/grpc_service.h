@@ -1,4 +1,5 @@
-// cdr.v1.ConflictResolution over gRPC's asynchronous (completion queue) API.
+// cdr.v1.ConflictResolutionService over gRPC's asynchronous (completion
+// queue) API.
 // A fixed set of threads (GrpcOptions::threads), each owning one completion
 // queue, polls the network and admits calls through the Dispatcher; the
 // numerics run on the worker pool and the worker finishes the call. No
@@ -33,9 +34,10 @@
 namespace cdr::server {
 
 // The raw (byte buffer) asynchronous form of the service.
-using RawAsyncService = v1::ConflictResolution::WithRawMethod_Detect<
-    v1::ConflictResolution::WithRawMethod_Resolve<
-        v1::ConflictResolution::WithRawMethod_ResolveStream<v1::ConflictResolution::Service>>>;
+using RawAsyncService = v1::ConflictResolutionService::WithRawMethod_Detect<
+    v1::ConflictResolutionService::WithRawMethod_Resolve<
+        v1::ConflictResolutionService::WithRawMethod_ResolveStream<
+            v1::ConflictResolutionService::Service>>>;
 
 class GrpcService {
  public:
@@ -55,7 +57,7 @@ class GrpcService {
   void Stop();
 
   // The grpc.health.v1 status of the whole server ("") and of
-  // cdr.v1.ConflictResolution; watchers hear of each change. NOT_SERVING
+  // cdr.v1.ConflictResolutionService; watchers hear of each change. NOT_SERVING
   // until set.
   void SetServing(bool serving);
 

@@ -1,16 +1,16 @@
-// cdr-server: cdr.v1.ConflictResolution over gRPC (with health and
+// cdr-server: cdr.v1.ConflictResolutionService over gRPC (with health and
 // reflection), REST/JSON and Prometheus metrics, numerics on a bounded
-// worker pool. See --help and README.md ("Server").
+// worker pool. See --help and docs/operations.md.
 //
 // Startup prints one line per port; SIGTERM/SIGINT drains: readiness and
 // health go false, new calls get UNAVAILABLE, in-flight calls may finish
 // within --grace-period-s; then what is left is cancelled (UNAVAILABLE) and
 // the process exits 0 within the grace period + 1 s. Exit 2 on bad flags,
 // unreadable / invalid TLS files (--tls-cert, --tls-key, --tls-client-ca), or
-// a gRPC or metrics port that cannot be bound (e.g. in use: no port sharing);
-// exit 1 when the REST port cannot be bound.
+// a port that cannot be bound (in use: no port sharing; the message names it).
 #include <malloc.h>
 #include <signal.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <cstdint>
@@ -42,14 +42,27 @@ namespace {
 
 void Say(const std::string& line) { StderrLogSink()("cdr-server: " + line); }
 
-bool WritePortFile(const std::string& path, int grpc, int rest, int metrics) {
+bool WritePortFile(const std::string& path, int grpc, int rest, int metrics, int health) {
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
-    out << "grpc=" << grpc << "\nrest=" << rest << "\nmetrics=" << metrics << "\n";
+    out << "grpc=" << grpc << "\nrest=" << rest << "\nmetrics=" << metrics
+        << "\nhealth=" << health << "\n";
     if (!out) return false;
   }
   return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+// REST connections that fit the file-descriptor limit with room for gRPC,
+// metrics and the process itself (half of what is left after 128).
+int FitConnectionsToFdLimit(int wanted) {
+  rlimit r{};
+  if (getrlimit(RLIMIT_NOFILE, &r) != 0 || r.rlim_cur == RLIM_INFINITY) return wanted;
+  const int64_t fit = std::max<int64_t>(8, (static_cast<int64_t>(r.rlim_cur) - 128) / 2);
+  if (wanted <= fit) return wanted;
+  Say("--rest-max-connections " + std::to_string(wanted) + " lowered to " + std::to_string(fit) +
+      " to leave file descriptors for gRPC (ulimit -n " + std::to_string(r.rlim_cur) + ")");
+  return static_cast<int>(fit);
 }
 
 int Run(int argc, char** argv) {
@@ -128,24 +141,46 @@ int Run(int argc, char** argv) {
   }
   service.Start();
   service.SetServing(true);
-  Say("gRPC (cdr.v1.ConflictResolution, grpc.health.v1, reflection) listening on " +
+  Say("gRPC (cdr.v1.ConflictResolutionService, grpc.health.v1, reflection) listening on " +
       HostPort(o.grpc.host, grpc_port) + " (" + security + ")");
 
   int rest_port = -1;
   std::unique_ptr<RestGateway> rest;
   if (o.rest.port >= 0) {
-    rest = std::make_unique<RestGateway>(&dispatcher, o.rest, o.limits.max_message_bytes,
-                                         [&dispatcher] { return !dispatcher.draining(); }, o.tls);
+    RestOptions rest_options = o.rest;
+    rest_options.max_connections = FitConnectionsToFdLimit(o.rest.max_connections);
+    rest = std::make_unique<RestGateway>(
+        &dispatcher, &metrics, RestHttpOptions(rest_options, o.limits.max_message_bytes, *tls),
+        [&dispatcher] { return !dispatcher.draining(); }, StderrLogSink(),
+        RestGateway::Routes::kAll, pool.workers() + pool.queue_capacity() + 4);
     absl::StatusOr<int> port = rest->Start();
     if (!port.ok()) {
       Say(std::string(port.status().message()));
       grpc_server->Shutdown();
-      return 1;
+      return 2;
     }
     rest_port = *port;
     Say(std::string("REST (POST /v1/detect /v1/resolve, GET /healthz /readyz) listening on ") +
         (o.tls.enabled() ? "https://" : "http://") + HostPort(o.rest.host, rest_port) + " (" +
-        security + ")");
+        security + ", at most " + std::to_string(rest_options.max_connections) + " connections)");
+  }
+
+  int health_port = -1;
+  std::unique_ptr<RestGateway> health_http;
+  if (o.health.port >= 0) {
+    health_http = std::make_unique<RestGateway>(
+        nullptr, &metrics, HealthHttpOptions(o.health, o.rest),
+        [&dispatcher] { return !dispatcher.draining(); }, StderrLogSink(),
+        RestGateway::Routes::kProbesOnly);
+    absl::StatusOr<int> port = health_http->Start();
+    if (!port.ok()) {
+      Say(std::string(port.status().message()));
+      grpc_server->Shutdown();
+      return 2;
+    }
+    health_port = *port;
+    Say("health (GET /healthz /readyz) listening on http://" +
+        HostPort(o.health.host, health_port) + " (plaintext)");
   }
 
   int metrics_port = -1;
@@ -165,7 +200,8 @@ int Run(int argc, char** argv) {
       std::to_string(limits->memory_budget_mb) + " MiB (" +
       std::to_string(limits->request_memory_mb) + " MiB a request, " +
       std::to_string(limits->search_memory_mb) + " MiB a search), version " + CDR_VERSION);
-  if (!o.port_file.empty() && !WritePortFile(o.port_file, grpc_port, rest_port, metrics_port)) {
+  if (!o.port_file.empty() &&
+      !WritePortFile(o.port_file, grpc_port, rest_port, metrics_port, health_port)) {
     Say("cannot write --port-file " + o.port_file);
     grpc_server->Shutdown();
     return 1;
@@ -197,10 +233,11 @@ int Run(int argc, char** argv) {
   pool.WaitIdle(absl::Milliseconds(100));  // the last answers are handed to gRPC
   service.Stop();
   if (rest) rest->Stop();
+  if (health_http) health_http->Stop();
   pool.Shutdown();
   Say("stopped");
-  // Not returning: destroying the metrics endpoint blocks up to 2 s (civetweb
-  // polls), and nothing else is left to release.
+  // Not returning: nothing is left to release, and destructors (the gRPC
+  // server, jobs cancelled past the grace period still unwinding) only add time.
   std::fflush(stderr);
   std::_Exit(0);
 }

@@ -43,9 +43,15 @@ bool SetMb(const std::string& v, uint64_t& out) {
 }
 
 // A bind address: "::1" and "[::1]" both give "::1".
+std::string UnbracketHost(const std::string& host) {
+  if (host.size() >= 2 && host.front() == '[' && host.back() == ']')
+    return host.substr(1, host.size() - 2);
+  return host;
+}
+
+// A bind address, unbracketed; false for an empty or malformed one.
 bool SetHost(const std::string& v, std::string& out) {
-  std::string h = v;
-  if (h.size() >= 2 && h.front() == '[' && h.back() == ']') h = h.substr(1, h.size() - 2);
+  const std::string h = UnbracketHost(v);
   if (h.empty() || h.find_first_of("[]/ ") != std::string::npos) return false;
   out = h;
   return true;
@@ -70,10 +76,10 @@ const std::vector<Flag>& Flags() {
   static const ServerOptions d;
   static const auto* flags = new std::vector<Flag>{
       {"host", "CDR_HOST", d.grpc.host,
-       "bind address of every port (container: 0.0.0.0; IPv6 as ::1 or [::1])",
+       "bind address of every port (container: 0.0.0.0; IPv6: ::1 or [::1])",
        [](const std::string& v, ServerOptions& o) {
          if (!SetHost(v, o.grpc.host)) return false;
-         o.rest.host = o.metrics.host = o.grpc.host;
+         o.rest.host = o.metrics.host = o.health.host = o.grpc.host;
          return true;
        }},
       {"grpc-port", "CDR_GRPC_PORT", Str(d.grpc.port), "gRPC port (0 = ephemeral)",
@@ -81,13 +87,39 @@ const std::vector<Flag>& Flags() {
       {"rest-port", "CDR_REST_PORT", Str(d.rest.port), "REST/JSON port (0 = ephemeral, -1 = off)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.port, -1); }},
       {"rest-threads", "CDR_REST_THREADS", Str(d.rest.threads),
-       "HTTP I/O threads (each open connection holds one)",
+       "REST event-loop threads (shared by every connection)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.rest.threads, 1); }},
+      {"rest-max-connections", "CDR_REST_MAX_CONNECTIONS", Str(d.rest.max_connections),
+       "REST: open connections; beyond, 503 at once (lowered to fit ulimit -n)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.max_connections, 1);
+       }},
+      {"rest-max-header-bytes", "CDR_REST_MAX_HEADER_BYTES", Str(d.rest.max_header_bytes),
+       "REST: request line + header fields, bytes; beyond, 431",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.max_header_bytes, 1024);
+       }},
+      {"rest-max-headers", "CDR_REST_MAX_HEADERS", Str(d.rest.max_header_count),
+       "REST: header fields per request; beyond, 431",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.max_header_count, 8);
+       }},
       {"rest-idle-timeout-s", "CDR_REST_IDLE_TIMEOUT_S", Str(d.rest.idle_timeout_s),
-       "REST: close a connection that sends nothing for this many seconds",
+       "REST: close a connection with no request in progress after this many silent seconds",
        [](const std::string& v, ServerOptions& o) {
          return SetInt(v, o.rest.idle_timeout_s, 1);
        }},
+      {"rest-request-timeout-s", "CDR_REST_REQUEST_TIMEOUT_S", Str(d.rest.request_timeout_s),
+       "REST: a request must arrive whole within this many seconds; else 408",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.rest.request_timeout_s, 1);
+       }},
+      {"health-port", "CDR_HEALTH_PORT", Str(d.health.port),
+       "plaintext GET /healthz /readyz port, for probes when TLS is on (0 = ephemeral, -1 = off)",
+       [](const std::string& v, ServerOptions& o) { return SetInt(v, o.health.port, -1); }},
+      {"health-host", "CDR_HEALTH_HOST", "",
+       "bind address of the (always plaintext) health port; default: --host",
+       [](const std::string& v, ServerOptions& o) { return SetHost(v, o.health.host); }},
       {"metrics-port", "CDR_METRICS_PORT", Str(d.metrics.port),
        "Prometheus /metrics port (0 = ephemeral, -1 = off)",
        [](const std::string& v, ServerOptions& o) { return SetInt(v, o.metrics.port, -1); }},
@@ -185,7 +217,7 @@ const std::vector<Flag>& Flags() {
          return SetInt(v, o.grpc.max_concurrent_streams, 1);
        }},
       {"port-file", "CDR_PORT_FILE", d.port_file,
-       "write \"grpc=P rest=P metrics=P\" lines here once listening",
+       "write \"grpc=P rest=P metrics=P health=P\" lines here once listening",
        [](const std::string& v, ServerOptions& o) {
          o.port_file = v;
          return true;
@@ -272,16 +304,23 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {
     if (env != nullptr && !f.set(env, parsed.options))
       return absl::InvalidArgumentError(std::string(f.env) + ": malformed value '" + env + "'");
   }
-  const char* metrics_host = std::getenv("CDR_METRICS_HOST");
-  std::string metrics_host_value = metrics_host != nullptr ? metrics_host : "";
+  auto env_or_empty = [](const char* name) {
+    const char* v = std::getenv(name);
+    return std::string(v != nullptr ? v : "");
+  };
+  std::string metrics_host_value = env_or_empty("CDR_METRICS_HOST");
+  std::string health_host_value = env_or_empty("CDR_HEALTH_HOST");
   for (const auto& [f, value] : given) {
     if (!f->set(value, parsed.options))
       return absl::InvalidArgumentError(std::string("--") + f->name + ": malformed value '" +
                                         value + "'");
     if (std::string(f->name) == "metrics-host") metrics_host_value = value;
+    if (std::string(f->name) == "health-host") health_host_value = value;
   }
   ServerOptions& o = parsed.options;
-  if (!metrics_host_value.empty()) o.metrics.host = metrics_host_value;  // over --host
+  // Over --host, whatever the order.
+  if (!metrics_host_value.empty()) o.metrics.host = UnbracketHost(metrics_host_value);
+  if (!health_host_value.empty()) o.health.host = UnbracketHost(health_host_value);
   if (o.tls.cert_file.empty() != o.tls.key_file.empty())
     return absl::InvalidArgumentError(o.tls.cert_file.empty()
                                           ? "--tls-key needs --tls-cert"

@@ -1,6 +1,6 @@
 // Transport security material of cdr-server: the PEM files of TlsOptions read
 // and checked once at startup, and the gRPC server credentials built from them.
-// REST (cpp-httplib's SSLServer) reads the same, already checked, files.
+// REST (server/http_server.h, on OpenSSL) gets the same, already checked, PEM texts.
 #ifndef CDR_SERVER_TLS_H_
 #define CDR_SERVER_TLS_H_
 

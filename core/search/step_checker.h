@@ -67,7 +67,7 @@ class StepChecker {
   }
   // Polls only the cancel flag (the deadline is what stopped the search):
   // once it is set, the best path seen so far is returned.
-  // The least-risk candidate (SPEC: the lowest max PC) among the kept
+  // The least-risk candidate (docs/design.md#least-risk-candidate) among the kept
   // conflicting paths (best-ranked first) and the hold plans: for each mode m
   // (ascending) and j = 1..N, the cheapest completion of m repeated j times
   // (a turn or climb held for j steps, then the cheapest way to the end

@@ -1,4 +1,4 @@
-# Alert rules for cdr-server; metric names from the README's metrics table.
+# Alert rules for cdr-server; metric names from docs/operations.md#metrics.
 # Unit tests: deploy/prometheus/alerts_test.yml (promtool test rules).
 groups:
   - name: cdr
@@ -27,7 +27,7 @@ groups:
           summary: "cdr error ratio {{ $value | humanizePercentage }} (> 1%)"
           description: "More than 1% of cdr requests of job {{ $labels.job }} ended in a server-side error code for 5 minutes."
 
-      # SPEC target: p99 of a resolution under 10 ms.
+      # The service target (docs/design.md#numbers): p99 of a resolution under 10 ms.
       - alert: CdrP99LatencyHigh
         expr: |
           histogram_quantile(0.99,
@@ -43,7 +43,7 @@ groups:
       # Share of resolutions where every candidate plan conflicts.
       - alert: CdrNoSafeManeuverRate
         expr: |
-          sum by (job) (rate(cdr_resolutions_total{termination="NO_SAFE_MANEUVER"}[10m]))
+          sum by (job) (rate(cdr_resolutions_total{termination="TERMINATION_NO_SAFE_MANEUVER"}[10m]))
             /
           sum by (job) (rate(cdr_resolutions_total[10m]))
             > 0.05
@@ -52,7 +52,7 @@ groups:
           severity: warning
         annotations:
           summary: "{{ $value | humanizePercentage }} of cdr resolutions found no safe maneuver (> 5%)"
-          description: "More than 5% of resolutions ended NO_SAFE_MANEUVER for 10 minutes: check the traffic picture or the encounter parameters."
+          description: "More than 5% of resolutions ended TERMINATION_NO_SAFE_MANEUVER for 10 minutes: check the traffic picture or the encounter parameters."
 
       # Queue saturation, part 1: the queue is full and requests are shed
       # (RESOURCE_EXHAUSTED, REST 503).

@@ -73,7 +73,7 @@ int CountLines(const std::string& text, const std::string& needle) {
   return n;
 }
 
-// Stated limits (README "Security and limits").
+// Stated limits (docs/operations.md#limits).
 constexpr double kRssLimitMib = 512;
 constexpr int kBurstDeadlineMs = 3000;
 
@@ -122,7 +122,7 @@ TEST(LoadOverload, BurstOfTenTimesThePoolCapacityForTenSecondsStaysBounded) {
 }
 
 constexpr char kRetryUnavailable[] =
-    R"({"methodConfig":[{"name":[{"service":"cdr.v1.ConflictResolution"}],)"
+    R"({"methodConfig":[{"name":[{"service":"cdr.v1.ConflictResolutionService"}],)"
     R"("retryPolicy":{"maxAttempts":5,"initialBackoff":"0.2s","maxBackoff":"1s",)"
     R"("backoffMultiplier":2,"retryableStatusCodes":["UNAVAILABLE"]}}]})";
 

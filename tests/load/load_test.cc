@@ -21,10 +21,7 @@ namespace {
 // Sum of a server's cdr_requests_total{method="Resolve",...} over codes, from
 // its /metrics; -1 when the scrape fails.
 double ResolveRequestsTotal(const ServerProcess& server) {
-  httplib::Client c("127.0.0.1", server.metrics_port());
-  c.set_connection_timeout(5);
-  c.set_read_timeout(5);
-  auto res = c.Get("/metrics");
+  auto res = server.Http(server.metrics_port())->Get("/metrics");
   if (!res || res->status != 200) return -1;
   double total = 0;
   std::istringstream in(res->body);
@@ -50,8 +47,8 @@ void ExpectAllOk(const LoadResult& r) {
   EXPECT_EQ(status.fields().at("OK").number_value(), r.Number("answered"));
   // Every paper scenario of the default mix resolves.
   const auto& terms = r.Object("terminations");
-  ASSERT_TRUE(terms.fields().count("RESOLVED")) << r.out;
-  EXPECT_EQ(terms.fields().at("RESOLVED").number_value(), r.Number("ok")) << r.out;
+  ASSERT_TRUE(terms.fields().count("TERMINATION_RESOLVED")) << r.out;
+  EXPECT_EQ(terms.fields().at("TERMINATION_RESOLVED").number_value(), r.Number("ok")) << r.out;
 }
 
 TEST(LoadClosedLoop, OneServerForTwoSecondsAnswersEveryCallOk) {

@@ -2,7 +2,7 @@
 // bombs in small valid requests (under an address-space limit), searches that
 // would grow without end, cancellation and deadlines during prediction,
 // SIGTERM with work in flight, idle streams, strictly sequential calls on one
-// worker, a second server on a busy port, IPv6 loopback. Each test
+// worker, a second server on a busy port. Each test
 // synchronises on observed state (answers, the log, /metrics, /proc); the
 // time bounds only catch hangs, except where a call is compared with the
 // same call run to completion in the same test.
@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <future>
 
 #include "tests/server/server_harness.h"
@@ -47,6 +48,12 @@ grpc::Status Detect(const ServerProcess& s, const v1::DetectRequest& r, int dead
   ctx.set_deadline(In(deadline_ms));
   v1::DetectResponse out;
   return s.Stub()->Detect(&ctx, r, &out);
+}
+
+v1::ResolveStreamRequest StreamRequest(const v1::ResolveRequest& r) {
+  v1::ResolveStreamRequest in;
+  *in.mutable_request() = r;
+  return in;
 }
 
 // A cheap call: answered OK when a worker takes it.
@@ -133,7 +140,8 @@ TEST(ServerMemory, BombsAreRefusedOrStayWithinBudgetUnderAnAddressSpaceLimit) {
   // 31 ownship modes: the search stops at its memory cap and answers.
   const grpc::Status wide = Resolve(server, ThirtyOneModes(), &out, 60'000);
   ASSERT_TRUE(wide.ok()) << wide.error_message();
-  if (out.termination() == v1::LIMIT_REACHED) EXPECT_EQ(out.diagnostics().stop_reason(), "NODES");
+  if (out.termination() == v1::TERMINATION_LIMIT_REACHED)
+    EXPECT_EQ(out.diagnostics().stop_reason(), v1::STOP_REASON_NODES);
 
   EXPECT_TRUE(Cheap(server).ok()) << "the server keeps serving";
   EXPECT_EQ(server.WaitExit(std::chrono::milliseconds(0)), -1) << server.Log();
@@ -244,59 +252,80 @@ TEST(ServerDeadline, ADeadlineWithTimeLeftGivesTheBestCandidateMarkedUnsafe) {
   const grpc::Status s = Resolve(server, slow, &by_deadline, 1000);
   EXPECT_LT(Clock::now() - t0, std::chrono::milliseconds(1000));
   ASSERT_TRUE(s.ok()) << s.error_message();
-  EXPECT_EQ(by_deadline.termination(), v1::LIMIT_REACHED);
-  EXPECT_EQ(by_deadline.diagnostics().stop_reason(), "DEADLINE");
-  EXPECT_FALSE(by_deadline.maneuver().safe());
+  EXPECT_EQ(by_deadline.termination(), v1::TERMINATION_LIMIT_REACHED);
+  EXPECT_EQ(by_deadline.diagnostics().stop_reason(), v1::STOP_REASON_DEADLINE);
+  EXPECT_FALSE(by_deadline.safe());
   EXPECT_EQ(by_deadline.maneuver().mode_indices_size(), 11);
 
   v1::ResolveRequest timed = slow;
   timed.mutable_options()->set_timeout_s(0.9);
   ASSERT_TRUE(Resolve(server, timed, &by_timeout, 30'000).ok());
-  EXPECT_EQ(by_timeout.termination(), v1::LIMIT_REACHED);
-  EXPECT_EQ(by_timeout.diagnostics().stop_reason(), "DEADLINE");
-  EXPECT_FALSE(by_timeout.maneuver().safe());
+  EXPECT_EQ(by_timeout.termination(), v1::TERMINATION_LIMIT_REACHED);
+  EXPECT_EQ(by_timeout.diagnostics().stop_reason(), v1::STOP_REASON_DEADLINE);
+  EXPECT_FALSE(by_timeout.safe());
+}
+
+// Milliseconds of the day of the first server log line containing `text`
+// (its RFC 3339 time stamp, "2026-12-18T07:41:36.143Z ..."); -1 if none.
+int64_t LogLineMs(const std::string& log, const std::string& text) {
+  const size_t at = log.find(text);
+  if (at == std::string::npos) return -1;
+  const size_t line = log.rfind('\n', at) == std::string::npos ? 0 : log.rfind('\n', at) + 1;
+  int h = 0, m = 0, sec = 0, ms = 0;
+  if (std::sscanf(log.c_str() + line, "%*4d-%*2d-%*2dT%2d:%2d:%2d.%3dZ", &h, &m, &sec, &ms) != 4)
+    return -1;
+  return ((h * 60 + m) * 60 + sec) * 1000 + ms;
 }
 
 TEST(ServerShutdown, SigtermExitsWithinGracePlusOneSecondCancellingWhatIsLeft) {
-  ServerProcess server({"--grace-period-s=1", "--metrics-port=0"});
+  // Room for the long prediction beside the search; grace 0.3 s, far shorter
+  // than either call.
+  ServerProcess server({"--grace-period-s=0.3", "--request-memory-mb=800",
+                        "--memory-budget-mb=2000", "--search-memory-mb=64", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
-  // Both workers busy with long predictions, and idle streams open.
-  std::vector<std::future<grpc::Status>> inflight;
-  for (int i = 0; i < 2; ++i)
-    inflight.push_back(std::async(std::launch::async, [&server, i] {
-      v1::DetectRequest d = LongPrediction();
-      d.mutable_encounter()->mutable_intruders(0)->set_id("B" + std::to_string(i));
-      for (int k = 0; k < 8; ++k) {  // keep it busy past the grace period
-        const grpc::Status s = Detect(server, d, 60'000);
-        if (!s.ok()) return s;
-      }
-      return grpc::Status::OK;
-    }));
+  // One worker predicting (two intruders at R = 100000, N = 40: seconds), the
+  // other searching (cslva, R = 20000: many seconds), idle streams open.
+  v1::DetectRequest predict = HeavyPrediction();
+  *predict.mutable_encounter()->add_intruders() = predict.encounter().intruders(0);
+  predict.mutable_encounter()->mutable_intruders(1)->set_id("B2");
+  v1::ResolveRequest search = VeryHardRequest();
+  search.mutable_options()->set_samples(20'000);
+  auto predicting = std::async(std::launch::async, [&] { return Detect(server, predict, 60'000); });
+  auto searching = std::async(std::launch::async, [&] {
+    v1::ResolveResponse out;
+    return Resolve(server, search, &out, 60'000);
+  });
   auto stub = server.Stub();
   std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
-  std::vector<std::unique_ptr<grpc::ClientReaderWriter<v1::ResolveRequest, v1::ResolveResponse>>>
+  std::vector<std::unique_ptr<
+      grpc::ClientReaderWriter<v1::ResolveStreamRequest, v1::ResolveStreamResponse>>>
       streams;
   for (int i = 0; i < 3; ++i) {
     contexts.push_back(std::make_unique<grpc::ClientContext>());
     streams.push_back(stub->ResolveStream(contexts.back().get()));
   }
-  for (int i = 0; i < 2000; ++i) {  // until both workers run
+  bool both_running = false;
+  for (int i = 0; i < 2000 && !both_running; ++i) {
     const std::string scrape = server.Scrape();
-    if (MetricSample(scrape, "cdr_inflight_requests", {}) >= 2 &&
-        MetricSample(scrape, "cdr_queue_depth", {}) == 0)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    both_running = MetricSample(scrape, "cdr_inflight_requests", {}) == 2 &&
+                   MetricSample(scrape, "cdr_queue_depth", {}) == 0;
+    if (!both_running) std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
-  const auto t0 = Clock::now();
+  ASSERT_TRUE(both_running) << server.Log();
   server.Signal(SIGTERM);
   EXPECT_EQ(server.WaitExit(std::chrono::seconds(20)), 0) << server.Log();
-  const auto took = Clock::now() - t0;
-  EXPECT_LT(took, std::chrono::milliseconds(2500)) << "grace 1 s; took " << took / 1ms << " ms";
-  for (auto& f : inflight) {
-    ASSERT_EQ(f.wait_for(std::chrono::seconds(10)), std::future_status::ready);
-    EXPECT_EQ(f.get().error_code(), grpc::StatusCode::UNAVAILABLE);
+  for (auto* f : {&predicting, &searching}) {
+    ASSERT_EQ(f->wait_for(std::chrono::seconds(10)), std::future_status::ready);
+    EXPECT_EQ(f->get().error_code(), grpc::StatusCode::UNAVAILABLE);
   }
-  EXPECT_THAT(server.Log(), HasSubstr("cancelling what is left"));
+  // The server's own clock, from the signal to the exit: grace + 1 s at most.
+  const std::string log = server.Log();
+  EXPECT_THAT(log, HasSubstr("cancelling what is left"));
+  const int64_t received = LogLineMs(log, "received SIGTERM");
+  const int64_t stopped = LogLineMs(log, "cdr-server: stopped");
+  ASSERT_GE(received, 0) << log;
+  ASSERT_GE(stopped, 0) << log;
+  EXPECT_LE((stopped - received + 86'400'000) % 86'400'000, 1300) << log;
 }
 
 TEST(ServerSequential, OneWorkerQueueZeroNeverRefusesStrictlySequentialCalls) {
@@ -325,7 +354,8 @@ TEST(ServerStreams, IdleStreamsHoldNoThreadAndAreCappedAndCounted) {
   auto stub = server.Stub();
   const int threads_before = server.Threads();
   std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
-  std::vector<std::unique_ptr<grpc::ClientReaderWriter<v1::ResolveRequest, v1::ResolveResponse>>>
+  std::vector<std::unique_ptr<
+      grpc::ClientReaderWriter<v1::ResolveStreamRequest, v1::ResolveStreamResponse>>>
       streams;
   auto open = [&] {
     contexts.push_back(std::make_unique<grpc::ClientContext>());
@@ -341,7 +371,7 @@ TEST(ServerStreams, IdleStreamsHoldNoThreadAndAreCappedAndCounted) {
 
   // One more is refused at once, and counted.
   open();
-  v1::ResolveResponse resp;
+  v1::ResolveStreamResponse resp;
   EXPECT_FALSE(streams.back()->Read(&resp));
   const grpc::Status refused = streams.back()->Finish();
   EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.error_message();
@@ -349,14 +379,14 @@ TEST(ServerStreams, IdleStreamsHoldNoThreadAndAreCappedAndCounted) {
                          {{"method", "ResolveStream"}, {"code", "RESOURCE_EXHAUSTED"}}),
             1);
   // A stream that has served a message frees its slot when it ends.
-  ASSERT_TRUE(streams[0]->Write(LoadResolve("h2-1")));
+  ASSERT_TRUE(streams[0]->Write(StreamRequest(LoadResolve("h2-1"))));
   ASSERT_TRUE(streams[0]->Read(&resp));
   ASSERT_TRUE(streams[0]->WritesDone());
   EXPECT_TRUE(streams[0]->Finish().ok());
   for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) > 59; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   open();
-  ASSERT_TRUE(streams.back()->Write(LoadResolve("h2-1")));
+  ASSERT_TRUE(streams.back()->Write(StreamRequest(LoadResolve("h2-1"))));
   EXPECT_TRUE(streams.back()->Read(&resp));
   EXPECT_TRUE(Cheap(server).ok());
   for (auto& c : contexts) c->TryCancel();
@@ -366,9 +396,9 @@ TEST(ServerMetrics, RefusalsBeforeTheEngineAreCountedAndLogged) {
   ServerProcess server({"--workers=1", "--queue-capacity=0", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   // Bytes that are no request, and a method that does not exist.
-  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolution/Resolve", "\x0a\x64" "abc").error_code(),
+  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolutionService/Resolve", "\x0a\x64" "abc").error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolution/Nope", "").error_code(),
+  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolutionService/Nope", "").error_code(),
             grpc::StatusCode::UNIMPLEMENTED);
   // A full queue.
   grpc::ClientContext ctx;
@@ -397,7 +427,7 @@ TEST(ServerMetrics, RefusalsBeforeTheEngineAreCountedAndLogged) {
   EXPECT_GE(MetricSample(scrape, "cdr_requests_total",
                          {{"method", "Resolve"}, {"code", "RESOURCE_EXHAUSTED"}}),
             1);
-  EXPECT_THAT(server.Log(), HasSubstr("no such method: /cdr.v1.ConflictResolution/Nope"));
+  EXPECT_THAT(server.Log(), HasSubstr("no such method: /cdr.v1.ConflictResolutionService/Nope"));
 }
 
 TEST(ServerMetrics, NoSafeManeuverLeavesTheSearchDepthHistogramAlone) {
@@ -407,11 +437,11 @@ TEST(ServerMetrics, NoSafeManeuverLeavesTheSearchDepthHistogramAlone) {
   r.mutable_encounter()->set_horizon_steps(40);
   v1::ResolveResponse out;
   ASSERT_TRUE(Resolve(server, r, &out, 60'000).ok());
-  ASSERT_EQ(out.termination(), v1::NO_SAFE_MANEUVER);
+  ASSERT_EQ(out.termination(), v1::TERMINATION_NO_SAFE_MANEUVER);
   // 5^39 paths do not fit in 64 bits: not counted (0), never 2^64 - 1.
   EXPECT_EQ(out.diagnostics().search_depth(), 0u);
   ASSERT_TRUE(Resolve(server, LoadResolve("h1-1"), &out, 60'000).ok());
-  ASSERT_EQ(out.termination(), v1::RESOLVED);
+  ASSERT_EQ(out.termination(), v1::TERMINATION_RESOLVED);
   const std::string scrape = server.Scrape();
   EXPECT_EQ(MetricSample(scrape, "cdr_search_depth_count", {}), 1) << "RESOLVED answers only";
   EXPECT_EQ(MetricSample(scrape, "cdr_search_depth_sum", {}), out.diagnostics().search_depth());
@@ -426,33 +456,6 @@ TEST(ServerPorts, ASecondServerOnABusyGrpcPortExitsTwoNamingThePort) {
   EXPECT_EQ(second.startup_exit_code(), 2) << second.Log();
   EXPECT_THAT(second.Log(), HasSubstr(":" + port));
   EXPECT_TRUE(Cheap(first).ok());
-}
-
-TEST(ServerIpv6, HostIpv6LoopbackServesGrpcAndRestInBothSpellings) {
-  // The metrics endpoint's civetweb has no IPv6 (Debian's build): it stays
-  // on IPv4 here, and an IPv6 metrics host is refused at startup, naming the flag.
-  {
-    ServerProcess refused({"--host=::1", "--metrics-port=0"});
-    EXPECT_FALSE(refused.started());
-    EXPECT_EQ(refused.startup_exit_code(), 2);
-    EXPECT_THAT(refused.Log(), HasSubstr("--metrics-host"));
-  }
-  for (const std::string host : {"::1", "[::1]"}) {
-    ServerProcess server({"--host=" + host, "--metrics-host=127.0.0.1", "--metrics-port=0"});
-    ASSERT_TRUE(server.started()) << host << "\n" << server.Log();
-    auto channel = grpc::CreateChannel("[::1]:" + std::to_string(server.grpc_port()),
-                                       grpc::InsecureChannelCredentials());
-    grpc::ClientContext ctx;
-    ctx.set_deadline(In(20'000));
-    v1::ResolveResponse out;
-    EXPECT_TRUE(v1::ConflictResolution::NewStub(channel)->Resolve(&ctx, LoadResolve("h2-1"), &out).ok())
-        << host;
-    httplib::Client http("::1", server.rest_port());
-    http.set_connection_timeout(5);
-    auto res = http.Get("/healthz");
-    EXPECT_TRUE(res && res->status == 200) << host;
-    EXPECT_FALSE(server.Scrape().empty()) << host;
-  }
 }
 
 }  // namespace

@@ -1,4 +1,4 @@
-// cdr-server's REST/JSON gateway over real HTTP (httplib::Client).
+// cdr-server's REST/JSON gateway over real HTTP (libcurl).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -23,7 +23,7 @@ TEST(ServerRest, DetectAndResolveEqualInProcessEngineForEveryPaperScenario) {
     SCOPED_TRACE(name);
     const std::string body = ReadFile(ScenarioPath(name));
     auto res = http->Post("/v1/resolve", body, "application/json");
-    ASSERT_TRUE(res) << httplib::to_string(res.error());
+    ASSERT_TRUE(res) << http->error();
     ASSERT_EQ(res->status, 200) << res->body;
     EXPECT_EQ(res->get_header_value("Content-Type"), "application/json");
     v1::ResolveResponse got;
@@ -111,7 +111,7 @@ TEST(ServerRest, TimeoutParameterAndHeaderBecomeTheDeadline) {
   const std::string hard = api::MessageToJson(VeryHardRequest(), false);
   // The engine stops a margin before the deadline and answers its best
   // candidate (LIMIT_REACHED, unsafe); 504 only when no time was left.
-  auto expect_stopped_by_deadline = [](const httplib::Result& res) {
+  auto expect_stopped_by_deadline = [](const std::optional<HttpResult>& res) {
     ASSERT_TRUE(res);
     if (res->status == 200) {
       EXPECT_THAT(res->body, HasSubstr("LIMIT_REACHED"));

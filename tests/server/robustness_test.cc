@@ -23,7 +23,8 @@ struct CallResult {
   std::chrono::milliseconds took{0};
 };
 
-CallResult Call(v1::ConflictResolution::Stub* stub, const v1::ResolveRequest& r, int deadline_ms) {
+CallResult Call(v1::ConflictResolutionService::Stub* stub, const v1::ResolveRequest& r,
+                int deadline_ms) {
   CallResult out;
   grpc::ClientContext ctx;
   ctx.set_deadline(In(deadline_ms));
@@ -34,7 +35,7 @@ CallResult Call(v1::ConflictResolution::Stub* stub, const v1::ResolveRequest& r,
 }
 
 // A cheap call, answered promptly only when a worker is free.
-CallResult CheapCall(v1::ConflictResolution::Stub* stub) {
+CallResult CheapCall(v1::ConflictResolutionService::Stub* stub) {
   v1::ResolveRequest r = LoadResolve("h2-1");
   r.mutable_options()->set_samples(200);
   return Call(stub, r, 10'000);
@@ -89,9 +90,9 @@ TEST(ServerDeadline, DeadlineStopsARunningSearchWhichAnswersItsBestCandidate) {
   // The engine stops a margin (12 ms) before the 120 ms deadline and answers.
   const CallResult r = Call(stub.get(), VeryHardRequest(), 120);
   if (r.status.ok()) {
-    EXPECT_EQ(r.response.termination(), v1::LIMIT_REACHED);
-    EXPECT_EQ(r.response.diagnostics().stop_reason(), "DEADLINE");
-    EXPECT_FALSE(r.response.maneuver().safe());
+    EXPECT_EQ(r.response.termination(), v1::TERMINATION_LIMIT_REACHED);
+    EXPECT_EQ(r.response.diagnostics().stop_reason(), v1::STOP_REASON_DEADLINE);
+    EXPECT_FALSE(r.response.safe());
   } else {  // a loaded machine may not answer within the margin
     EXPECT_EQ(r.status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
   }

@@ -26,11 +26,11 @@
 #include <google/protobuf/util/message_differencer.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
-#include <httplib.h>
 
 #include "absl/status/statusor.h"
 #include "api/json.h"
 #include "cdr/v1/cdr.grpc.pb.h"
+#include "tests/server/http_client.h"
 
 namespace cdr::server_test {
 
@@ -79,7 +79,7 @@ inline v1::DetectRequest LoadDetect(const std::string& name) {
 // search runs long (~0.5 s) — the "hard request" of the robustness tests.
 inline v1::ResolveRequest HardRequest() {
   v1::ResolveRequest r = LoadResolve("unavoidable");
-  r.mutable_options()->set_algorithm(v1::CSLVA);
+  r.mutable_options()->set_algorithm(v1::ALGORITHM_CSLVA);
   return r;
 }
 
@@ -109,6 +109,8 @@ bool SameMessage(const Message& a, const Message& b, std::string* diff) {
 struct ProcessLimits {
   // RLIMIT_AS (address space, as `prlimit --as`) in bytes; 0 = unchanged.
   uint64_t address_space_bytes = 0;
+  // RLIMIT_NOFILE (`ulimit -n`); 0 = unchanged.
+  uint64_t max_open_files = 0;
 };
 
 class ServerProcess {
@@ -136,6 +138,10 @@ class ServerProcess {
         const rlimit as{limits.address_space_bytes, limits.address_space_bytes};
         if (::setrlimit(RLIMIT_AS, &as) != 0) ::_exit(126);
       }
+      if (limits.max_open_files > 0) {
+        const rlimit r{limits.max_open_files, limits.max_open_files};
+        if (::setrlimit(RLIMIT_NOFILE, &r) != 0) ::_exit(126);
+      }
       const int fd = ::open(log_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(fd, 1);
       ::dup2(fd, 2);
@@ -157,6 +163,7 @@ class ServerProcess {
           if (key == "grpc") grpc_port_ = port;
           if (key == "rest") rest_port_ = port;
           if (key == "metrics") metrics_port_ = port;
+          if (key == "health") health_port_ = port;
         }
         if (grpc_port_ > 0) return;
       }
@@ -185,6 +192,7 @@ class ServerProcess {
   int grpc_port() const { return grpc_port_; }
   int rest_port() const { return rest_port_; }
   int metrics_port() const { return metrics_port_; }
+  int health_port() const { return health_port_; }
   std::string grpc_address() const { return "127.0.0.1:" + std::to_string(grpc_port_); }
   std::string Log() const { return ReadFile(log_path_); }
   // Threads of the server process now (/proc/PID/task), -1 when gone.
@@ -218,8 +226,8 @@ class ServerProcess {
   std::shared_ptr<grpc::Channel> Channel() const {
     return grpc::CreateChannel(grpc_address(), grpc::InsecureChannelCredentials());
   }
-  std::unique_ptr<v1::ConflictResolution::Stub> Stub() const {
-    return v1::ConflictResolution::NewStub(Channel());
+  std::unique_ptr<v1::ConflictResolutionService::Stub> Stub() const {
+    return v1::ConflictResolutionService::NewStub(Channel());
   }
   // An HTTP client to the REST port (or `port`), with bounded timeouts.
   // The metrics endpoint's text (empty when it cannot be read); needs a
@@ -228,12 +236,8 @@ class ServerProcess {
     auto res = Http(metrics_port_)->Get("/metrics");
     return res && res->status == 200 ? res->body : "";
   }
-  std::unique_ptr<httplib::Client> Http(int port = 0) const {
-    auto c = std::make_unique<httplib::Client>("127.0.0.1", port != 0 ? port : rest_port_);
-    c->set_connection_timeout(5);
-    c->set_read_timeout(30);
-    c->set_write_timeout(5);
-    return c;
+  std::unique_ptr<HttpClient> Http(int port = 0) const {
+    return std::make_unique<HttpClient>("127.0.0.1", port != 0 ? port : rest_port_);
   }
 
   void Signal(int sig) const {
@@ -256,7 +260,7 @@ class ServerProcess {
  private:
   std::string dir_, log_path_;
   pid_t pid_ = -1;
-  int grpc_port_ = 0, rest_port_ = 0, metrics_port_ = 0;
+  int grpc_port_ = 0, rest_port_ = 0, metrics_port_ = 0, health_port_ = 0;
   int startup_exit_code_ = -1;
 };
 
@@ -266,7 +270,7 @@ inline std::chrono::system_clock::time_point In(int ms) {
 }
 
 // A gRPC call with raw bytes as the request (no client serializer), to
-// `method` ("/cdr.v1.ConflictResolution/Resolve").
+// `method` ("/cdr.v1.ConflictResolutionService/Resolve").
 inline grpc::Status RawCall(const ServerProcess& server, const std::string& method,
                             const std::string& bytes) {
   grpc::GenericStub stub(server.Channel());

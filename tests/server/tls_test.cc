@@ -36,23 +36,22 @@ std::shared_ptr<grpc::Channel> TlsChannel(const ServerProcess& server, const std
 grpc::Status Resolve(const std::shared_ptr<grpc::Channel>& channel, v1::ResolveResponse* resp) {
   grpc::ClientContext ctx;
   ctx.set_deadline(In(5'000));
-  return v1::ConflictResolution::NewStub(channel)->Resolve(&ctx, LoadResolve("h1-1"), resp);
+  return v1::ConflictResolutionService::NewStub(channel)->Resolve(&ctx, LoadResolve("h1-1"), resp);
 }
 
 // An HTTPS client to the REST port trusting the test CA, with a client
 // certificate when `client` names one (see TestPki).
-std::unique_ptr<httplib::SSLClient> Https(const ServerProcess& server, const TestPki& pki,
-                                          const std::string& client = "",
-                                          const std::string& trust = "ca") {
-  auto c = client.empty() ? std::make_unique<httplib::SSLClient>("127.0.0.1", server.rest_port())
-                          : std::make_unique<httplib::SSLClient>(
-                                "127.0.0.1", server.rest_port(), pki.Cert(client), pki.Key(client));
-  c->set_ca_cert_path(pki.Cert(trust).c_str());
-  c->enable_server_certificate_verification(true);
-  c->set_connection_timeout(5);
-  c->set_read_timeout(10);
-  c->set_write_timeout(5);
-  return c;
+std::unique_ptr<HttpClient> Https(const ServerProcess& server, const TestPki& pki,
+                                  const std::string& client = "", const std::string& trust = "ca") {
+  HttpClientOptions o;
+  o.https = true;
+  o.ca_file = pki.Cert(trust);
+  if (!client.empty()) {
+    o.cert_file = pki.Cert(client);
+    o.key_file = pki.Key(client);
+  }
+  o.timeout_s = 10;
+  return std::make_unique<HttpClient>("127.0.0.1", server.rest_port(), o);
 }
 
 std::vector<std::string> MutualTlsFlags(const TestPki& pki) {
@@ -74,7 +73,7 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
   v1::ResolveResponse resp;
   const grpc::Status s = Resolve(channel, &resp);
   ASSERT_TRUE(s.ok()) << s.error_message() << "\n" << server.Log();
-  EXPECT_EQ(resp.termination(), v1::RESOLVED);
+  EXPECT_EQ(resp.termination(), v1::TERMINATION_RESOLVED);
   {
     grpc::ClientContext ctx;
     ctx.set_deadline(In(5'000));
@@ -87,9 +86,9 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
   // REST over HTTPS with the client certificate.
   auto https = Https(server, pki, "client");
   auto res = https->Post("/v1/resolve", ReadFile(ScenarioPath("h1-1")), "application/json");
-  ASSERT_TRUE(res) << httplib::to_string(res.error()) << "\n" << server.Log();
+  ASSERT_TRUE(res) << https->error() << "\n" << server.Log();
   EXPECT_EQ(res->status, 200) << res->body;
-  EXPECT_THAT(res->body, HasSubstr("\"termination\":\"RESOLVED\""));
+  EXPECT_THAT(res->body, HasSubstr("\"termination\":\"TERMINATION_RESOLVED\""));
 
   // cdr-cli --server with its TLS flags prints the same report.
   const std::string cli = std::string(CDR_CLI_PATH) + " resolve " + ScenarioPath("h1-1") +
@@ -103,7 +102,7 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
   for (size_t n; (n = std::fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
   const int status = ::pclose(p);
   EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << out;
-  EXPECT_THAT(out, HasSubstr("\"termination\": \"RESOLVED\""));
+  EXPECT_THAT(out, HasSubstr("\"termination\": \"TERMINATION_RESOLVED\""));
 
   // The metrics port stays plaintext HTTP.
   auto metrics = server.Http(server.metrics_port());
@@ -155,10 +154,10 @@ TEST(ServerTls, TlsWithoutClientCaServesPlainTlsClientsAndRefusesPlaintext) {
   v1::ResolveResponse resp;
   grpc::Status s = Resolve(TlsChannel(server, pki.CertPem("ca")), &resp);
   ASSERT_TRUE(s.ok()) << s.error_message();
-  EXPECT_EQ(resp.termination(), v1::RESOLVED);
-  auto res = Https(server, pki)->Post("/v1/detect", ReadFile(ScenarioPath("h1-1")),
-                                      "application/json");
-  ASSERT_TRUE(res) << httplib::to_string(res.error());
+  EXPECT_EQ(resp.termination(), v1::TERMINATION_RESOLVED);
+  auto tls_client = Https(server, pki);
+  auto res = tls_client->Post("/v1/detect", ReadFile(ScenarioPath("h1-1")), "application/json");
+  ASSERT_TRUE(res) << tls_client->error();
   EXPECT_EQ(res->status, 200) << res->body;
 
   // Plaintext is refused; so is a client that does not trust the server's CA.
