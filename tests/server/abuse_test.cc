@@ -328,6 +328,68 @@ TEST(ServerShutdown, SigtermExitsWithinGracePlusOneSecondCancellingWhatIsLeft) {
   EXPECT_LE((stopped - received + 86'400'000) % 86'400'000, 1300) << log;
 }
 
+// Calls waiting in the queue hold no server thread: 400 calls queued behind
+// a long search (observed on /metrics) leave the thread count where it was.
+TEST(ServerOverload, QueuedCallsHoldNoThreadEach) {
+  constexpr int kCalls = 400;
+  ServerProcess server({"--workers=1", "--queue-capacity=" + std::to_string(kCalls),
+                        "--max-concurrent-streams=" + std::to_string(2 * kCalls),
+                        "--metrics-port=0"});
+  ASSERT_TRUE(server.started()) << server.Log();
+  const int threads_before = server.Threads();
+  auto stub = server.Stub();
+  // The blocker: a search of many seconds (cslva, R = 20000), cancelled below.
+  grpc::ClientContext blocker_ctx;
+  blocker_ctx.set_deadline(In(120'000));
+  v1::ResolveRequest slow = VeryHardRequest();
+  slow.mutable_options()->set_samples(20'000);
+  auto blocker = std::async(std::launch::async, [&] {
+    v1::ResolveResponse out;
+    return stub->Resolve(&blocker_ctx, slow, &out);
+  });
+  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_inflight_requests", {}) < 1; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+
+  struct Pending {
+    grpc::ClientContext ctx;
+    v1::ResolveResponse response;
+    grpc::Status status;
+    std::unique_ptr<grpc::ClientAsyncResponseReader<v1::ResolveResponse>> rpc;
+  };
+  grpc::CompletionQueue cq;
+  std::vector<std::unique_ptr<Pending>> calls;
+  v1::ResolveRequest cheap = LoadResolve("h2-1");
+  cheap.mutable_options()->set_samples(200);
+  for (int i = 0; i < kCalls; ++i) {
+    calls.push_back(std::make_unique<Pending>());
+    Pending* p = calls.back().get();
+    p->ctx.set_deadline(In(120'000));
+    p->rpc = stub->AsyncResolve(&p->ctx, cheap, &cq);
+    p->rpc->Finish(&p->response, &p->status, p);
+  }
+  bool all_queued = false;
+  for (int i = 0; i < 12'000 && !all_queued; ++i) {
+    all_queued = MetricSample(server.Scrape(), "cdr_queue_depth", {}) == kCalls;
+    if (!all_queued) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(all_queued) << server.Log();
+  EXPECT_LE(server.Threads(), threads_before + 4) << "queued calls must not hold threads";
+
+  blocker_ctx.TryCancel();
+  EXPECT_EQ(blocker.get().error_code(), grpc::StatusCode::CANCELLED);
+  int ok = 0;
+  for (int i = 0; i < kCalls; ++i) {
+    void* tag = nullptr;
+    bool done = false;
+    ASSERT_TRUE(cq.Next(&tag, &done));
+    const grpc::Status& s = static_cast<Pending*>(tag)->status;
+    if (s.ok()) ++ok;
+    else ADD_FAILURE() << s.error_message();
+  }
+  EXPECT_EQ(ok, kCalls);
+  cq.Shutdown();
+}
+
 TEST(ServerSequential, OneWorkerQueueZeroNeverRefusesStrictlySequentialCalls) {
   ServerProcess server({"--workers=1", "--queue-capacity=0"});
   ASSERT_TRUE(server.started()) << server.Log();
