@@ -95,7 +95,8 @@ struct Dispatcher::Call {
   }
   // Why a stopped engine stopped, as the call's status.
   absl::Status StopError(const std::string& what) const {
-    if (shutdown.load()) return absl::UnavailableError("server shutting down: call cancelled (" + what + ")");
+    if (shutdown.load())
+      return absl::UnavailableError("server shutting down: call cancelled (" + what + ")");
     if (Late()) return absl::DeadlineExceededError("deadline exceeded (" + what + ")");
     if (cancelled->load()) return absl::CancelledError("cancelled by the client (" + what + ")");
     return absl::DeadlineExceededError("deadline: no time left to answer (" + what + ")");
@@ -295,7 +296,8 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
             const v1::StopReason stop = SearchStop(*r);
             if (stop == v1::STOP_REASON_CANCELLED) r = call->StopError("search stopped");
             else if (stop == v1::STOP_REASON_DEADLINE && absl::Now() >= call->deadline)
-              r = absl::DeadlineExceededError("deadline exceeded; the answer was not ready in time");
+              r = absl::DeadlineExceededError(
+                  "deadline exceeded; the answer was not ready in time");
           }
         }
       } catch (const std::bad_alloc&) {
@@ -383,7 +385,8 @@ absl::StatusOr<Response> Dispatcher::Wait(
     if (sync->result.has_value()) break;
     // Past the deadline (with a margin for the answer in flight) or with the
     // client gone, tell the engine to stop; it answers within milliseconds.
-    if ((ctx.is_cancelled && ctx.is_cancelled()) || absl::Now() >= deadline + absl::Milliseconds(50))
+    if ((ctx.is_cancelled && ctx.is_cancelled()) ||
+        absl::Now() >= deadline + absl::Milliseconds(50))
       c.cancelled->store(true);
   }
   return std::move(*sync->result);

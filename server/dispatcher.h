@@ -133,8 +133,9 @@ class Dispatcher {
   void Submit(const std::string& method, const Request& request, const CallContext& ctx,
               Convert convert, Run run, bool search, Done<Response> done);
   template <typename Response>
-  absl::StatusOr<Response> Wait(const CallContext& ctx,
-                                const std::function<void(const CallContext&, Done<Response>)>& start);
+  absl::StatusOr<Response> Wait(
+      const CallContext& ctx,
+      const std::function<void(const CallContext&, Done<Response>)>& start);
   void Finish(const Call& call, const absl::Status& status, RequestRecord* rec);
 
   WorkerPool* pool_;

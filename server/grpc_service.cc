@@ -169,7 +169,8 @@ class GrpcService::StreamCall {
           new StreamCall(s, q);
         });
         ctx_call_ = ContextOf(&ctx_, std::make_shared<std::atomic<bool>>(false));
-        if (const int open = service_->open_streams_.fetch_add(1) + 1; open > service_->max_streams_) {
+        if (const int open = service_->open_streams_.fetch_add(1) + 1;
+            open > service_->max_streams_) {
           service_->open_streams_.fetch_sub(1);
           const absl::Status refused = absl::ResourceExhaustedError(
               "too many open streams (" + std::to_string(service_->max_streams_) +

@@ -113,7 +113,8 @@ void Metrics::Record(const RequestRecord& rec) {
     resolutions_->Add({{"termination", rec.termination}}).Increment();
     // Only an answer has a rank; NO_SAFE_MANEUVER's count of every path
     // (up to 2^64) would swamp the histogram's sum.
-    if (rec.termination == "TERMINATION_RESOLVED") search_depth_->Observe(static_cast<double>(rec.search_depth));
+    if (rec.termination == "TERMINATION_RESOLVED")
+      search_depth_->Observe(static_cast<double>(rec.search_depth));
     pc_checks_->Observe(static_cast<double>(rec.pc_checks));
   }
 }

@@ -155,8 +155,10 @@ TEST(ServerMemory, ProcessBudgetIsSharedAndReleased) {
   ServerProcess server({"--request-memory-mb=400", "--memory-budget-mb=500",
                         "--search-memory-mb=32", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
-  auto first = std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
-  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}) <= 0; ++i)
+  auto first =
+      std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
+  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}) <= 0;
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   const grpc::Status second = Detect(server, HeavyPrediction(), 60'000);
   if (first.wait_for(0s) != std::future_status::ready) {  // still running: no room
@@ -234,7 +236,8 @@ TEST(ServerDeadline, ACallThatRanIntoItsDeadlineIsLoggedAndCountedAsDeadlineExce
   EXPECT_EQ(MetricSample(scrape, "cdr_requests_total",
                          {{"method", "Detect"}, {"code", "DEADLINE_EXCEEDED"}}),
             3);
-  EXPECT_EQ(MetricSample(scrape, "cdr_requests_total", {{"method", "Detect"}, {"code", "CANCELLED"}}),
+  EXPECT_EQ(MetricSample(scrape, "cdr_requests_total",
+                         {{"method", "Detect"}, {"code", "CANCELLED"}}),
             -1);
 }
 
@@ -458,7 +461,8 @@ TEST(ServerMetrics, RefusalsBeforeTheEngineAreCountedAndLogged) {
   ServerProcess server({"--workers=1", "--queue-capacity=0", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   // Bytes that are no request, and a method that does not exist.
-  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolutionService/Resolve", "\x0a\x64" "abc").error_code(),
+  EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolutionService/Resolve", "\x0a\x64" "abc")
+                .error_code(),
             grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_EQ(RawCall(server, "/cdr.v1.ConflictResolutionService/Nope", "").error_code(),
             grpc::StatusCode::UNIMPLEMENTED);
