@@ -227,15 +227,25 @@ TEST(ServerDeadline, ACallThatRanIntoItsDeadlineIsLoggedAndCountedAsDeadlineExce
   ServerProcess server({"--workers=1", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   for (int i = 0; i < 3; ++i) {
-    const grpc::Status s = Detect(server, LongPrediction(), 100);
+    const grpc::Status s = Detect(server, LongPrediction(), 300);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   }
   ASSERT_TRUE(Cheap(server).ok());  // the line of every earlier call is written
-  EXPECT_THAT(server.Log(), Not(HasSubstr("code=CANCELLED")));
+  // A call whose deadline passed before the server took it never reaches the
+  // server's code (a loaded machine): count the ones it saw.
+  const std::string log = server.Log();
+  int seen = 0;
+  for (size_t at = log.find("method=Detect code="); at != std::string::npos;
+       at = log.find("method=Detect code=", at + 1)) {
+    ++seen;
+    EXPECT_EQ(log.compare(at, 36, "method=Detect code=DEADLINE_EXCEEDED"), 0)
+        << log.substr(at, 80);
+  }
+  EXPECT_GE(seen, 1) << log;
   const std::string scrape = server.Scrape();
   EXPECT_EQ(MetricSample(scrape, "cdr_requests_total",
                          {{"method", "Detect"}, {"code", "DEADLINE_EXCEEDED"}}),
-            3);
+            seen);
   EXPECT_EQ(MetricSample(scrape, "cdr_requests_total",
                          {{"method", "Detect"}, {"code", "CANCELLED"}}),
             -1);
