@@ -53,13 +53,20 @@ absl::Status CheckCaps(const Request& request, const LimitOptions& limits) {
 
 double Mib(uint64_t bytes) { return static_cast<double>(bytes) / (1 << 20); }
 
+absl::Duration DeadlineMargin(absl::Time start, absl::Time deadline) {
+  return std::clamp((deadline - start) / 10, absl::Milliseconds(2), absl::Milliseconds(250));
+}
+
 }  // namespace
 
 absl::Time EngineDeadline(absl::Time start, absl::Time deadline) {
   if (deadline == absl::InfiniteFuture()) return deadline;
-  const absl::Duration margin =
-      std::clamp((deadline - start) / 10, absl::Milliseconds(2), absl::Milliseconds(250));
-  return deadline - margin;
+  return deadline - DeadlineMargin(start, deadline);
+}
+
+absl::Time AnswerBy(absl::Time start, absl::Time deadline) {
+  if (deadline == absl::InfiniteFuture()) return deadline;
+  return deadline - DeadlineMargin(start, deadline) / 2;
 }
 
 LogSink StderrLogSink() {
@@ -245,6 +252,7 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
     if (absl::Status s = CheckCaps(request, limits_); !s.ok()) return refuse(s);
     ResolverOptions base = base_;
     base.limits.deadline = EngineDeadline(call->start, call->deadline);
+    base.limits.answer_by = AnswerBy(call->start, call->deadline);
     base.limits.cancelled = call->cancelled.get();
     absl::StatusOr<api::ConvertedRequest> converted = convert(request, base);
     if (!converted.ok()) return refuse(converted.status());

@@ -52,8 +52,12 @@ struct CallContext {
 
 // The engine's deadline for a call with `deadline` received at `start`: a
 // margin of a tenth of the call's time, at least 2 ms and at most 250 ms,
-// before it (InfiniteFuture stays so).
+// before it (InfiniteFuture stays so). AnswerBy: half that margin before it,
+// when a stopped search must have chosen its least-risk candidate
+// (SearchLimits::answer_by); the rest is for the answer's assessment and
+// its way back.
 absl::Time EngineDeadline(absl::Time start, absl::Time deadline);
+absl::Time AnswerBy(absl::Time start, absl::Time deadline);
 
 // Writes one line (no trailing newline) somewhere; must be thread-safe.
 using LogSink = std::function<void(const std::string&)>;

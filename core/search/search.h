@@ -55,6 +55,12 @@ struct SearchLimits {
   uint64_t max_memory_bytes = uint64_t{256} << 20;
   // Stop when this time passes (absl::InfiniteFuture() = never).
   absl::Time deadline = absl::InfiniteFuture();
+  // A search that stopped short of an answer compares paths for its
+  // least-risk candidate until this time at most (the first path at least),
+  // then answers the best one compared so far. A caller that needs its answer
+  // by a deadline sets this a little before it, and `deadline` earlier still.
+  // absl::InfiniteFuture() = every path is compared.
+  absl::Time answer_by = absl::InfiniteFuture();
   // Stop when this becomes true (may be null).
   const std::atomic<bool>* cancelled = nullptr;
 };

@@ -95,9 +95,11 @@ std::vector<int> StepChecker::LeastRiskCandidate() const {
   double best_max = 2.0, best_sum = 0.0;
   Cost best_cost = 0;
   for (const std::vector<int>& path : paths) {
-    if (best != nullptr && limits_.cancelled != nullptr &&
-        limits_.cancelled->load(std::memory_order_relaxed))
-      break;  // the call is gone: the best so far
+    if (best != nullptr && ((limits_.cancelled != nullptr &&
+                              limits_.cancelled->load(std::memory_order_relaxed)) ||
+                             (limits_.answer_by != absl::InfiniteFuture() &&
+                              absl::Now() >= limits_.answer_by)))
+      break;  // the call is gone, or its answer is due: the best so far
     double max_pc = 0.0, sum_pc = 0.0;
     Gaussian g = *problem_.ownship;
     for (int n = 1; n <= horizon && max_pc <= best_max; ++n) {

@@ -65,8 +65,9 @@ class StepChecker {
     candidates_.insert(candidates_.begin() + i, Candidate{outcome.pc, step, std::move(modes)});
     if (candidates_.size() > kCandidates) candidates_.pop_back();
   }
-  // Polls only the cancel flag (the deadline is what stopped the search):
-  // once it is set, the best path seen so far is returned.
+  // Polls the cancel flag and SearchLimits::answer_by, not the deadline (the
+  // deadline is what stopped the search): once either says stop, the best
+  // path compared so far is returned (the first path is always compared).
   // The least-risk candidate (docs/design.md#least-risk-candidate) among the kept
   // conflicting paths (best-ranked first) and the hold plans: for each mode m
   // (ascending) and j = 1..N, the cheapest completion of m repeated j times

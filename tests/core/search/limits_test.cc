@@ -231,6 +231,46 @@ TEST(SearchLimits, PassedDeadlineStopsEveryAlgorithm) {
   }
 }
 
+// Counts every PC evaluation (the search's checks and the least-risk
+// candidate's comparisons alike).
+class CountingPc final : public PcEstimator {
+ public:
+  explicit CountingPc(const PcEstimator* inner) : inner_(inner) {}
+  int num_intruders() const override { return inner_->num_intruders(); }
+  int num_steps() const override { return inner_->num_steps(); }
+  PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
+                    double stop_above_pc) const override {
+    ++evaluations;
+    return inner_->Evaluate(intruder, step, own, stop_above_pc);
+  }
+  mutable uint64_t evaluations = 0;
+
+ private:
+  const PcEstimator* inner_;
+};
+
+TEST(SearchLimits, AnswerByEndsTheCandidateComparisonAfterTheFirstPath) {
+  const LateConflictProblem p;
+  for (Algorithm a : kAllAlgorithms) {
+    uint64_t compared[2] = {0, 0};
+    for (const bool due : {false, true}) {
+      CountingPc pc(&*p.pc);
+      SearchLimits limits;
+      limits.deadline = absl::Now() - absl::Seconds(1);
+      if (due) limits.answer_by = absl::Now() - absl::Seconds(1);
+      auto r = Search({&*p.trellis, &p.own, &p.dyn, &pc}, a, limits);
+      ASSERT_THAT(r, IsOk());
+      EXPECT_EQ(r->termination, Termination::kLimitReached) << AlgorithmName(a);
+      EXPECT_EQ(r->stop_reason, StopReason::kDeadline) << AlgorithmName(a);
+      ExpectUnsafeCandidate(*p.trellis, *r);
+      compared[due] = pc.evaluations - r->stats.pc_checks;
+    }
+    // One path of 6 steps against 2 intruders, against many paths without it.
+    EXPECT_LE(compared[true], 2u * 6u) << AlgorithmName(a);
+    EXPECT_GT(compared[false], compared[true]) << AlgorithmName(a);
+  }
+}
+
 TEST(SearchLimits, CancelledFlagStopsEveryAlgorithm) {
   const LateConflictProblem p;
   std::atomic<bool> cancelled{true};
