@@ -257,11 +257,12 @@ TEST(ServerDeadline, ADeadlineWithTimeLeftGivesTheBestCandidateMarkedUnsafe) {
   // R = 20000 slows each PC check down: the search would take far longer
   // than 2 s, and it fills 256 MiB only after ~3 s here (idle), so twice
   // that cap keeps it going well past the deadline on a faster machine. The
-  // 2 s leave room for a slow prediction on a loaded one (0.2-0.7 s here).
+  // 2 s leave room for a slow prediction on a loaded one (0.2-0.7 s here);
+  // a quarter of the samples under ASan, whose prediction is slower still.
   ServerProcess server({"--workers=1", "--search-memory-mb=512", "--request-memory-mb=600"});
   ASSERT_TRUE(server.started()) << server.Log();
   v1::ResolveRequest slow = VeryHardRequest();
-  slow.mutable_options()->set_samples(20'000);
+  slow.mutable_options()->set_samples(::cdr::testing::kAddressSanitizer ? 5'000 : 20'000);
   v1::ResolveResponse by_deadline, by_timeout;
   const grpc::Status s = Resolve(server, slow, &by_deadline, 2000);
   ASSERT_TRUE(s.ok()) << s.error_message();
