@@ -21,7 +21,9 @@ rest=$(sed -n 's/^rest=//p' "$dir/ports")
 example=$(awk '/^```bash/{g=1;b="";next} g&&/^```/{if(b~/(^|\n)curl /&&b~/\/v1\/resolve/){printf "%s",b;exit} g=0;next} g{b=b $0 "\n"}' "$src/$doc")
 echo "$example" | grep -q '^curl ' || { echo "no curl example to /v1/resolve in $doc"; exit 1; }
 out=$(cd "$src" && eval "${example//127.0.0.1:8080/127.0.0.1:$rest}")
-echo "$out" | head -c 200; echo
-echo "$out" | grep -q '"termination":"TERMINATION_RESOLVED"'
+printf '%s\n' "${out:0:200}"
+# A here-string, not a pipe: grep -q stops reading at the first match, and a
+# writer into the pipe would then die of SIGPIPE (a failure under pipefail).
+grep -q '"termination":"TERMINATION_RESOLVED"' <<< "$out"
 kill -TERM $pid
 wait $pid
