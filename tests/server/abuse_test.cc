@@ -157,9 +157,9 @@ TEST(ServerMemory, ProcessBudgetIsSharedAndReleased) {
   ASSERT_TRUE(server.started()) << server.Log();
   auto first =
       std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
-  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}) <= 0;
+  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}) <= 0;
        ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   const grpc::Status second = Detect(server, HeavyPrediction(), 60'000);
   if (first.wait_for(0s) != std::future_status::ready) {  // still running: no room
     EXPECT_EQ(second.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << second.error_message();
@@ -196,7 +196,7 @@ TEST(ServerMemory, OutOfMemoryInAWorkerFailsThatCallNotTheProcess) {
 // prediction: the next call is served long before the prediction would have
 // ended (measured in the same test by running it to completion).
 TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
-  ServerProcess server({"--workers=1", "--queue-capacity=0"});
+  ServerProcess server({"--workers=1", "--queue-capacity=0", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   const auto t0 = Clock::now();
   ASSERT_TRUE(Detect(server, LongPrediction(), 120'000).ok());
@@ -208,14 +208,19 @@ TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
   EXPECT_EQ(late.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << late.error_message();
   EXPECT_LT(TimeUntilServed(server), full / 2) << "prediction took " << (full / 1ms) << " ms";
 
-  // Cancel: 30 ms after the call started.
+  // Cancel, once the server runs the call (observed on /metrics).
   grpc::ClientContext ctx;
   ctx.set_deadline(In(120'000));
   auto call = std::async(std::launch::async, [&] {
     v1::DetectResponse out;
     return server.Stub()->Detect(&ctx, LongPrediction(), &out);
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  bool running = false;
+  for (int i = 0; i < 12'000 && !running; ++i) {
+    running = MetricSample(server.Scrape(), "cdr_inflight_requests", {}) == 1;
+    if (!running) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(running) << server.Log();
   ctx.TryCancel();
   EXPECT_EQ(call.get().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_LT(TimeUntilServed(server), full / 2) << "prediction took " << (full / 1ms) << " ms";
@@ -319,7 +324,7 @@ TEST(ServerShutdown, SigtermExitsWithinGracePlusOneSecondCancellingWhatIsLeft) {
     streams.push_back(stub->ResolveStream(contexts.back().get()));
   }
   bool both_running = false;
-  for (int i = 0; i < 2000 && !both_running; ++i) {
+  for (int i = 0; i < 12'000 && !both_running; ++i) {
     const std::string scrape = server.Scrape();
     both_running = MetricSample(scrape, "cdr_inflight_requests", {}) == 2 &&
                    MetricSample(scrape, "cdr_queue_depth", {}) == 0;
@@ -440,7 +445,7 @@ TEST(ServerStreams, IdleStreamsHoldNoThreadAndAreCappedAndCounted) {
   };
   for (int i = 0; i < 60; ++i) open();
   // Until the server has every stream open (observed on /metrics).
-  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) < 60; ++i)
+  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) < 60; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   EXPECT_EQ(MetricSample(server.Scrape(), "cdr_open_streams", {}), 60);
   EXPECT_LT(server.Threads(), threads_before + 8) << "idle streams must not hold threads";
@@ -459,7 +464,7 @@ TEST(ServerStreams, IdleStreamsHoldNoThreadAndAreCappedAndCounted) {
   ASSERT_TRUE(streams[0]->Read(&resp));
   ASSERT_TRUE(streams[0]->WritesDone());
   EXPECT_TRUE(streams[0]->Finish().ok());
-  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) > 59; ++i)
+  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) > 59; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   open();
   ASSERT_TRUE(streams.back()->Write(StreamRequest(LoadResolve("h2-1"))));
@@ -484,8 +489,9 @@ TEST(ServerMetrics, RefusalsBeforeTheEngineAreCountedAndLogged) {
     v1::ResolveResponse out;
     return server.Stub()->Resolve(&ctx, VeryHardRequest(), &out);
   });
-  for (int i = 0; i < 2000 && MetricSample(server.Scrape(), "cdr_inflight_requests", {}) < 1; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_inflight_requests", {}) < 1;
+       ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
   int shed = 0;
   for (int i = 0; i < 2000 && shed == 0; ++i) {
     const grpc::Status s = Cheap(server);
