@@ -157,9 +157,7 @@ TEST(ServerMemory, ProcessBudgetIsSharedAndReleased) {
   ASSERT_TRUE(server.started()) << server.Log();
   auto first =
       std::async(std::launch::async, [&] { return Detect(server, HeavyPrediction(), 60'000); });
-  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_memory_reserved_bytes", {}) <= 0;
-       ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_memory_reserved_bytes", 1)) << server.Log();
   const grpc::Status second = Detect(server, HeavyPrediction(), 60'000);
   if (first.wait_for(0s) != std::future_status::ready) {  // still running: no room
     EXPECT_EQ(second.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << second.error_message();
@@ -215,12 +213,7 @@ TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
     v1::DetectResponse out;
     return server.Stub()->Detect(&ctx, LongPrediction(), &out);
   });
-  bool running = false;
-  for (int i = 0; i < 12'000 && !running; ++i) {
-    running = MetricSample(server.Scrape(), "cdr_inflight_requests", {}) == 1;
-    if (!running) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  ASSERT_TRUE(running) << server.Log();
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_inflight_requests", 1)) << server.Log();
   ctx.TryCancel();
   EXPECT_EQ(call.get().error_code(), grpc::StatusCode::CANCELLED);
   EXPECT_LT(TimeUntilServed(server), full / 2) << "prediction took " << (full / 1ms) << " ms";
@@ -366,8 +359,7 @@ TEST(ServerOverload, QueuedCallsHoldNoThreadEach) {
     v1::ResolveResponse out;
     return stub->Resolve(&blocker_ctx, slow, &out);
   });
-  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_inflight_requests", {}) < 1; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_inflight_requests", 1)) << server.Log();
 
   struct Pending {
     grpc::ClientContext ctx;
@@ -445,8 +437,7 @@ TEST(ServerStreams, IdleStreamsHoldNoThreadAndAreCappedAndCounted) {
   };
   for (int i = 0; i < 60; ++i) open();
   // Until the server has every stream open (observed on /metrics).
-  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_open_streams", {}) < 60; ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_open_streams", 60)) << server.Log();
   EXPECT_EQ(MetricSample(server.Scrape(), "cdr_open_streams", {}), 60);
   EXPECT_LT(server.Threads(), threads_before + 8) << "idle streams must not hold threads";
 
@@ -489,9 +480,7 @@ TEST(ServerMetrics, RefusalsBeforeTheEngineAreCountedAndLogged) {
     v1::ResolveResponse out;
     return server.Stub()->Resolve(&ctx, VeryHardRequest(), &out);
   });
-  for (int i = 0; i < 12'000 && MetricSample(server.Scrape(), "cdr_inflight_requests", {}) < 1;
-       ++i)
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_inflight_requests", 1)) << server.Log();
   int shed = 0;
   for (int i = 0; i < 2000 && shed == 0; ++i) {
     const grpc::Status s = Cheap(server);

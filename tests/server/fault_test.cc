@@ -86,7 +86,7 @@ TEST(ServerFault, SilentConnectionsDoNotStopOthersAndRestClosesThemAfterTheIdleT
 }
 
 TEST(ServerCancel, CancelledStreamStopsItsSearchAndFreesTheWorker) {
-  ServerProcess server({"--workers=1", "--queue-capacity=4"});
+  ServerProcess server({"--workers=1", "--queue-capacity=4", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   auto stub = server.Stub();
   grpc::ClientContext ctx;
@@ -95,7 +95,7 @@ TEST(ServerCancel, CancelledStreamStopsItsSearchAndFreesTheWorker) {
   v1::ResolveStreamRequest message;
   *message.mutable_request() = VeryHardRequest();
   ASSERT_TRUE(stream->Write(message));  // a multi-second search
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_inflight_requests", 1)) << server.Log();
   ctx.TryCancel();
   EXPECT_EQ(stream->Finish().error_code(), grpc::StatusCode::CANCELLED);
   // The only worker is free at once (the full search takes seconds).

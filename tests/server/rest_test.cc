@@ -133,7 +133,7 @@ TEST(ServerRest, TimeoutParameterAndHeaderBecomeTheDeadline) {
 }
 
 TEST(ServerRest, FullQueueIs503WithRetryAfter) {
-  ServerProcess server({"--workers=1", "--queue-capacity=0"});
+  ServerProcess server({"--workers=1", "--queue-capacity=0", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   // Occupy the only worker with a hard gRPC call.
   auto stub = server.Stub();
@@ -143,7 +143,7 @@ TEST(ServerRest, FullQueueIs503WithRetryAfter) {
     v1::ResolveResponse resp;
     return stub->Resolve(&ctx, HardRequest(), &resp).error_code();
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_inflight_requests", 1)) << server.Log();
   auto http = server.Http();
   auto res = http->Post("/v1/detect", ReadFile(ScenarioPath("h1-1")), "application/json");
   ASSERT_TRUE(res);

@@ -102,7 +102,7 @@ TEST(ServerDeadline, DeadlineStopsARunningSearchWhichAnswersItsBestCandidate) {
 }
 
 TEST(ServerCancel, ClientCancelStopsTheSearch) {
-  ServerProcess server({"--workers=1", "--queue-capacity=4"});
+  ServerProcess server({"--workers=1", "--queue-capacity=4", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   auto stub = server.Stub();
   grpc::ClientContext ctx;
@@ -111,7 +111,8 @@ TEST(ServerCancel, ClientCancelStopsTheSearch) {
     v1::ResolveResponse resp;
     return stub->Resolve(&ctx, VeryHardRequest(), &resp);
   });
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  // Cancel once the server runs the call (observed on /metrics).
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_inflight_requests", 1)) << server.Log();
   ctx.TryCancel();
   EXPECT_EQ(call.get().error_code(), grpc::StatusCode::CANCELLED);
   const CallResult next = CheapCall(stub.get());
@@ -123,7 +124,8 @@ TEST(ServerCancel, ClientCancelStopsTheSearch) {
 }
 
 TEST(ServerShutdown, SigtermFinishesInFlightRefusesNewCallsAndExitsZero) {
-  ServerProcess server({"--workers=2", "--queue-capacity=4", "--grace-period-s=20"});
+  ServerProcess server(
+      {"--workers=2", "--queue-capacity=4", "--grace-period-s=20", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   auto stub = server.Stub();
   const v1::ResolveRequest hard = HardRequest();
@@ -131,7 +133,7 @@ TEST(ServerShutdown, SigtermFinishesInFlightRefusesNewCallsAndExitsZero) {
   for (int i = 0; i < 2; ++i)
     inflight.push_back(
         std::async(std::launch::async, [&] { return Call(stub.get(), hard, 30'000); }));
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  ASSERT_TRUE(WaitForMetricAtLeast(server, "cdr_inflight_requests", 2)) << server.Log();
   server.Signal(SIGTERM);
   // Readiness goes false, then new calls are refused.
   auto http = server.Http();

@@ -314,6 +314,16 @@ inline double MetricSample(const std::string& scrape, const std::string& name,
   return -1;
 }
 
+// Waits until the server's metric `name` (no labels) is at least `value`,
+// polling /metrics (needs --metrics-port=0); false after 60 s (a hang).
+// How a test waits for the server to hold calls, never by sleeping.
+inline bool WaitForMetricAtLeast(const ServerProcess& s, const std::string& name, double value) {
+  for (int i = 0; i < 12'000; ++i) {
+    if (MetricSample(s.Scrape(), name, {}) >= value) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
 
 }  // namespace cdr::server_test
 
