@@ -1,10 +1,8 @@
-# kubectl apply -k deploy/k8s   (servicemonitor.yaml needs the Prometheus
-# Operator CRDs; drop it from the list on a cluster without them)
+# kubectl apply -k deploy/k8s: the base, on a cluster without the Prometheus
+# Operator. With the operator: kubectl apply -k deploy/k8s/overlays/prometheus-operator
+# (the base plus components/servicemonitor), or add that component to your
+# own overlay.
 apiVersion: kustomize.config.k8s.io/v1beta1
 kind: Kustomization
 resources:
-  - deployment.yaml
-  - service.yaml
-  - hpa.yaml
-  - pdb.yaml
-  - servicemonitor.yaml
+  - base

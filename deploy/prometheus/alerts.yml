@@ -3,8 +3,13 @@
 groups:
   - name: cdr
     rules:
+      # Either scrape route: job "cdr" (docker-compose's static job; the
+      # Prometheus Operator names a ServiceMonitor's job after the Service,
+      # "cdr"), or annotation-based pod discovery (prometheus-k8s.yml, any job
+      # name), whose labelmap turns the pod label app.kubernetes.io/name into
+      # app_kubernetes_io_name.
       - alert: CdrDown
-        expr: up{job="cdr"} == 0
+        expr: up{job="cdr"} == 0 or up{app_kubernetes_io_name="cdr"} == 0
         for: 1m
         labels:
           severity: critical

@@ -15,6 +15,14 @@ tests:
         values: '1 1 0 0 0 0 0'
       - series: 'up{job="cdr",instance="b:9090"}'
         values: '1x6'
+      # Annotation-based pod discovery: its own job name, the pod's labels.
+      - series: 'up{job="kubernetes-pods",instance="10.0.0.7:9090",app_kubernetes_io_name="cdr",pod="cdr-7d4b9-x2x"}'
+        values: '1 1 0 0 0 0 0'
+      - series: 'up{job="kubernetes-pods",instance="10.0.0.8:9090",app_kubernetes_io_name="cdr",pod="cdr-7d4b9-y3y"}'
+        values: '1x6'
+      # Another application's pod on the same route: not cdr's alert.
+      - series: 'up{job="kubernetes-pods",instance="10.0.0.9:8080",app_kubernetes_io_name="other"}'
+        values: '0x6'
     alert_rule_test:
       - eval_time: 2m
         alertname: CdrDown
@@ -26,6 +34,10 @@ tests:
             exp_annotations:
               summary: "cdr-server a:9090 is not being scraped"
               description: "The metrics endpoint of a:9090 has not answered for 1 minute."
+          - exp_labels: {alertname: CdrDown, severity: critical, job: kubernetes-pods, instance: "10.0.0.7:9090", app_kubernetes_io_name: cdr, pod: cdr-7d4b9-x2x}
+            exp_annotations:
+              summary: "cdr-server 10.0.0.7:9090 is not being scraped"
+              description: "The metrics endpoint of 10.0.0.7:9090 has not answered for 1 minute."
 
   - name: CdrHighErrorRatio
     interval: 1m

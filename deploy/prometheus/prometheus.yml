@@ -1,6 +1,7 @@
 # Prometheus for docker-compose (deploy/docker-compose.yml mounts this folder
-# at /etc/prometheus). On Kubernetes use deploy/k8s/servicemonitor.yaml
-# (Prometheus Operator) or the pod's prometheus.io/* annotations instead.
+# at /etc/prometheus). On Kubernetes: prometheus-k8s.yml (pod discovery via the
+# prometheus.io/* annotations) or, with the Prometheus Operator, the
+# ServiceMonitor of deploy/k8s/overlays/prometheus-operator.
 global:
   scrape_interval: 15s
   evaluation_interval: 15s

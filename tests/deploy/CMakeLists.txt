@@ -1,8 +1,10 @@
-# Checks of deploy/ that run here (no Docker engine, no cluster): promtool on
-# the Prometheus config and alert rules (and their unit tests), YAML of every
+# Checks of deploy/ that run without a container engine or a cluster: promtool
+# on the Prometheus config and alert rules (and their unit tests), YAML of every
 # manifest, the Dockerfile's runtime libraries against the built binaries'
-# NEEDED entries, and the dashboard / alert metric names against a real
-# cdr-server /metrics scrape (which also runs the image's HEALTHCHECK).
+# NEEDED entries, the dashboard / alert metric names against a real cdr-server
+# /metrics scrape (which also runs the image's HEALTHCHECK), a real Prometheus
+# scraping a real server, and the rendered Kubernetes manifests against the API
+# schemas. The image itself is built and run by scripts/container-smoke.sh.
 set(_deploy ${PROJECT_SOURCE_DIR}/deploy)
 
 find_program(CDR_DEPLOY_PROMTOOL promtool)
@@ -35,6 +37,21 @@ if(CDR_DEPLOY_PYTHON)
     COMMAND ${CDR_DEPLOY_PYTHON} ${_check} scrape ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cdr-server>)
   set_tests_properties(Deploy.YamlWellFormed Deploy.DockerfileRuntimeLibraries
     Deploy.DashboardMetricsInScrape PROPERTIES TIMEOUT 60)
+  # kubectl kustomize + the pinned kubernetes-models schemas (node); skipped
+  # until scripts/ci-k8s-models.sh (or npm ci --prefix tools/k8s-models) ran.
+  add_test(NAME Deploy.KubernetesManifestsValidate
+    COMMAND ${CDR_DEPLOY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/k8s_check.py ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Deploy.KubernetesManifestsValidate PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+  # A real Prometheus (Debian's prometheus package) scraping a real cdr-server.
+  find_program(CDR_DEPLOY_PROMETHEUS prometheus)
+  if(CDR_DEPLOY_PROMETHEUS)
+    add_test(NAME Deploy.PrometheusScrapesServerAndEvaluatesRules
+      COMMAND ${CDR_DEPLOY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/prometheus_check.py
+              ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cdr-server> ${CDR_DEPLOY_PROMETHEUS})
+    set_tests_properties(Deploy.PrometheusScrapesServerAndEvaluatesRules PROPERTIES TIMEOUT 180)
+  else()
+    message(WARNING "prometheus not found (Debian package prometheus): Deploy.Prometheus* test not added")
+  endif()
 else()
   message(WARNING "python3 not found: Deploy.Yaml/Dockerfile/Dashboard tests not added")
 endif()

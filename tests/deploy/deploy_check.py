@@ -74,10 +74,11 @@ def check_yaml(src):
         if not rel.startswith("deploy/k8s/"):
             continue
         for d in docs:
-            if d.get("kind") == "Kustomization":
-                for r in d.get("resources", []):
-                    if not os.path.exists(os.path.join(src, "deploy/k8s", r)):
-                        fail(f"{rel}: resource {r} does not exist")
+            if d.get("kind") in ("Kustomization", "Component"):
+                here = os.path.join(src, os.path.dirname(rel))
+                for r in d.get("resources", []) + d.get("components", []):
+                    if not os.path.exists(os.path.join(here, r)):
+                        fail(f"{rel}: {r} does not exist")
                 continue
             for key in ("apiVersion", "kind"):
                 if key not in d:
@@ -85,6 +86,14 @@ def check_yaml(src):
             if not d.get("metadata", {}).get("name"):
                 fail(f"{rel}: {d.get('kind')} without metadata.name")
             k8s.setdefault(d.get("kind"), []).append(d)
+    # What `kubectl apply -k deploy/k8s` applies: built-in kinds only (no
+    # Prometheus Operator CRDs), so it works on any cluster.
+    for path in kustomize_files(os.path.join(src, "deploy/k8s")):
+        with open(path) as f:
+            for d in yaml.safe_load_all(f):
+                if d and "monitoring.coreos.com" in d.get("apiVersion", ""):
+                    fail(f"deploy/k8s applies {d['kind']} ({os.path.relpath(path, src)}), "
+                         "which needs the Prometheus Operator")
     want = {"Deployment": "apps/v1", "Service": "v1",
             "HorizontalPodAutoscaler": "autoscaling/v2",
             "PodDisruptionBudget": "policy/v1",
@@ -174,6 +183,18 @@ def check_yaml(src):
             if uid not in uids:
                 fail(f"dashboard panel {p['title']!r}: datasource uid {uid} is not provisioned {uids}")
     done("yaml")
+
+
+def kustomize_files(folder):
+    """The manifest files a kustomization folder applies, following its
+    resources and components into other folders."""
+    with open(os.path.join(folder, "kustomization.yaml")) as f:
+        k = yaml.safe_load(f)
+    out = []
+    for r in k.get("resources", []) + k.get("components", []):
+        path = os.path.join(folder, r)
+        out += kustomize_files(path) if os.path.isdir(path) else [path]
+    return out
 
 
 # ---------------------------------------------------------------- dockerfile
@@ -298,6 +319,34 @@ def check_dockerfile(src, binaries):
 
 # ---------------------------------------------------------------- scrape
 
+def start_server(server, *flags):
+    """cdr-server on 127.0.0.1 with every port ephemeral (gRPC, REST, metrics,
+    health), its output in a temporary log. Returns (process, {name: port}),
+    or (None, {}) after a failure saying why."""
+    tmp = tempfile.mkdtemp(prefix="cdr_deploy_")
+    port_file = os.path.join(tmp, "ports")
+    log = open(os.path.join(tmp, "log"), "w+")
+    proc = subprocess.Popen([server, "--host", "127.0.0.1", "--grpc-port", "0", "--rest-port", "0",
+                             "--metrics-port", "0", "--health-port", "0", *flags,
+                             "--port-file", port_file],
+                            stdout=log, stderr=subprocess.STDOUT)
+    want = {"grpc", "rest", "metrics", "health"}
+    deadline = time.time() + 10
+    while time.time() < deadline and proc.poll() is None:
+        if os.path.exists(port_file):
+            with open(port_file) as f:
+                text = f.read()
+            ports = dict(line.split("=", 1) for line in text.splitlines() if "=" in line)
+            if want <= ports.keys() and text.endswith("\n"):
+                return proc, {k: int(v) for k, v in ports.items()}
+        time.sleep(0.02)
+    proc.kill()
+    proc.wait()
+    log.seek(0)
+    fail("cdr-server wrote no complete port file: " + log.read())
+    return None, {}
+
+
 def healthcheck_cmd(src):
     for w, rest in dockerfile_stages(src)[-1]["lines"]:
         if w == "HEALTHCHECK":
@@ -321,28 +370,11 @@ def check_scrape(src, server):
         rules = yaml.safe_load(f)
     alert_exprs = [r["expr"] for g in rules["groups"] for r in g["rules"]]
 
-    tmp = tempfile.mkdtemp(prefix="cdr_deploy_")
-    port_file = os.path.join(tmp, "ports")
-    log = open(os.path.join(tmp, "log"), "w+")
-    proc = subprocess.Popen([server, "--grpc-port", "0", "--rest-port", "0", "--metrics-port", "0",
-                             "--health-port", "0", "--workers", "1", "--port-file", port_file],
-                            stdout=log, stderr=subprocess.STDOUT)
+    proc, ports = start_server(server, "--workers", "1")
+    if not ports:
+        done("scrape")
     try:
-        deadline = time.time() + 10
-        ports = {}
-        while time.time() < deadline and proc.poll() is None:
-            if os.path.exists(port_file):
-                with open(port_file) as f:
-                    text = f.read()
-                ports = dict(line.split("=", 1) for line in text.splitlines() if "=" in line)
-                if {"grpc", "rest", "metrics", "health"} <= ports.keys() and text.endswith("\n"):
-                    break
-            time.sleep(0.02)
-        if not {"grpc", "rest", "metrics", "health"} <= ports.keys():
-            log.seek(0)
-            fail("cdr-server wrote no complete port file: " + log.read())
-            done("scrape")
-        rest, metrics, health = int(ports["rest"]), int(ports["metrics"]), int(ports["health"])
+        rest, metrics, health = ports["rest"], ports["metrics"], ports["health"]
 
         with open(os.path.join(src, "clients/scenarios/paper/h1-2.json"), "rb") as f:
             body = f.read()
