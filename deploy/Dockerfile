@@ -23,13 +23,21 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 FROM debian:bookworm-slim AS runtime
 # Runtime libraries only (package per NEEDED soname; the rest come in as
 # their dependencies): gRPC, protobuf, Abseil, prometheus-cpp core, OpenSSL,
-# c-ares, RE2, zlib (the HTTP server, Boost.Beast, is header-only).
-RUN apt-get update \
+# c-ares, RE2, zlib (the HTTP server, Boost.Beast, is header-only). Without
+# their documentation, manual pages and translations (as bookworm-slim
+# itself), and without apt's package cache and lists: ~115 MB in all, of
+# which the base is ~77 MB.
+RUN printf '%s\n' 'path-exclude /usr/share/doc/*' 'path-include /usr/share/doc/*/copyright' \
+      'path-exclude /usr/share/man/*' 'path-exclude /usr/share/info/*' \
+      'path-exclude /usr/share/locale/*' 'path-exclude /usr/share/lintian/*' \
+      > /etc/dpkg/dpkg.cfg.d/cdr-slim \
+ && apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 \
       libprometheus-cpp-core1.0 \
       libc-ares2 libre2-9 libssl3 zlib1g libstdc++6 \
- && rm -rf /var/lib/apt/lists/* \
+ && apt-get clean \
+ && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/log/apt /var/log/dpkg.log \
  && groupadd --system --gid 10001 cdr \
  && useradd --system --uid 10001 --gid cdr --no-create-home --shell /usr/sbin/nologin cdr
 COPY --from=build /build/server/cdr-server /build/clients/cli/cdr-cli /usr/local/bin/

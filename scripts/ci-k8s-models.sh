@@ -14,4 +14,12 @@ if ! command -v npm >/dev/null; then
   DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y --no-install-recommends nodejs npm
 fi
 npm ci --ignore-scripts --no-audit --no-fund --prefix tools/k8s-models
-/usr/bin/python3 tests/deploy/k8s_check.py .
+# Exit 77: no kubectl 1.21+ on PATH (Debian 12's own kubernetes-client is
+# kubectl 1.20, whose kustomize has no components); say so and go on.
+rc=0
+/usr/bin/python3 tests/deploy/k8s_check.py . || rc=$?
+if [ "$rc" -eq 77 ]; then
+  echo "k8s-schemas: skipped, see above"
+  exit 0
+fi
+exit "$rc"

@@ -52,6 +52,14 @@ def free_port():
         return s.getsockname()[1]
 
 
+def reserved_dead_port():
+    """A port that refuses connections for as long as the returned socket
+    lives: bound, never listening, so no other process can take it."""
+    s = socket.socket()
+    s.bind(("127.0.0.1", 0))
+    return s, s.getsockname()[1]
+
+
 def http(url, data=None, timeout=15):
     """(status, body) of a GET, or a POST when data is given; never raises on 4xx/5xx."""
     req = urllib.request.Request(url, data=data, headers={"Content-Type": "application/json"})
@@ -211,7 +219,9 @@ def check(src, server, prometheus):
         done("prometheus")
     prom_proc = None
     try:
-        prom_port, dead_port, dead_pod_port = free_port(), free_port(), free_port()
+        # (dead, dead_pod: held until the check ends, so the ports stay dead)
+        (dead, dead_port), (dead_pod, dead_pod_port) = reserved_dead_port(), reserved_dead_port()
+        prom_port = free_port()
         cfg = prometheus_config(src, tmp, ports["metrics"], dead_port, dead_pod_port, prom_port)
         t0 = time.monotonic()
         prom_log = open(os.path.join(tmp, "prometheus.log"), "w+")
