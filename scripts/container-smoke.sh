@@ -170,8 +170,11 @@ for s in socks: s.bind(("127.0.0.1", 0))
 print(" ".join(str(s.getsockname()[1]) for s in socks))' "$1"
 }
 fail() { echo "container-smoke: FAIL: $*" >&2; podman logs "$name" 2>&1 | tail -30 >&2; exit 1; }
-# http NAME URL [CURL_ARG...]: the body; exit 1 unless HTTP 2xx.
+# http [CURL_ARG...] URL: the body; exit 1 unless HTTP 2xx. (Read whole, then
+# grepped: `curl | grep -q` fails under pipefail when grep stops reading.)
 http() { curl -sS --fail --max-time 30 "$@"; }
+# has TEXT REGEX: TEXT has a line matching REGEX.
+has() { grep -qE "$2" <<< "$1"; }
 
 scenario=clients/scenarios/paper/h1-2.json
 # cdr-cli's text answer without its wall times (the only part that varies).
@@ -242,12 +245,12 @@ smoke() {
     || fail "$name: ReadonlyRootfs is not set"
 
   # Health and metrics: plaintext ports, whether or not TLS is on.
-  http "http://127.0.0.1:$health/healthz" | grep -q live || fail "$name: health port /healthz"
-  http "http://127.0.0.1:$health/readyz" | grep -q ready || fail "$name: health port /readyz"
-  http "http://127.0.0.1:$metrics/metrics" | grep -q '^cdr_build_info' || fail "$name: /metrics"
-  http "${curl_tls[@]}" "$scheme://127.0.0.1:$rest/healthz" | grep -q live || fail "$name: REST /healthz"
-  http "${curl_tls[@]}" "$scheme://127.0.0.1:$rest/readyz" | grep -q ready || fail "$name: REST /readyz"
-  if [ "$tls" = 1 ] && curl -s --max-time 5 "http://127.0.0.1:$rest/healthz" 2>/dev/null | grep -q live; then
+  has "$(http "http://127.0.0.1:$health/healthz")" live || fail "$name: health port /healthz"
+  has "$(http "http://127.0.0.1:$health/readyz")" ready || fail "$name: health port /readyz"
+  has "$(http "http://127.0.0.1:$metrics/metrics")" '^cdr_build_info' || fail "$name: /metrics"
+  has "$(http "${curl_tls[@]}" "$scheme://127.0.0.1:$rest/healthz")" live || fail "$name: REST /healthz"
+  has "$(http "${curl_tls[@]}" "$scheme://127.0.0.1:$rest/readyz")" ready || fail "$name: REST /readyz"
+  if [ "$tls" = 1 ] && has "$(curl -s --max-time 5 "http://127.0.0.1:$rest/healthz" 2>/dev/null)" live; then
     fail "$name: the REST port answers plaintext with TLS on"
   fi
   podman healthcheck run "$name" > /dev/null || fail "$name: HEALTHCHECK unhealthy"
@@ -292,12 +295,15 @@ PY
     -X POST --data-binary @"$tmp/hard.json" "$scheme://127.0.0.1:$rest/v1/resolve?timeout=30" \
     > "$tmp/$name-inflight.code" 2>&1 &
   local call=$!
+  local inflight=0
   for i in $(seq 1 100); do
-    http "http://127.0.0.1:$metrics/metrics" | grep -q '^cdr_inflight_requests [1-9]' && break
+    if has "$(http "http://127.0.0.1:$metrics/metrics")" '^cdr_inflight_requests [1-9]'; then
+      inflight=1
+      break
+    fi
     sleep 0.1
   done
-  http "http://127.0.0.1:$metrics/metrics" | grep -q '^cdr_inflight_requests [1-9]' \
-    || fail "$name: the slow call never showed in cdr_inflight_requests"
+  [ "$inflight" = 1 ] || fail "$name: the slow call never showed in cdr_inflight_requests"
   local t_stop; t_stop=$(date +%s.%N)
   podman stop -t 60 "$name" > /dev/null 2>&1
   local stop_s; stop_s=$(awk -v a="$t_stop" -v b="$(date +%s.%N)" 'BEGIN {printf "%.1f", b - a}')
@@ -309,9 +315,11 @@ PY
   /usr/bin/python3 -c 'import json,sys; json.load(open(sys.argv[1]))["termination"]' \
     "$tmp/$name-inflight.json" || fail "$name: the call in flight got no answer"
   [ "$exit_code" = 0 ] || fail "$name: exit code $exit_code after podman stop"
-  # The call was still running at SIGTERM: its log line comes after.
-  podman logs "$name" 2>/dev/null | grep -E 'received SIGTERM|request method=' | tail -1 \
-    | grep -q 'request_id=smoke-inflight' || fail "$name: the slow call was not answered after SIGTERM"
+  # The call was still running at SIGTERM: its log line comes after. (The
+  # server logs to stderr, which podman logs gives on its own stderr.)
+  local last
+  last=$(podman logs "$name" 2>&1 | grep -E 'received SIGTERM|request method=' | tail -1)
+  has "$last" 'request_id=smoke-inflight' || fail "$name: the slow call was not answered after SIGTERM"
   echo "  $name: podman stop with a call in flight: HTTP $code with an answer, exit 0 after $stop_s s"
   podman rm "$name" > /dev/null 2>&1
 }

@@ -311,6 +311,12 @@ def check_dockerfile(src, binaries):
         fail("runtime stage: STOPSIGNAL is not SIGTERM")
     if not words.get("HEALTHCHECK"):
         fail("runtime stage: no HEALTHCHECK")
+    elif not any("CDR_HEALTH_PORT" in h for h in words["HEALTHCHECK"]):
+        fail("runtime stage: HEALTHCHECK does not use the plaintext health port (CDR_HEALTH_PORT)")
+    runs = " ".join(words.get("RUN", []))
+    for clean in ("apt-get clean", "rm -rf /var/lib/apt/lists/*", "path-exclude /usr/share/doc/*"):
+        if clean not in runs:
+            fail(f"runtime stage: no `{clean}` (the image keeps what it does not need)")
     with open(os.path.join(src, ".dockerignore")) as f:
         if "build*/" not in f.read().split():
             fail(".dockerignore does not exclude build*/")
