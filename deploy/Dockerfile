@@ -1,5 +1,9 @@
 # cdr-server container image. Build from the repository root:
 #   docker build -f deploy/Dockerfile -t cdr:0.1.0 .
+# or with podman (keep HEALTHCHECK: --format docker), as the CI stage
+# "container" does (scripts/container-smoke.sh, which also makes the Debian
+# base images with debootstrap where no registry is reachable):
+#   podman build --format docker --isolation chroot -f deploy/Dockerfile -t cdr:0.1.0 .
 # Stage 1 builds on debian:bookworm with the packages scripts/bootstrap.sh
 # installs (minus the test/bench-only ones); stage 2 is debian:bookworm-slim
 # with only the shared libraries the binaries need (tests/deploy checks that

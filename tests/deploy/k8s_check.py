@@ -101,7 +101,7 @@ def main():
 
     base = render(kubectl, os.path.join(src, "deploy/k8s"))
     operator = render(kubectl, os.path.join(src, "deploy/k8s/overlays/prometheus-operator"))
-    if not base or not operator:
+    if not base:
         done("k8s")
 
     # The base: built-in kinds only, so it applies without the operator's CRDs.
@@ -119,7 +119,7 @@ def main():
     extra = [k for k in by_key if k not in {key(o) for o in base}]
     if [k[:2] for k in extra] != [("monitoring.coreos.com/v1", "ServiceMonitor")]:
         fail(f"the prometheus-operator overlay adds {extra}, want one ServiceMonitor")
-    for o in base:
+    for o in base if operator else []:
         got = copy.deepcopy(by_key.get(key(o)))
         if o["kind"] == "Deployment" and got:
             ann = got["spec"]["template"]["metadata"].get("annotations", {})
@@ -135,6 +135,8 @@ def main():
 
     # Every rendered object against the API schemas.
     for name, objects in (("deploy/k8s", base), ("overlays/prometheus-operator", operator)):
+        if not objects:
+            continue
         rc, out = validate(src, node, objects)
         print("\n".join(f"  {name}: {line}" for line in out.strip().splitlines()))
         if rc != 0:
