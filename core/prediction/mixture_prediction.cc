@@ -1,12 +1,54 @@
 #include "core/prediction/mixture_prediction.h"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstring>
 #include <numeric>
+#include <unordered_map>
 
 #include "absl/strings/str_cat.h"
 #include "core/motion/mode_dynamics.h"
 
 namespace cdr {
+namespace {
+
+// Mode, mean and the upper triangle of the covariance, compared bit for bit.
+using ComponentKey = std::array<double, 1 + kStateDim + kStateDim * (kStateDim + 1) / 2>;
+
+struct ComponentKeyHash {
+  std::size_t operator()(const ComponentKey& k) const {
+    uint64_t h = 1469598103934665603ull;
+    for (double v : k) {
+      uint64_t bits;
+      std::memcpy(&bits, &v, sizeof bits);
+      h = (h ^ bits) * 1099511628211ull;
+      h ^= h >> 29;
+    }
+    return static_cast<std::size_t>(h);
+  }
+};
+
+void MergeIdentical(std::vector<MixtureComponent>* components) {
+  std::unordered_map<ComponentKey, std::size_t, ComponentKeyHash> index;
+  index.reserve(components->size());
+  std::vector<MixtureComponent> merged;
+  merged.reserve(components->size());
+  for (MixtureComponent& c : *components) {
+    ComponentKey key;
+    std::size_t k = 0;
+    key[k++] = c.mode;
+    for (int i = 0; i < kStateDim; ++i) key[k++] = c.state.mean[i];
+    for (int i = 0; i < kStateDim; ++i)
+      for (int j = i; j < kStateDim; ++j) key[k++] = c.state.covariance(i, j);
+    const auto [it, inserted] = index.try_emplace(key, merged.size());
+    if (inserted) merged.push_back(std::move(c));
+    else merged[it->second].weight += c.weight;
+  }
+  components->swap(merged);
+}
+
+}  // namespace
 
 absl::StatusOr<std::vector<PredictedMixture>> PredictMixture(
     const Intruder& intruder, double step_s, int horizon,
@@ -52,6 +94,7 @@ absl::StatusOr<std::vector<PredictedMixture>> PredictMixture(
         next.push_back({j, w, Propagate(c.state, dynamics[j])});  // eq. 11
       }
     }
+    if (options.merge_identical) MergeIdentical(&next);
     if (next.size() > options.max_components) {
       std::vector<size_t> order(next.size());
       std::iota(order.begin(), order.end(), size_t{0});

@@ -35,6 +35,12 @@ struct MixturePredictionOptions {
   // earlier in expansion order). Exact expansion of 3 modes over N = 10 has
   // 3^11 components at the last step; keep the default for N <= 10.
   std::size_t max_components = 1 << 20;
+  // Merge components that are in the same mode with bit-identical mean and
+  // covariance (weights added, the first kept): an exact rewrite of the same
+  // mixture. Mode sequences often meet: the paper's vertical modes only add
+  // T v to z, so 3^11 sequences are 15 distinct Gaussians at N = 10; identical
+  // filter components (an intruder given as one `state`) meet after one step.
+  bool merge_identical = false;
 };
 
 // Predicted mixtures for steps 1..horizon (element n-1 is step n) of an

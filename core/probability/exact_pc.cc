@@ -1,11 +1,42 @@
 #include "core/probability/exact_pc.h"
 
 #include <algorithm>
-#include <numeric>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 #include "absl/strings/str_cat.h"
+#include "core/probability/ball_batch.h"
 
 namespace cdr {
+long g_dbg_taylor_fail=0, g_dbg_taylor=0, g_dbg_leaves=0, g_dbg_comps=0, g_dbg_nodes=0, g_dbg_evals=0;
+namespace {
+
+// Integrated leaves are tightened at most this many times (each pass divides
+// the per-component tolerances by kTighten).
+constexpr int kMaxLevel = 3;
+constexpr double kTighten = 1e-3;
+// Relative allowance for the rounding of the running sums.
+constexpr double kSumRounding = 1e-12;
+
+// One open piece of the bracket: a tree node bounded as a whole (level 0), or
+// a leaf whose components were integrated `level` times.
+struct Piece {
+  double width;
+  double lower, upper, estimate;
+  int32_t node;
+  int16_t level;
+  bool taylor_tried;
+};
+
+// Widest first; ties by node id, so the refinement order is deterministic.
+struct NarrowerFirst {
+  bool operator()(const Piece& a, const Piece& b) const {
+    return a.width < b.width || (a.width == b.width && a.node > b.node);
+  }
+};
+
+}  // namespace
 
 absl::StatusOr<std::unique_ptr<ExactPcEstimator>> ExactPcEstimator::Create(
     const std::vector<std::vector<PredictedMixture>>& mixtures, const ProtectedZone& zone,
@@ -17,71 +48,252 @@ absl::StatusOr<std::unique_ptr<ExactPcEstimator>> ExactPcEstimator::Create(
   e->steps_ = steps;
   e->options_ = options;
   e->scale_ = Vector3d(1.0 / zone.horizontal_m, 1.0 / zone.horizontal_m, 1.0 / zone.vertical_m);
-  const Matrix3d lambda = e->scale_.asDiagonal();
+  e->blocks_.reserve(mixtures.size() * static_cast<std::size_t>(std::max(steps, 0)));
   for (size_t b = 0; b < mixtures.size(); ++b) {
     if (static_cast<int>(mixtures[b].size()) < steps)
       return absl::InvalidArgumentError(absl::StrCat("intruder ", b, ": ", mixtures[b].size(),
                                                      " predicted steps, need ", steps));
     for (int n = 1; n <= steps; ++n) {
       const PredictedMixture& mix = mixtures[b][n - 1];
-      std::vector<size_t> order(mix.components.size());
-      std::iota(order.begin(), order.end(), size_t{0});
-      std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) {
-        return mix.components[i].weight > mix.components[j].weight;
-      });
-      Block block{e->weight_.size(), 0, std::max(0.0, mix.discarded_weight)};
-      for (size_t i : order) {
-        const MixtureComponent& c = mix.components[i];
+      for (const MixtureComponent& c : mix.components)
         if (!(c.weight >= 0.0))
           return absl::InvalidArgumentError(absl::StrCat("intruder ", b, ": negative weight"));
-        if (c.weight == 0.0) continue;
-        e->weight_.push_back(c.weight);
-        e->mean_.push_back(PositionOf(c.state.mean).cwiseProduct(e->scale_));
-        e->cov_.push_back(lambda * PositionCovarianceOf(c.state.covariance) * lambda);
-      }
-      block.end = e->weight_.size();
-      e->blocks_.push_back(block);
+      e->blocks_.push_back(
+          {ComponentTree(mix, e->scale_, options.leaf_size), std::max(0.0, mix.discarded_weight)});
     }
   }
   return e;
 }
 
 int ExactPcEstimator::components(int intruder, int step) const {
-  const Block& block = BlockAt(intruder, step);
-  return static_cast<int>(block.end - block.begin);
+  return static_cast<int>(BlockAt(intruder, step).tree.size());
 }
+
+namespace {
+
+// Accumulates weighted brackets of ball problems in the Lambda-scaled frame:
+// those with a direction of zero variance through the 2-D batch (eight at a
+// time), the others one by one.
+class BallSum {
+ public:
+  explicit BallSum(const BallBracketOptions& options) : options_(options) {}
+  // Adds w P(||m + e|| <= 1), e ~ N(0, S), S given by its entries
+  // (xx, xy, xz, yy, yz, zz).
+  void Add(double w, const double m[3], const double s[6]) {
+    int dead = -1;
+    if (!(s[5] > 0.0)) dead = 2;
+    else if (!(s[3] > 0.0)) dead = 1;
+    else if (!(s[0] > 0.0)) dead = 0;
+    if (dead < 0) {
+      Matrix3d cov;
+      cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+      Accumulate(w, UnitBallBracket(Vector3d(m[0], m[1], m[2]), cov, 3, options_));
+      return;
+    }
+    // The two live axes: (x, y), (x, z) or (y, z); a dead axis has zero
+    // variance, so (PSD) zero covariance with the others.
+    static constexpr int kI1[3] = {1, 0, 0}, kI2[3] = {2, 2, 1};
+    static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    const int i1 = kI1[dead], i2 = kI2[dead];
+    const int b = batch_.size++;
+    batch_.m1[b] = m[i1];
+    batch_.m2[b] = m[i2];
+    batch_.s11[b] = s[kEntry[i1][i1]];
+    batch_.s12[b] = s[kEntry[i1][i2]];
+    batch_.s22[b] = s[kEntry[i2][i2]];
+    batch_.t[b] = 1.0 - m[dead] * m[dead];
+    weight_[b] = w;
+    if (batch_.size == kBallBatch) Flush();
+  }
+  void Flush() {
+    if (batch_.size == 0) return;
+    BallBracketBatch2(batch_, options_, out_);
+    for (int k = 0; k < batch_.size; ++k) Accumulate(weight_[k], out_[k]);
+    batch_.size = 0;
+  }
+  double lower = 0.0, upper = 0.0, estimate = 0.0;
+
+ private:
+  void Accumulate(double w, const BallBracket& p) {
+    lower += w * p.lower;
+    upper += w * p.upper;
+    estimate += w * p.estimate;
+  }
+  const BallBracketOptions& options_;
+  BallBatch2 batch_;
+  double weight_[kBallBatch];
+  BallBracket out_[kBallBatch];
+};
+
+// Gershgorin: an upper bound of the largest eigenvalue (entries as BallSum).
+double MaxEigenvalueBound(const double s[6]) {
+  return std::max({s[0] + std::abs(s[1]) + std::abs(s[2]), s[3] + std::abs(s[1]) + std::abs(s[4]),
+                   s[5] + std::abs(s[2]) + std::abs(s[4])});
+}
+
+}  // namespace
 
 PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,
                                     double stop_above_pc) const {
+  ++g_dbg_evals;
   const Block& block = BlockAt(intruder, step);
-  const Vector3d own_mean = own.mean.cwiseProduct(scale_);
+  const ComponentTree& tree = block.tree;
+  const double delta = options_.threshold;
+  PcResult result;
+  result.pruned_weight = block.pruned_weight;
+  if (tree.empty()) {
+    result.pc = 0.0;
+    result.upper_bound = std::min(1.0, block.pruned_weight);
+    result.error_bound = result.upper_bound;
+    result.conflict = result.upper_bound >= delta;
+    return result;
+  }
+  const Vector3d a = own.mean.cwiseProduct(scale_);
   const Matrix3d own_factor = scale_.asDiagonal() * own.factor;
   const Matrix3d own_cov = own_factor * own_factor.transpose();
-  const double stop = std::max(options_.threshold, std::min(stop_above_pc, 1.0));
-  double pc = 0.0, error = block.discarded_weight;
-  PcResult result;
-  for (std::size_t i = block.begin; i < block.end; ++i) {
-    const Vector3d m = own_mean - mean_[i];
-    const Matrix3d s = own_cov + cov_[i];  // eq. 13: P_A + P_B
-    const double w = weight_[i];
-    const double tail = UnitBallTailBound(m, s);
-    if (tail <= options_.skip_below) {
-      error += w * tail;
-      continue;
+  const double p[6] = {own_cov(0, 0), own_cov(0, 1), own_cov(0, 2),
+                       own_cov(1, 1), own_cov(1, 2), own_cov(2, 2)};
+  const double own_max_variance = std::max(0.0, MaxEigenvalueBound(p));
+  uint8_t own_support = 0;
+  for (int k = 0; k < 3; ++k)
+    if (own_cov(k, k) > 0.0) own_support |= 1 << k;
+  double own_min_eigenvalue[8];
+  std::fill(own_min_eigenvalue, own_min_eigenvalue + 8, -1.0);
+
+  // The open pieces (a max-heap by width) and the settled sums.
+  thread_local std::vector<Piece> heap;
+  heap.clear();
+  double fixed_lower = 0.0, fixed_upper = 0.0, fixed_estimate = 0.0;
+  double open_lower = 0.0, open_upper = 0.0, open_estimate = 0.0;
+  const auto push = [&](const Piece& piece) {
+    if (piece.width <= 0.0) {
+      fixed_lower += piece.lower, fixed_upper += piece.upper, fixed_estimate += piece.estimate;
+      return;
     }
-    const BallProbability p = UnitBallProbability(m, s, 3, options_.series);
-    pc += w * p.probability;
-    error += w * p.error_bound;
-    if (pc >= stop && pc > stop_above_pc && i + 1 < block.end) {
-      result.exact = false;  // the rest is unknown: up to its whole weight
-      for (std::size_t k = i + 1; k < block.end; ++k) error += weight_[k];
+    open_lower += piece.lower, open_upper += piece.upper, open_estimate += piece.estimate;
+    heap.push_back(piece);
+    std::push_heap(heap.begin(), heap.end(), NarrowerFirst());
+  };
+  const auto bound_node = [&](int32_t id) {
+    ++g_dbg_nodes;
+    const double ub = tree.NodeUpperBound(tree.nodes()[id], a, own_max_variance);
+    push({ub, 0.0, ub, 0.5 * ub, id, 0, false});
+  };
+  // The node's Taylor bracket, when its remainder can halve the piece.
+  const auto try_taylor = [&](const Piece& piece) {
+    const ComponentTree::Node& node = tree.nodes()[piece.node];
+    const uint8_t support = own_support | node.active;
+    if (own_min_eigenvalue[support] < 0.0)
+      own_min_eigenvalue[support] = std::max(0.0, MinEigenvalueOn(own_cov, support));
+    const double remainder =
+        ComponentTree::TaylorRemainder(node, support, own_min_eigenvalue[support]);
+    if (!(2.0 * remainder < 0.5 * piece.width)) return false;
+    ++g_dbg_taylor;
+    const Matrix3d c0 = ComponentTree::TaylorCovariance(node);
+    const double m[3] = {a[0] - node.center[0], a[1] - node.center[1], a[2] - node.center[2]};
+    const double s0[6] = {p[0] + c0(0, 0), p[1] + c0(0, 1), p[2] + c0(0, 2),
+                          p[3] + c0(1, 1), p[4] + c0(1, 2), p[5] + c0(2, 2)};
+    BallSum sum(options_.component);
+    sum.Add(node.weight, m, s0);
+    sum.Flush();
+    const double lower = std::max(piece.lower, sum.lower - remainder);
+    const double upper = std::max(lower, std::min(piece.upper, sum.upper + remainder));
+    push({upper - lower, lower, upper, std::clamp(sum.estimate, lower, upper), piece.node, 0,
+          true});
+    return true;
+  };
+  // Integrates a leaf's components (tolerances divided by kTighten per level).
+  const auto integrate_leaf = [&](int32_t id, int level) {
+    const ComponentTree::Node& node = tree.nodes()[id];
+    ++g_dbg_leaves; g_dbg_comps += node.end - node.begin;
+    BallBracketOptions opts = options_.component;
+    for (int l = 1; l < level; ++l) {
+      opts.abs_tolerance *= kTighten;
+      opts.rel_tolerance *= kTighten;
+    }
+    BallSum sum(opts);
+    const double* mx = tree.mean_x();
+    const double* my = tree.mean_y();
+    const double* mz = tree.mean_z();
+    const double* c[6];
+    for (int e = 0; e < 6; ++e) c[e] = tree.cov_entry(e);
+    for (int i = node.begin; i < node.end; ++i) {
+      const double m[3] = {a[0] - mx[i], a[1] - my[i], a[2] - mz[i]};
+      double s[6];  // eq. 13: P_A + P_B
+      for (int e = 0; e < 6; ++e) s[e] = p[e] + c[e][i];
+      sum.Add(tree.weight(i), m, s);
+    }
+    sum.Flush();
+    const double upper = std::min(sum.upper, node.weight);
+    const double lower = std::min(sum.lower, upper);
+    const double width = level >= kMaxLevel ? 0.0 : upper - lower;
+    push({width, lower, upper, std::clamp(sum.estimate, lower, upper), id,
+          static_cast<int16_t>(level), true});
+  };
+  const auto refine = [&] {
+    std::pop_heap(heap.begin(), heap.end(), NarrowerFirst());
+    const Piece piece = heap.back();
+    heap.pop_back();
+    open_lower -= piece.lower, open_upper -= piece.upper, open_estimate -= piece.estimate;
+    const ComponentTree::Node& node = tree.nodes()[piece.node];
+    if (piece.level == 0 && !piece.taylor_tried && try_taylor(piece)) return;
+    if (piece.level == 0 && !node.leaf()) {
+      bound_node(node.left);
+      bound_node(node.right);
+    } else {
+      integrate_leaf(piece.node, piece.level + 1);
+    }
+  };
+  const auto lower_sum = [&] {
+    return std::max(0.0, (fixed_lower + open_lower) * (1.0 - kSumRounding));
+  };
+  const auto upper_sum = [&] {
+    return (fixed_upper + open_upper) * (1.0 + kSumRounding) + block.pruned_weight;
+  };
+
+  bound_node(0);
+  // Decision first, identical whatever the caller asks for next.
+  bool conflict;
+  while (true) {
+    if (lower_sum() >= delta) {
+      conflict = true;
       break;
     }
+    if (upper_sum() < delta) {
+      conflict = false;
+      break;
+    }
+    if (heap.empty()) {
+      conflict = true;  // cannot be narrowed below delta
+      break;
+    }
+    refine();
   }
-  result.pc = std::min(pc, 1.0);
-  result.error_bound = error;
-  result.upper_bound = std::min(1.0, pc + error);
-  result.conflict = pc + error >= options_.threshold;
+  const auto accurate = [&] {
+    const double lo = lower_sum(), hi = upper_sum();
+    const double est = fixed_estimate + open_estimate;
+    return hi - lo <= std::max(options_.value_rel_tolerance * est, options_.value_abs_tolerance);
+  };
+  const bool full = stop_above_pc >= 1.0;
+  bool exact = accurate();
+  if (full) {
+    while (!exact && !heap.empty()) {
+      refine();
+      exact = accurate();
+    }
+  } else if (conflict) {
+    while (!exact && !heap.empty() && !(lower_sum() > stop_above_pc)) {
+      refine();
+      exact = accurate();
+    }
+  }
+  const double lo = lower_sum(), hi = std::min(1.0, upper_sum());
+  const double est = std::clamp(fixed_estimate + open_estimate, lo, hi);
+  result.exact = exact;
+  result.pc = exact ? est : lo;
+  result.upper_bound = hi;
+  result.error_bound = std::max(hi - result.pc, result.pc - lo);
+  result.conflict = conflict;
   return result;
 }
 

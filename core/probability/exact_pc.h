@@ -1,20 +1,26 @@
-// Deterministic PC (issue #7): PC^(b)_n = sum_j w_j P(||Lambda (x_A,n - x_B,n^(j))|| <= 1)
-// over the intruder's predicted mixture components j (eqs. 10-13: per component
-// the difference is Gaussian with covariance P_A + P_B^(j)), each term by
-// Ruben's series (gaussian_ball.h) with a rigorous error bound. The reported
-// bound adds, honestly:
-//   - the mixture weight pruning discarded (PredictedMixture::discarded_weight:
-//     those components could lie anywhere, so each contributes at most its weight);
-//   - for each component skipped because it is far away, w_j times the
-//     half-space bound Phi((1 - ||m||) / sigma_u) of UnitBallTailBound;
-//   - for each computed component, w_j times its series remainder bound.
-// So the true PC lies in [pc - rounding, pc + error_bound], and the conflict
-// test is pc + error_bound >= delta: "no conflict" holds whatever the numerics.
-// Cost per Evaluate: one 3x3 covariance sum and a tail bound per component, and
-// a series (tens of terms for the paper's covariances; more for thin or
-// strongly anisotropic ones) for each component within reach. Measured on the
-// paper scenarios (~18k components at step 10): 1.6-24 ms per full check, about
-// 10^4 times Monte Carlo's — a verification option, not the service default.
+// Certified PC: PC^(b)_n = sum_j w_j P(||Lambda (x_A,n - x_B,n^(j))|| <= 1) over
+// the intruder's predicted mixture components j (eqs. 10-13: per component the
+// difference is Gaussian with covariance P_A + P_B^(j)), computed as a rigorous
+// bracket [lower, upper] that holds whatever the numerics (docs/design.md#exact-pc).
+//
+// Each (intruder, step) is prepared once per request: components scaled by
+// Lambda, identical position distributions merged, a k-d tree over their means
+// (component_tree.h). An evaluation refines a bracket of the whole sum, always
+// the widest open piece first: a tree node is bounded as a whole by the
+// half-space bound of its nearest point, a leaf's components are integrated
+// one by one (gaussian_ball.h: a rigorous bracket per component), and
+// integrated leaves are tightened further only when still needed. Far parts of
+// the mixture therefore cost one bound per tree node, and work goes where the
+// answer is decided.
+//
+// Conflict test (eq. 14/16): the upper bound reaches delta. The evaluation
+// stops as soon as it is decided (lower >= delta, or upper < delta), so a plan
+// called conflict-free is certainly below delta; a check whose bracket cannot
+// be narrowed below delta is called a conflict. The decision never depends on
+// how much of the value was asked for: a full value (stop_above_pc >= 1)
+// continues the same refinement to the stated accuracy.
+// Pruned mixture weight (MixturePredictionOptions, a component budget) can lie
+// anywhere: it is added to the upper bound in full and reported apart.
 #ifndef CDR_CORE_PROBABILITY_EXACT_PC_H_
 #define CDR_CORE_PROBABILITY_EXACT_PC_H_
 
@@ -23,17 +29,24 @@
 
 #include "absl/status/statusor.h"
 #include "core/prediction/mixture_prediction.h"
+#include "core/probability/component_tree.h"
 #include "core/probability/gaussian_ball.h"
 #include "core/probability/pc_estimator.h"
 
 namespace cdr {
 
 struct ExactPcOptions {
-  double threshold = 1e-3;  // delta of eq. 14, tested as pc + error_bound >= delta
-  // A component whose half-space bound is at most this is not computed; w_j
-  // times the bound goes to the error bound (so at most this much in total).
-  double skip_below = 1e-9;
-  GaussianBallOptions series;  // per-component series tolerance and caps
+  double threshold = 1e-3;  // delta of eq. 14, tested as upper bound >= delta
+  // A full value (stop_above_pc >= 1) is refined until upper - lower <=
+  // max(value_rel_tolerance * pc, value_abs_tolerance): PCs to three digits,
+  // and anything below 1e-12 only bounded.
+  double value_rel_tolerance = 1e-3;
+  double value_abs_tolerance = 1e-12;
+  int leaf_size = 32;              // components per k-d tree leaf
+  // Per-component integration, first pass: each component to 1e-4 of its
+  // value; a leaf that still decides the answer is integrated again at
+  // 1e-3 of that, twice at most.
+  BallBracketOptions component{.abs_tolerance = 1e-15, .rel_tolerance = 1e-4};
 };
 
 class ExactPcEstimator final : public PcEstimator {
@@ -48,20 +61,22 @@ class ExactPcEstimator final : public PcEstimator {
 
   int num_intruders() const override { return num_intruders_; }
   int num_steps() const override { return steps_; }
-  // pc, error_bound and upper_bound = pc + error_bound are always set. With
-  // stop_above_pc < 1 the sum may stop (exact = false) once pc alone reaches
-  // both delta and stop_above_pc; pc is then a lower bound.
+  // pc, error_bound, upper_bound and pruned_weight are always set; conflict is
+  // upper bound >= delta. With stop_above_pc >= 1 the value meets the stated
+  // accuracy (exact = true). Otherwise the evaluation stops once the decision
+  // is made and, for a conflict, once the lower bound exceeds stop_above_pc;
+  // then exact = false and pc is the lower bound.
   using PcEstimator::Evaluate;
   PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
                     double stop_above_pc) const override;
-  // Components kept at a step (after pruning), for diagnostics.
+  // Merged components kept at a step, for diagnostics and tests.
   int components(int intruder, int step) const;
 
  private:
   ExactPcEstimator() = default;
-  struct Block {  // one (intruder, step): components [begin, end), heaviest first
-    std::size_t begin, end;
-    double discarded_weight;
+  struct Block {  // one (intruder, step)
+    ComponentTree tree;
+    double pruned_weight;
   };
   const Block& BlockAt(int intruder, int step) const {
     return blocks_[static_cast<std::size_t>(intruder) * steps_ + (step - 1)];
@@ -70,10 +85,6 @@ class ExactPcEstimator final : public PcEstimator {
   Vector3d scale_;
   ExactPcOptions options_;
   std::vector<Block> blocks_;
-  // Components, Lambda-scaled: position mean and covariance, weight.
-  std::vector<Vector3d> mean_;
-  std::vector<Matrix3d> cov_;
-  std::vector<double> weight_;
 };
 
 }  // namespace cdr

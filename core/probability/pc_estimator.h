@@ -33,6 +33,10 @@ struct PcResult {
   // error_bound); < 0 when it has none or it is computed on request
   // (PcEstimator::UpperBound).
   double upper_bound = -1.0;
+  // The part of error_bound that is mixture weight pruned before the PC
+  // (exact PC under a component budget): it may lie anywhere, so it counts in
+  // full. 0 for Monte Carlo.
+  double pruned_weight = 0.0;
 };
 
 class PcEstimator {

@@ -21,9 +21,6 @@ absl::Status ValidateOptions(const ResolverOptions& o) {
   if (o.pc_method == PcMethod::kMonteCarloConfidence &&
       !(o.confidence_level > 0 && o.confidence_level < 1))
     return absl::InvalidArgumentError("options.confidence_level: must be in (0, 1)");
-  if (!(o.exact_min_component_weight >= 0 && o.exact_min_component_weight < 1) ||
-      !(o.exact_skip_below >= 0 && o.exact_skip_below < 1))
-    return absl::InvalidArgumentError("exact PC pruning levels must be in [0, 1)");
   if (o.exact_max_components < 1)
     return absl::InvalidArgumentError("exact_max_components: must be >= 1");
   return absl::OkStatus();
@@ -48,11 +45,11 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
   p.pc_method_ = options.pc_method;
   auto clouds = std::make_shared<std::vector<SampleCloud>>();
   if (options.pc_method == PcMethod::kExact) {
-    // Exact mixture expansion (eqs. 10-12) with weight pruning; the pruned
-    // weight is part of the estimator's error bound.
+    // Exact mixture expansion (eqs. 10-12), identical components merged, cut
+    // only by the component budget; the cut weight is part of the upper bound.
     std::vector<std::vector<PredictedMixture>> mixtures;
     MixturePredictionOptions prune;
-    prune.min_weight = options.exact_min_component_weight;
+    prune.merge_identical = true;
     prune.max_components = std::max<std::size_t>(
         1, options.exact_max_components /
                (static_cast<std::size_t>(n) * std::max<std::size_t>(1, encounter.intruders.size())));
@@ -65,7 +62,6 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
     }
     ExactPcOptions exact;
     exact.threshold = options.pc_threshold;
-    exact.skip_below = options.exact_skip_below;
     CDR_ASSIGN_OR_RETURN(auto estimator,
                          ExactPcEstimator::Create(mixtures, encounter.zone, n, exact));
     p.pc_ = std::move(estimator);

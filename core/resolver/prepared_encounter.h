@@ -52,19 +52,13 @@ struct ResolverOptions {
   int max_samples = 100'000;    // cap on `samples`
   PcMethod pc_method = PcMethod::kMonteCarlo;  // the paper's test by default
   double confidence_level = 0.95;  // kMonteCarloConfidence: in (0, 1)
-  // kExact: mixture components below this weight are pruned at each step
-  // (their weight goes to the error bound: 1e-5 at N = 10 for the paper's
-  // intruder model, which keeps ~18k of the 3^11 components; 1e-7 would give
-  // 2e-4 with ~14k), and components whose half-space bound is below
-  // exact_skip_below are not computed (each adds at most that to the bound).
-  double exact_min_component_weight = 1e-8;
-  double exact_skip_below = 1e-9;
   // kExact: at most this many mixture components over all intruders and steps
   // (each step keeps its heaviest exact_max_components / (N * B), at least 1;
-  // the weight cut goes to the error bound, like the pruned weight). Bounds the
-  // method's memory (~350 B a component: 2^19 is ~180 MB) and time whatever
-  // the horizon and intruder count. The paper scenarios keep <= 17.8k per
-  // step at N = 10, within it for B <= 2 intruders.
+  // the weight cut goes to the upper bound in full and is reported as pruned
+  // weight). Identical components are merged first, so the paper scenarios keep
+  // every component (<= 7.8k per step at N = 10). Bounds the method's memory
+  // (~350 B a component: 2^19 is ~180 MB) and time whatever the horizon and
+  // intruder count.
   std::size_t exact_max_components = std::size_t{1} << 19;
   // Also search the cheapest safe plan for each first maneuver (the mode at
   // step 1; Resolution::maneuver_options). Off by default: the default
