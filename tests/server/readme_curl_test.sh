@@ -22,6 +22,6 @@ example=$(awk '/^```bash/{g=1;b="";next} g&&/^```/{if(b~/(^|\n)curl /&&b~/\/v1\/
 echo "$example" | grep -q '^curl ' || { echo "no curl example to /v1/resolve in $doc"; exit 1; }
 out=$(cd "$src" && eval "${example//127.0.0.1:8080/127.0.0.1:$rest}")
 echo "$out" | head -c 200; echo
-echo "$out" | grep -q '"termination":"RESOLVED"'
+echo "$out" | grep -q '"termination":"TERMINATION_RESOLVED"'
 kill -TERM $pid
 wait $pid
