@@ -12,7 +12,6 @@
 
 namespace prometheus {
 class Registry;
-class Exposer;
 class Gauge;
 class Histogram;
 template <typename T> class Family;
@@ -20,6 +19,8 @@ class Counter;
 }  // namespace prometheus
 
 namespace cdr::server {
+
+class HttpServer;
 
 // What one finished request contributes.
 struct RequestRecord {
@@ -41,21 +42,28 @@ class Metrics {
   ~Metrics();
 
   void Record(const RequestRecord& r);
+  // A request refused before it reached the dispatcher (REST: bad JSON, 404,
+  // 405, 413, 431, 408, 503 at the connection cap): one more
+  // cdr_requests_total{method, code} (method "http" when the path names no
+  // RPC) and cdr_http_refusals_total{reason} (reason e.g. "body_too_large").
+  void RecordRefusal(const std::string& method, const std::string& code,
+                     const std::string& reason);
   void SetQueueDepth(double n);
   void SetInflight(double n);
   void SetWorkers(double n);
 
-  // Serves /metrics on host:port (0 = ephemeral) until destruction (which may
-  // block ~2 s: civetweb's poll interval). Returns the bound port.
-  // Errors: kUnavailable when the port cannot be bound.
+  // Serves GET /metrics (Prometheus text format) on host:port (0 = ephemeral;
+  // IPv6 too) until destruction, on server/http_server.h with small caps.
+  // Returns the bound port. Errors: kUnavailable when the port cannot be bound.
   absl::StatusOr<int> Serve(const std::string& host, int port);
 
  private:
   std::shared_ptr<prometheus::Registry> registry_;
-  std::unique_ptr<prometheus::Exposer> exposer_;
+  std::unique_ptr<HttpServer> http_;
   prometheus::Family<prometheus::Counter>* requests_;
   prometheus::Family<prometheus::Histogram>* duration_;
   prometheus::Family<prometheus::Counter>* resolutions_;
+  prometheus::Family<prometheus::Counter>* refusals_;
   prometheus::Histogram* queue_wait_;
   prometheus::Histogram* search_depth_;
   prometheus::Histogram* pc_checks_;
