@@ -85,6 +85,8 @@ ProcessNoise NoiseFromProto(const v1::ProcessNoise& q) {
   ProcessNoise out;
   out.horizontal_mps2 = q.has_horizontal_mps2() ? q.horizontal_mps2() : kDefaultHorizontalNoiseMps2;
   out.vertical_mps2 = q.has_vertical_mps2() ? q.vertical_mps2() : kDefaultVerticalNoiseMps2;
+  if (q.has_x_mps2()) out.x_mps2 = q.x_mps2();
+  if (q.has_y_mps2()) out.y_mps2 = q.y_mps2();
   return out;
 }
 
@@ -328,6 +330,13 @@ void EchoOptions(const ResolverOptions& options, v1::Diagnostics* d) {
   if (options.pc_method == PcMethod::kMonteCarloConfidence)
     d->set_confidence_level(options.confidence_level);
   d->set_seed(options.seed);
+  switch (options.pc_method) {
+    case PcMethod::kExact: d->set_safety_guarantee(v1::SAFETY_GUARANTEE_CERTIFIED); break;
+    case PcMethod::kMonteCarlo: d->set_safety_guarantee(v1::SAFETY_GUARANTEE_STATISTICAL); break;
+    case PcMethod::kMonteCarloConfidence:
+      d->set_safety_guarantee(v1::SAFETY_GUARANTEE_CONFIDENCE_BOUND);
+      break;
+  }
 }
 
 }  // namespace
@@ -398,14 +407,14 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
   }
   if (proto.has_pc_threshold()) o.pc_threshold = proto.pc_threshold();
   switch (proto.pc_method()) {
-    case v1::PC_METHOD_UNSPECIFIED:
+    case v1::PC_METHOD_UNSPECIFIED:  // the default: certified answers
+    case v1::PC_METHOD_EXACT: o.pc_method = PcMethod::kExact; break;
     case v1::PC_METHOD_MONTE_CARLO: o.pc_method = PcMethod::kMonteCarlo; break;
     case v1::PC_METHOD_MONTE_CARLO_CONFIDENCE:
       o.pc_method = PcMethod::kMonteCarloConfidence;
       // R = 1000 cannot pass even zero hits at 95 %: a larger default.
       if (!proto.has_samples()) o.samples = std::min(kConfidenceDefaultSamples, base.max_samples);
       break;
-    case v1::PC_METHOD_EXACT: o.pc_method = PcMethod::kExact; break;
     default:
       return Invalid("options.pc_method",
                      absl::StrCat("unknown PC method ", static_cast<int>(proto.pc_method())));
@@ -462,6 +471,8 @@ v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& enco
       for (double u : plan.pc.pc_upper_bound[b]) in->add_pc_upper_bound(u);
     if (b < plan.pc.pc_error_bound.size())
       for (double e : plan.pc.pc_error_bound[b]) in->add_pc_error_bound(e);
+    if (b < plan.pc.pc_pruned_weight.size())
+      for (double w : plan.pc.pc_pruned_weight[b]) in->add_pc_pruned_weight(w);
     if (b < plan.pc.earliest_conflict_step.size())
       in->set_earliest_conflict_step(static_cast<uint32_t>(plan.pc.earliest_conflict_step[b]));
     if (b < plan.alerts.intruders.size()) {

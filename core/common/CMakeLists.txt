@@ -1,3 +1,3 @@
 cdr_cc_library(NAME common
-  HDRS status_macros.h linalg.h chunked_vector.h
+  HDRS status_macros.h linalg.h chunked_vector.h bit_key_index.h
   DEPS absl::status absl::statusor Eigen3::Eigen)

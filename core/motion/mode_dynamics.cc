@@ -44,11 +44,11 @@ ModeDynamics DiscretizeMode(const FlightMode& mode, double step_s,
   d.input[kZ] = t * mode.vertical_rate_mps;  // eq. 21: z += T v
 
   // White-noise acceleration per axis: position T^2/2, velocity T (eqs. 19, 21).
-  const double qh = noise.horizontal_mps2, qv = noise.vertical_mps2;
-  d.noise_gain(kX, 0) = 0.5 * t * t * qh;
-  d.noise_gain(kVx, 0) = t * qh;
-  d.noise_gain(kY, 1) = 0.5 * t * t * qh;
-  d.noise_gain(kVy, 1) = t * qh;
+  const double qx = noise.x(), qy = noise.y(), qv = noise.vertical_mps2;
+  d.noise_gain(kX, 0) = 0.5 * t * t * qx;
+  d.noise_gain(kVx, 0) = t * qx;
+  d.noise_gain(kY, 1) = 0.5 * t * t * qy;
+  d.noise_gain(kVy, 1) = t * qy;
   d.noise_gain(kZ, 2) = 0.5 * t * t * qv;
   d.process_covariance = d.noise_gain * d.noise_gain.transpose();
   return d;

@@ -5,47 +5,25 @@
 #include <cstdint>
 #include <cstring>
 #include <numeric>
-#include <unordered_map>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/bit_key_index.h"
 #include "core/motion/mode_dynamics.h"
 
 namespace cdr {
 namespace {
 
-// Mode, mean and the upper triangle of the covariance, compared bit for bit.
-using ComponentKey = std::array<double, 1 + kStateDim + kStateDim * (kStateDim + 1) / 2>;
+// Mean and the upper triangle of the covariance of a kinematic Gaussian.
+using GaussianKey = std::array<double, kStateDim + kStateDim * (kStateDim + 1) / 2>;
 
-struct ComponentKeyHash {
-  std::size_t operator()(const ComponentKey& k) const {
-    uint64_t h = 1469598103934665603ull;
-    for (double v : k) {
-      uint64_t bits;
-      std::memcpy(&bits, &v, sizeof bits);
-      h = (h ^ bits) * 1099511628211ull;
-      h ^= h >> 29;
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
-
-void MergeIdentical(std::vector<MixtureComponent>* components) {
-  std::unordered_map<ComponentKey, std::size_t, ComponentKeyHash> index;
-  index.reserve(components->size());
-  std::vector<MixtureComponent> merged;
-  merged.reserve(components->size());
-  for (MixtureComponent& c : *components) {
-    ComponentKey key;
-    std::size_t k = 0;
-    key[k++] = c.mode;
-    for (int i = 0; i < kStateDim; ++i) key[k++] = c.state.mean[i];
-    for (int i = 0; i < kStateDim; ++i)
-      for (int j = i; j < kStateDim; ++j) key[k++] = c.state.covariance(i, j);
-    const auto [it, inserted] = index.try_emplace(key, merged.size());
-    if (inserted) merged.push_back(std::move(c));
-    else merged[it->second].weight += c.weight;
-  }
-  components->swap(merged);
+GaussianKey KeyOf(const Gaussian& g) {
+  GaussianKey key;
+  std::size_t k = 0;
+  for (int i = 0; i < kStateDim; ++i) key[k++] = g.mean[i];
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = i; j < kStateDim; ++j) key[k++] = g.covariance(i, j);
+  return key;
 }
 
 }  // namespace
@@ -74,27 +52,48 @@ absl::StatusOr<std::vector<PredictedMixture>> PredictMixture(
   const std::vector<ModeDynamics> dynamics =
       DiscretizeModes(intruder.modes, step_s, intruder.noise);
 
-  std::vector<MixtureComponent> current;
+  std::vector<MixtureComponent> start;
   for (const FilterComponent& c : intruder.filter) {
     if (c.mode < 0 || c.mode >= m) return absl::InvalidArgumentError("filter mode out of range");
-    current.push_back({c.mode, c.weight, c.state});
+    start.push_back({c.mode, c.weight, c.state});
   }
+  out.reserve(horizon);
   double discarded = 0.0;
+  // Per step: the parents' Gaussians (merged when bit-identical, with
+  // merge_identical), the weight each sends into each mode (eq. 12), then one
+  // Kalman prediction per (Gaussian, mode) (eq. 11).
+  std::vector<const Gaussian*> groups;
+  std::vector<double> group_weight;  // [group * m + j]
   for (int n = 1; n <= horizon; ++n) {
-    std::vector<MixtureComponent> next;
-    next.reserve(current.size() * m);
+    const std::vector<MixtureComponent>& current = n == 1 ? start : out.back().components;
+    groups.clear();
+    group_weight.clear();
+    BitKeyIndex<std::tuple_size_v<GaussianKey>> index(
+        options.merge_identical ? current.size() : 1);
     for (const MixtureComponent& c : current) {
+      std::size_t g = groups.size();
+      bool inserted = true;
+      if (options.merge_identical) g = index.Insert(KeyOf(c.state), &inserted);
+      if (inserted) {
+        groups.push_back(&c.state);
+        group_weight.resize(group_weight.size() + m, 0.0);
+      }
+      for (int j = 0; j < m; ++j)
+        group_weight[g * m + j] += c.weight * intruder.transition_probabilities[c.mode * m + j];
+    }
+    std::vector<MixtureComponent> next;
+    next.reserve(groups.size() * m);
+    for (std::size_t g = 0; g < groups.size(); ++g) {
       for (int j = 0; j < m; ++j) {
-        const double w = c.weight * intruder.transition_probabilities[c.mode * m + j];  // eq. 12
+        const double w = group_weight[g * m + j];
         if (w <= 0.0) continue;
         if (w < options.min_weight) {
           discarded += w;
           continue;
         }
-        next.push_back({j, w, Propagate(c.state, dynamics[j])});  // eq. 11
+        next.push_back({j, w, Propagate(*groups[g], dynamics[j])});
       }
     }
-    if (options.merge_identical) MergeIdentical(&next);
     if (next.size() > options.max_components) {
       std::vector<size_t> order(next.size());
       std::iota(order.begin(), order.end(), size_t{0});
@@ -104,13 +103,12 @@ absl::StatusOr<std::vector<PredictedMixture>> PredictMixture(
       std::vector<MixtureComponent> kept;
       kept.reserve(options.max_components);
       for (size_t i = 0; i < order.size(); ++i) {
-        if (i < options.max_components) kept.push_back(next[order[i]]);
+        if (i < options.max_components) kept.push_back(std::move(next[order[i]]));
         else discarded += next[order[i]].weight;
       }
       next = std::move(kept);
     }
-    current = std::move(next);
-    out.push_back({current, discarded});
+    out.push_back({std::move(next), discarded});
   }
   return out;
 }

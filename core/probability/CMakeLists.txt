@@ -4,4 +4,8 @@ cdr_cc_library(NAME probability
   DEPS cdr::model cdr::prediction cdr::random absl::status absl::statusor)
 # The kernel is built without FMA contraction so that its AVX2 and baseline
 # clones give bit-identical counts (responses do not depend on the CPU).
-set_source_files_properties(pc_kernel.cc ball_batch.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-O3")
+set_source_files_properties(pc_kernel.cc PROPERTIES COMPILE_OPTIONS "-ffp-contract=off;-O3")
+# The batched series likewise, and without errno from sqrt so its lane loops
+# vectorise (nothing here reads errno).
+set_source_files_properties(ball_batch.cc PROPERTIES COMPILE_OPTIONS
+  "-ffp-contract=off;-O3;-fno-math-errno;-fopenmp-simd")

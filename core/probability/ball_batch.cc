@@ -1,6 +1,8 @@
 #include "core/probability/ball_batch.h"
 
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "core/probability/internal/ball_common.h"
 
@@ -21,23 +23,26 @@ struct Lanes {
   double gamma[kB], rd1[kB], d2[kB], half_x[kB], tol_rel[kB], tol_abs[kB];
   double e[kB], a1[kB], c1[kB], sum_w[kB], prob[kB], f[kB], term[kB];
   double lower[kB], upper[kB], rounding[kB];
-  bool done[kB];
-  int slot[kB];  // which problem of the batch
+  double done[kB];  // 1 once the lane has met its tolerance (its result is kept)
   int n = 0;
 };
 
-// Runs the series of every lane to its tolerance or to `max_terms`.
+// Runs the series of every lane to its tolerance or to `max_terms`. All
+// kB lanes run (unused ones start done), so the lane loop vectorises.
 __attribute__((target_clones("avx512f", "avx2", "default")))
 void RunSeries(Lanes& L, int max_terms) {
   const double* inv = Reciprocals();
-  const int n = L.n;
   for (int k = 0; k < max_terms; ++k) {
     const double half_inv_k = 0.5 * inv[k];
     const double ladder_step = 2.0 * inv[2 * k + 4];
     const double rounding = 4.0 * (k + 1) * kEps;
-    bool all_done = true;
-    for (int l = 0; l < n; ++l) {
-      const double e = k == 0 ? L.e[l] : (L.a1[l] + L.rd1[l] * L.c1[l] + L.d2[l] * L.e[l]) * half_inv_k;
+    const double last = k + 1 >= max_terms ? 1.0 : 0.0;
+    const double first = k == 0 ? 1.0 : 0.0;
+    double remaining = 0.0;
+#pragma omp simd reduction(+ : remaining)
+    for (int l = 0; l < kB; ++l) {
+      const double recurrence = (L.a1[l] + L.rd1[l] * L.c1[l] + L.d2[l] * L.e[l]) * half_inv_k;
+      const double e = first > 0.0 ? L.e[l] : recurrence;
       const double sum_w = L.sum_w[l] + e;
       const double prob = L.prob[l] + e * L.f[l];
       const double a_next = L.gamma[l] * (L.a1[l] + e);
@@ -46,96 +51,167 @@ void RunSeries(Lanes& L, int max_terms) {
       L.e[l] = e;
       L.sum_w[l] = sum_w;
       L.prob[l] = prob;
-      double f = L.f[l] - L.term[l];
-      f = f < 0.0 ? 0.0 : f;
+      const double f0 = L.f[l] - L.term[l];
+      const double f = f0 < 0.0 ? 0.0 : f0;
       L.f[l] = f;
       L.term[l] *= L.half_x[l] * ladder_step;
       const double missing1 = 1.0 - sum_w;
-      const double missing = std::min(1.0, (missing1 > 0.0 ? missing1 : 0.0) + rounding);
-      const double bound = missing * std::min(1.0, f + rounding);
-      const double tol = std::max(L.tol_abs[l], L.tol_rel[l] * prob);
-      const bool now = !L.done[l] && (bound <= tol || k + 1 >= max_terms);
-      L.lower[l] = now ? prob : L.lower[l];
-      L.upper[l] = now ? prob + bound : L.upper[l];
-      L.rounding[l] = now ? rounding : L.rounding[l];
-      L.done[l] = L.done[l] || now;
-      all_done = all_done && L.done[l];
+      const double missing2 = (missing1 > 0.0 ? missing1 : 0.0) + rounding;
+      const double missing = missing2 < 1.0 ? missing2 : 1.0;
+      const double fr = f + rounding;
+      const double bound = missing * (fr < 1.0 ? fr : 1.0);
+      const double tol_r = L.tol_rel[l] * prob;
+      const double tol = L.tol_abs[l] > tol_r ? L.tol_abs[l] : tol_r;
+      const double met = (bound <= tol || last > 0.0) ? 1.0 : 0.0;
+      const double now = L.done[l] > 0.0 ? 0.0 : met;
+      L.lower[l] = now > 0.0 ? prob : L.lower[l];
+      L.upper[l] = now > 0.0 ? prob + bound : L.upper[l];
+      L.rounding[l] = now > 0.0 ? rounding : L.rounding[l];
+      L.done[l] = L.done[l] > 0.0 ? 1.0 : met;
+      remaining += 1.0 - L.done[l];
     }
-    if (all_done) return;
+    if (remaining == 0.0) return;
+  }
+}
+
+// exp(x) for x in [-708, 708], branch-free so that a loop over lanes
+// vectorises: x = n ln2 + r, |r| <= ln2 / 2, exp(r) by its Taylor polynomial
+// of degree 13 (truncation < 4e-18 relative), 2^n from the exponent bits.
+// Relative error below 4 ulp (Cody–Waite reduction with a 2-part ln 2 and
+// Horner's rule), well inside the brackets' 64-eps rounding allowance.
+inline double ExpBranchFree(double x) {
+  constexpr double kLog2e = 1.4426950408889634;
+  constexpr double kLn2Hi = 0.693147180369123816490;  // 32 significant bits: n ln2_hi exact
+  constexpr double kLn2Lo = 1.90821492927058770002e-10;
+  constexpr double kShifter = 6755399441055744.0;  // 1.5 * 2^52: rounds to an integer
+  x = x < -708.0 ? -708.0 : (x > 708.0 ? 708.0 : x);
+  const double shifted = x * kLog2e + kShifter;
+  const double n = shifted - kShifter;
+  // The integer n sits in the low bits of `shifted` (two's complement offset).
+  uint64_t shifted_bits;
+  std::memcpy(&shifted_bits, &shifted, sizeof shifted_bits);
+  const uint64_t n_bits = shifted_bits - 0x4338000000000000ull;
+  const double r = (x - n * kLn2Hi) - n * kLn2Lo;
+  double poly = 1.0 / 6227020800.0;  // 1/13!
+  poly = poly * r + 1.0 / 479001600.0;
+  poly = poly * r + 1.0 / 39916800.0;
+  poly = poly * r + 1.0 / 3628800.0;
+  poly = poly * r + 1.0 / 362880.0;
+  poly = poly * r + 1.0 / 40320.0;
+  poly = poly * r + 1.0 / 5040.0;
+  poly = poly * r + 1.0 / 720.0;
+  poly = poly * r + 1.0 / 120.0;
+  poly = poly * r + 1.0 / 24.0;
+  poly = poly * r + 1.0 / 6.0;
+  poly = poly * r + 0.5;
+  poly = poly * r + 1.0;
+  poly = poly * r + 1.0;
+  // 2^n: n + 1023 in the exponent field (n in [-1022, 1022]).
+  const uint64_t bits = (n_bits + 1023) << 52;
+  double scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return poly * scale;
+}
+
+// The lanes' set-up, all kB at once (branch-free, vectorised): principal
+// axes without trigonometry (l1,2 = h +- r, the eigenvector of l1 from the
+// larger of its two formulas), the series' constants and first values, and
+// whether each lane is in the batch's domain.
+__attribute__((target_clones("avx512f", "avx2", "default")))
+void SetupLanes(const BallBatch2& batch, int max_terms, Lanes& L, double* in_domain,
+                double* p1_out, double* p2_out, double* l1_out, double* l2_out) {
+  const double terms = max_terms;
+#pragma omp simd
+  for (int i = 0; i < kB; ++i) {
+    const double t = batch.t[i];
+    const double a = batch.s11[i], b = batch.s22[i], c = batch.s12[i];
+    const double h = 0.5 * (a + b), d = 0.5 * (a - b);
+    const double r = std::sqrt(d * d + c * c);
+    const double l1 = h + r, l2 = h - r;
+    const double v1p = d >= 0.0 ? d + r : c;
+    const double v2p = d >= 0.0 ? c : r - d;
+    const double v1r = r == 0.0 ? 1.0 : v1p;
+    const double v2r = r == 0.0 ? 0.0 : v2p;
+    const double inv_norm = 1.0 / std::sqrt(v1r * v1r + v2r * v2r);
+    const double v1 = v1r * inv_norm, v2 = v2r * inv_norm;
+    const double p1 = v1 * batch.m1[i] + v2 * batch.m2[i];
+    const double p2 = -v2 * batch.m1[i] + v1 * batch.m2[i];
+    p1_out[i] = p1, p2_out[i] = p2, l1_out[i] = l1, l2_out[i] = l2;
+    const double rank2 = l2 > 64.0 * kEps * (a + b) ? 1.0 : 0.0;
+    const double l2s = rank2 > 0.0 ? l2 : 1.0, l1s = rank2 > 0.0 ? l1 : 1.0;
+    const double x_half = 0.5 * t / l2s;
+    const double rho = l2s / l1s;
+    const double delta1 = p1 * p1 / l1s, delta2 = p2 * p2 / l2s;
+    const double arg = -0.5 * (delta1 + delta2);
+    const double predicted_terms = x_half + 4.0 * std::sqrt(2.0 * x_half) + 10.0;
+    // In the domain: rank 2, t > 0, nothing that underflows, F_2 = 1 - e^{-x/2}
+    // without cancellation (x/2 >= ln 2), a series of acceptable length.
+    // (Padding lanes have t < 0.)
+    double ok = t > 0.0 ? rank2 : 0.0;
+    ok = x_half < 690.0 ? ok : 0.0;
+    ok = x_half >= 0.6932 ? ok : 0.0;
+    ok = arg > kLogTiny ? ok : 0.0;
+    ok = predicted_terms <= terms ? ok : 0.0;
+    in_domain[i] = ok;
+    const double ex = ExpBranchFree(-x_half);
+    L.gamma[i] = 1.0 - rho;
+    L.rd1[i] = rho * delta1;
+    L.d2[i] = delta2;
+    L.half_x[i] = x_half;
+    L.e[i] = std::sqrt(rho) * ExpBranchFree(arg);  // e_0 = sqrt(rho_1 rho_2) e^{-(d1+d2)/2}
+    L.a1[i] = L.c1[i] = L.sum_w[i] = L.prob[i] = 0.0;
+    L.f[i] = 1.0 - ex;          // F_2(x) = 1 - e^{-x/2}, ex <= 1/2
+    L.term[i] = x_half * ex;    // (x/2) e^{-x/2}: F_2 -> F_4
+    L.lower[i] = L.upper[i] = L.rounding[i] = 0.0;
+    L.done[i] = 1.0 - ok;
   }
 }
 
 }  // namespace
 
-void BallBracketBatch2(const BallBatch2& batch, const BallBracketOptions& options,
+void BallBracketBatch2(const BallBatch2& input, const BallBracketOptions& options,
                        BallBracket* out) {
-  Lanes lanes;
+  // Pad to kB lanes with a harmless problem.
+  BallBatch2 batch = input;
+  for (int i = batch.size; i < kB; ++i) {
+    batch.m1[i] = batch.m2[i] = 0.0;
+    batch.s11[i] = batch.s22[i] = 1.0;
+    batch.s12[i] = 0.0;
+    batch.t[i] = -1.0;  // outside the domain, never read back
+  }
   const int max_terms = std::min(options.max_terms, kReciprocals / 2 - 4);
+  Lanes lanes;
+  lanes.n = kB;
+  double in_domain[kB], p1[kB], p2[kB], l1[kB], l2[kB];
+  SetupLanes(batch, max_terms, lanes, in_domain, p1, p2, l1, l2);
+  bool any = false;
+  for (int i = 0; i < kB; ++i) {
+    lanes.tol_rel[i] = options.rel_tolerance;
+    lanes.tol_abs[i] = options.abs_tolerance;
+    any = any || in_domain[i] > 0.0;
+  }
+  if (any) RunSeries(lanes, max_terms);
   for (int i = 0; i < batch.size; ++i) {
+    if (in_domain[i] > 0.0) {
+      out[i] = SeriesBracket(lanes.lower[i], lanes.upper[i] - lanes.lower[i], lanes.rounding[i]);
+      continue;
+    }
+    // Outside the batch's domain: one by one (the same bracket).
     const double t = batch.t[i];
+    const double trace = batch.s11[i] + batch.s22[i];
     if (!(t > 0.0)) {
       out[i] = {0.0, 0.0, 0.0};
-      continue;
+    } else if (l2[i] > 64.0 * kEps * trace) {
+      const double l[2] = {l1[i], l2[i]}, p[2] = {p1[i], p2[i]};
+      out[i] = AxesBracket(l, p, 2, t, options);
+    } else if (l1[i] > 64.0 * kEps * trace) {  // rank 1: the thin direction is deterministic
+      const double l[1] = {l1[i]}, p[1] = {p1[i]};
+      out[i] = AxesBracket(l, p, 1, t - p2[i] * p2[i], options);
+    } else {  // no variance at all
+      const double inside = p1[i] * p1[i] + p2[i] * p2[i] <= t ? 1.0 : 0.0;
+      out[i] = {inside, inside, inside};
     }
-    // Principal axes without trigonometry: l1,2 = h +- r, eigenvector of l1
-    // from the larger of its two formulas.
-    const double a = batch.s11[i], b = batch.s22[i], c = batch.s12[i];
-    const double h = 0.5 * (a + b), d = 0.5 * (a - b);
-    const double r = std::sqrt(d * d + c * c);
-    const double l1 = h + r, l2 = h - r;
-    double v1, v2;
-    if (r == 0.0) {
-      v1 = 1.0, v2 = 0.0;
-    } else if (d >= 0.0) {
-      v1 = d + r, v2 = c;
-    } else {
-      v1 = c, v2 = r - d;
-    }
-    const double norm = std::sqrt(v1 * v1 + v2 * v2);
-    v1 /= norm, v2 /= norm;
-    const double p1 = v1 * batch.m1[i] + v2 * batch.m2[i];
-    const double p2 = -v2 * batch.m1[i] + v1 * batch.m2[i];
-    const double x_half = 0.5 * t / l2;
-    const double rho = l2 / l1;
-    const double delta1 = p1 * p1 / l1, delta2 = p2 * p2 / l2;
-    const double log_e0 = 0.5 * std::log(rho) - 0.5 * (delta1 + delta2);
-    const double predicted_terms = x_half + 4.0 * std::sqrt(2.0 * x_half) + 10.0;
-    if (!(l2 > 64.0 * kEps * (a + b)) || !(x_half < 690.0) || !(log_e0 > kLogTiny) ||
-        predicted_terms > max_terms) {
-      // Outside the batch's domain: one by one (the same bracket).
-      const double l[2] = {std::max(l1, 0.0), std::max(l2, 0.0)};
-      const double p[2] = {p1, p2};
-      if (l[1] > 64.0 * kEps * (a + b)) {
-        out[i] = AxesBracket(l, p, 2, t, options);
-      } else {  // rank 1 (or 0): the thin direction is deterministic
-        const double rest = t - p2 * p2;
-        out[i] = l[0] > 0.0 ? AxesBracket(l, p, 1, rest, options)
-                            : BallBracket{rest - p1 * p1 >= 0.0 ? 1.0 : 0.0,
-                                          rest - p1 * p1 >= 0.0 ? 1.0 : 0.0,
-                                          rest - p1 * p1 >= 0.0 ? 1.0 : 0.0};
-      }
-      continue;
-    }
-    const int l = lanes.n++;
-    lanes.slot[l] = i;
-    lanes.gamma[l] = 1.0 - rho;
-    lanes.rd1[l] = rho * delta1;
-    lanes.d2[l] = delta2;
-    lanes.half_x[l] = x_half;
-    lanes.tol_rel[l] = options.rel_tolerance;
-    lanes.tol_abs[l] = options.abs_tolerance;
-    lanes.e[l] = std::exp(log_e0);
-    lanes.a1[l] = lanes.c1[l] = lanes.sum_w[l] = lanes.prob[l] = 0.0;
-    const double ex = std::exp(-x_half);
-    lanes.f[l] = ex < 0.5 ? 1.0 - ex : -std::expm1(-x_half);
-    lanes.term[l] = x_half * ex;  // (x/2) e^{-x/2}: F_2 -> F_4
-    lanes.done[l] = false;
   }
-  if (lanes.n == 0) return;
-  RunSeries(lanes, max_terms);
-  for (int l = 0; l < lanes.n; ++l)
-    out[lanes.slot[l]] = SeriesBracket(lanes.lower[l], lanes.upper[l] - lanes.lower[l],
-                                       lanes.rounding[l]);
 }
 
 }  // namespace cdr

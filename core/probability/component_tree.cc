@@ -1,36 +1,18 @@
 #include "core/probability/component_tree.h"
 
 #include <algorithm>
-#include <array>
+#include <bit>
 #include <cmath>
-#include <cstring>
 #include <limits>
 #include <numeric>
-#include <unordered_map>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
-#include <bit>
+
+#include "core/common/bit_key_index.h"
 
 namespace cdr {
 namespace {
-
-// Position mean (3) and the upper triangle of the position covariance (6),
-// compared bit for bit: components whose position distributions are the same
-// double values are one component for the PC.
-using Key = std::array<double, 9>;
-
-struct KeyHash {
-  std::size_t operator()(const Key& k) const {
-    uint64_t h = 1469598103934665603ull;
-    for (double v : k) {
-      uint64_t bits;
-      std::memcpy(&bits, &v, sizeof bits);
-      h = (h ^ bits) * 1099511628211ull;
-      h ^= h >> 29;
-    }
-    return static_cast<std::size_t>(h);
-  }
-};
 
 // Gershgorin: an upper bound of the largest eigenvalue of a symmetric matrix.
 double MaxEigenvalueBound(const Matrix3d& c) {
@@ -74,16 +56,20 @@ namespace {
 ComponentTree::ComponentTree(const PredictedMixture& mixture, const Vector3d& scale,
                              int leaf_size) {
   const Matrix3d lambda = scale.asDiagonal();
-  std::unordered_map<Key, std::size_t, KeyHash> index;
-  index.reserve(mixture.components.size());
+  const std::size_t n = mixture.components.size();
+  BitKeyIndex<9> index(n);
+  for (auto* v : {&weight_, &mx_, &my_, &mz_, &max_variance_, &trace_}) v->reserve(n);
+  cov_.reserve(n);
   for (const MixtureComponent& c : mixture.components) {
     if (!(c.weight > 0.0)) continue;
     const Vector3d m = PositionOf(c.state.mean).cwiseProduct(scale);
     const Matrix3d s = lambda * PositionCovarianceOf(c.state.covariance) * lambda;
-    const Key key{m[0], m[1], m[2], s(0, 0), s(0, 1), s(0, 2), s(1, 1), s(1, 2), s(2, 2)};
-    const auto [it, inserted] = index.try_emplace(key, weight_.size());
+    bool inserted;
+    const std::size_t id =
+        index.Insert({m[0], m[1], m[2], s(0, 0), s(0, 1), s(0, 2), s(1, 1), s(1, 2), s(2, 2)},
+                     &inserted);
     if (!inserted) {
-      weight_[it->second] += c.weight;
+      weight_[id] += c.weight;
       continue;
     }
     weight_.push_back(c.weight);
@@ -129,8 +115,9 @@ int ComponentTree::Build(int begin, int end, int leaf_size) {
   Node node;
   node.begin = begin;
   node.end = end;
-  node.weight = 0.0;
-  node.max_variance = 0.0;
+  // One pass: box, weight, weighted sums of means and of squared means,
+  // largest variance.
+  double w = 0.0, sum[3] = {0, 0, 0}, sum2[3] = {0, 0, 0}, max_variance = 0.0;
   for (int k = 0; k < 3; ++k) {
     node.box_min[k] = std::numeric_limits<double>::infinity();
     node.box_max[k] = -std::numeric_limits<double>::infinity();
@@ -138,28 +125,113 @@ int ComponentTree::Build(int begin, int end, int leaf_size) {
   for (int i = begin; i < end; ++i) {
     const std::size_t j = order_[i];
     const double m[3] = {mx_[j], my_[j], mz_[j]};
+    const double wj = weight_[j];
+    w += wj;
     for (int k = 0; k < 3; ++k) {
       node.box_min[k] = std::min(node.box_min[k], m[k]);
       node.box_max[k] = std::max(node.box_max[k], m[k]);
+      sum[k] += wj * m[k];
+      sum2[k] += wj * m[k] * m[k];
     }
-    node.weight += weight_[j];
-    node.max_variance = std::max(node.max_variance, max_variance_[j]);
+    max_variance = std::max(max_variance, max_variance_[j]);
   }
-  // Second-order data.
-  Vector3d c = Vector3d::Zero();
+  node.weight = w;
+  node.max_variance = max_variance;
+  double var[3];
+  for (int k = 0; k < 3; ++k) var[k] = std::max(0.0, sum2[k] - sum[k] * sum[k] / w);
+  const int count = end - begin;
+  if (count > leaf_size) {
+    // Split along the axis of largest weighted variance at the weighted median
+    // (kept between 1/4 and 3/4 of the count, so the depth stays logarithmic):
+    // heavy components end up in small nodes with little spread, where the
+    // Taylor bracket is tight, and light ones in large groups bounded at once.
+    // The covariances' spread enters the Taylor remainder like the means'
+    // (W eta |active|, below): when the traces vary more, split by trace.
+    int axis = 0;
+    for (int k = 1; k < 3; ++k)
+      if (var[k] > var[axis]) axis = k;
+    double tmin = std::numeric_limits<double>::infinity(), tmax = -tmin;
+    for (int i = begin; i < end; ++i) {
+      tmin = std::min(tmin, trace_[order_[i]]);
+      tmax = std::max(tmax, trace_[order_[i]]);
+    }
+    const bool by_covariance = w * (tmax - tmin) > var[axis];
+    if (!by_covariance && !(var[axis] > 0.0)) {  // all means equal: split by count
+      for (int k = 0; k < 3; ++k)
+        if (node.box_max[k] - node.box_min[k] > node.box_max[axis] - node.box_min[axis]) axis = k;
+    }
+    const std::vector<double>& coord =
+        by_covariance ? trace_ : axis == 0 ? mx_ : axis == 1 ? my_ : mz_;
+    // Ordered by (coordinate, index): the tree does not depend on the library.
+    // The selection runs on contiguous (coordinate, index, weight) records.
+    struct Entry {
+      double coord;
+      std::size_t index;
+      double weight;
+      bool operator<(const Entry& o) const {
+        return coord < o.coord || (coord == o.coord && index < o.index);
+      }
+    };
+    std::vector<Entry> entries(count);
+    for (int i = 0; i < count; ++i) {
+      const std::size_t j = order_[begin + i];
+      entries[i] = {coord[j], j, weight_[j]};
+    }
+    // The weighted median by selection (expected linear time), then the
+    // range partitioned at the clamped position.
+    auto lo = entries.begin(), hi = entries.end();
+    double left = 0.0;
+    while (hi - lo > 1) {
+      const auto pivot_at = lo + (hi - lo) / 2;
+      std::nth_element(lo, pivot_at, hi);
+      double wl = 0.0;
+      for (auto it = lo; it != pivot_at; ++it) wl += it->weight;
+      if (left + wl >= 0.5 * w) {
+        hi = pivot_at;
+      } else if (left + wl + pivot_at->weight >= 0.5 * w) {
+        lo = pivot_at;
+        break;
+      } else {
+        left += wl + pivot_at->weight;
+        lo = pivot_at + 1;
+      }
+    }
+    // [begin, lo) <= *lo <= (lo, end) after the selection.
+    const int selected = static_cast<int>(lo - entries.begin()) + (lo == hi ? 0 : 1);
+    const int split =
+        std::clamp(selected, std::max(1, count / 4), count - std::max(1, count / 4));
+    if (split != selected) std::nth_element(entries.begin(), entries.begin() + split, entries.end());
+    for (int i = 0; i < count; ++i) order_[begin + i] = entries[i].index;
+    const int mid = begin + split;
+    node.left = Build(begin, mid, leaf_size);
+    node.right = Build(mid, end, leaf_size);
+  }
+  // Second-order data (TaylorRemainder): from the components for a leaf,
+  // from the children otherwise (exact for the means; for eta an upper bound,
+  // lambda_max(C - C_j) <= lambda_max(C - C_child) + lambda_max(C_child - C_j)).
+  const Vector3d c(sum[0] / w, sum[1] / w, sum[2] / w);
   Matrix3d cbar = Matrix3d::Zero();
-  for (int i = begin; i < end; ++i) {
-    const std::size_t j = order_[i];
-    c += weight_[j] * Vector3d(mx_[j], my_[j], mz_[j]);
-    cbar += weight_[j] * cov_[j];
-  }
-  c /= node.weight;
-  cbar /= node.weight;
-  double eta = 0.0, spread = 0.0;
-  for (int i = begin; i < end; ++i) {
-    const std::size_t j = order_[i];
-    spread += weight_[j] * (Vector3d(mx_[j], my_[j], mz_[j]) - c).squaredNorm();
-    eta = std::max(eta, MaxEigenvalueBound(cbar - cov_[j]));
+  double eta = 0.0, eta_plus = 0.0, mean_spread = 0.0;
+  if (node.leaf()) {
+    for (int i = begin; i < end; ++i) cbar += weight_[order_[i]] * cov_[order_[i]];
+    cbar /= w;
+    for (int i = begin; i < end; ++i) {
+      const std::size_t j = order_[i];
+      mean_spread += weight_[j] * (Vector3d(mx_[j], my_[j], mz_[j]) - c).squaredNorm();
+      eta = std::max(eta, MaxEigenvalueBound(cbar - cov_[j]));
+      eta_plus = std::max(eta_plus, MaxEigenvalueBound(cov_[j] - cbar));
+    }
+  } else {
+    const Node* children[2] = {&nodes_[node.left], &nodes_[node.right]};
+    for (const Node* ch : children) cbar += ch->weight * ch->mean_covariance;
+    cbar /= w;
+    for (const Node* ch : children) {
+      const Vector3d cc(ch->center[0], ch->center[1], ch->center[2]);
+      mean_spread += ch->mean_spread + ch->weight * (cc - c).squaredNorm();
+      eta = std::max(eta, ch->eta + MaxEigenvalueBound(cbar - ch->mean_covariance));
+      eta_plus =
+          std::max(eta_plus, ch->eta_plus + MaxEigenvalueBound(ch->mean_covariance - cbar));
+    }
   }
   node.active = 0;
   node.varying = 0;
@@ -171,52 +243,18 @@ int ComponentTree::Build(int begin, int end, int leaf_size) {
   // Rounding of the weighted means: a relative allowance.
   eta = eta * (1.0 + 1e-12) + 1e-15 * cbar.trace();
   node.eta = eta;
-  node.spread = (spread + node.weight * eta * active_dims) * (1.0 + 1e-12);
+  node.eta_plus = eta_plus * (1.0 + 1e-12) + 1e-15 * cbar.trace();
+  double far2 = 0.0;  // farthest box corner from the center
+  for (int k = 0; k < 3; ++k) {
+    const double e = std::max(c[k] - node.box_min[k], node.box_max[k] - c[k]);
+    far2 += e * e;
+  }
+  node.radius = std::sqrt(far2) * (1.0 + 1e-12);
+  node.mean_spread = mean_spread;
+  node.spread = (mean_spread * (1.0 + 1e-12) + node.weight * eta * active_dims) * (1.0 + 1e-12);
   for (int k = 0; k < 3; ++k) node.center[k] = c[k];
   node.mean_covariance = cbar;
   node.cov_min_eigenvalue = MinEigenvalueOn(cbar, node.active);
-  if (end - begin > leaf_size) {
-    // Split along the axis of largest weighted variance at the weighted median
-    // (kept between 1/8 and 7/8 of the count, so the depth stays logarithmic):
-    // heavy components end up in small nodes with little spread, where the
-    // Taylor bracket is tight, and light ones in large groups bounded at once.
-    double var[3] = {0, 0, 0};
-    for (int i = begin; i < end; ++i) {
-      const std::size_t j = order_[i];
-      const double m[3] = {mx_[j], my_[j], mz_[j]};
-      for (int k = 0; k < 3; ++k) var[k] += weight_[j] * (m[k] - c[k]) * (m[k] - c[k]);
-    }
-    int axis = 0;
-    for (int k = 1; k < 3; ++k)
-      if (var[k] > var[axis]) axis = k;
-    // The covariances' spread enters the Taylor remainder as W eta |active|:
-    // when it outweighs the means' spread, split by covariance size instead.
-    const bool by_covariance = node.weight * eta * active_dims > var[axis];
-    if (!by_covariance && !(var[axis] > 0.0)) {  // all means equal: split by count
-      for (int k = 0; k < 3; ++k)
-        if (node.box_max[k] - node.box_min[k] > node.box_max[axis] - node.box_min[axis]) axis = k;
-    }
-    const std::vector<double>& coord =
-        by_covariance ? trace_ : axis == 0 ? mx_ : axis == 1 ? my_ : mz_;
-    // Ties broken by index: the tree does not depend on the library's sort.
-    std::sort(order_.begin() + begin, order_.begin() + end, [&](std::size_t a, std::size_t b) {
-      return coord[a] < coord[b] || (coord[a] == coord[b] && a < b);
-    });
-    const int count = end - begin;
-    const int lo = begin + std::max(1, count / 8), hi = end - std::max(1, count / 8);
-    int mid = lo;
-    double acc = 0.0;
-    for (int i = begin; i < end; ++i) {
-      acc += weight_[order_[i]];
-      if (acc >= 0.5 * node.weight) {
-        mid = i + 1;
-        break;
-      }
-    }
-    mid = std::clamp(mid, lo, hi);
-    node.left = Build(begin, mid, leaf_size);
-    node.right = Build(mid, end, leaf_size);
-  }
   nodes_[id] = node;
   return id;
 }

@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "core/common/linalg.h"
@@ -39,6 +40,10 @@ class ComponentTree {
     double center[3];
     Matrix3d mean_covariance;
     double eta, spread, cov_min_eigenvalue;
+    // The log-concave bracket (exact_pc.cc): eta_plus >= max_j lambda_max(C_j - C),
+    // radius >= max_j ||mu_j - c||.
+    double eta_plus, radius;
+    double mean_spread;  // sum_j w_j ||mu_j - c||^2 (building)
     uint8_t active, varying;
     bool leaf() const { return left < 0; }
   };

@@ -9,11 +9,11 @@
 #include "core/probability/ball_batch.h"
 
 namespace cdr {
-long g_dbg_taylor_fail=0, g_dbg_taylor=0, g_dbg_leaves=0, g_dbg_comps=0, g_dbg_nodes=0, g_dbg_evals=0;
 namespace {
 
 // Integrated leaves are tightened at most this many times (each pass divides
-// the per-component tolerances by kTighten).
+// the per-component tolerances by kTighten and allows 8 times the
+// conditioning intervals).
 constexpr int kMaxLevel = 3;
 constexpr double kTighten = 1e-3;
 // Relative allowance for the rounding of the running sums.
@@ -125,6 +125,37 @@ class BallSum {
   BallBracket out_[kBallBatch];
 };
 
+// Brackets of up to kBallBatch problems with one covariance s (entries as
+// BallSum) and means m[i].
+void BracketEach(const double (*m)[3], int n, const double s[6], const BallBracketOptions& options,
+                 BallBracket* out) {
+  int dead = -1;
+  if (!(s[5] > 0.0)) dead = 2;
+  else if (!(s[3] > 0.0)) dead = 1;
+  else if (!(s[0] > 0.0)) dead = 0;
+  if (dead < 0) {
+    Matrix3d cov;
+    cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+    for (int i = 0; i < n; ++i)
+      out[i] = UnitBallBracket(Vector3d(m[i][0], m[i][1], m[i][2]), cov, 3, options);
+    return;
+  }
+  static constexpr int kI1[3] = {1, 0, 0}, kI2[3] = {2, 2, 1};
+  static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  const int i1 = kI1[dead], i2 = kI2[dead];
+  BallBatch2 batch;
+  batch.size = n;
+  for (int i = 0; i < n; ++i) {
+    batch.m1[i] = m[i][i1];
+    batch.m2[i] = m[i][i2];
+    batch.s11[i] = s[kEntry[i1][i1]];
+    batch.s12[i] = s[kEntry[i1][i2]];
+    batch.s22[i] = s[kEntry[i2][i2]];
+    batch.t[i] = 1.0 - m[i][dead] * m[i][dead];
+  }
+  BallBracketBatch2(batch, options, out);
+}
+
 // Gershgorin: an upper bound of the largest eigenvalue (entries as BallSum).
 double MaxEigenvalueBound(const double s[6]) {
   return std::max({s[0] + std::abs(s[1]) + std::abs(s[2]), s[3] + std::abs(s[1]) + std::abs(s[4]),
@@ -135,7 +166,6 @@ double MaxEigenvalueBound(const double s[6]) {
 
 PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,
                                     double stop_above_pc) const {
-  ++g_dbg_evals;
   const Block& block = BlockAt(intruder, step);
   const ComponentTree& tree = block.tree;
   const double delta = options_.threshold;
@@ -175,41 +205,100 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
     std::push_heap(heap.begin(), heap.end(), NarrowerFirst());
   };
   const auto bound_node = [&](int32_t id) {
-    ++g_dbg_nodes;
     const double ub = tree.NodeUpperBound(tree.nodes()[id], a, own_max_variance);
     push({ub, 0.0, ub, 0.5 * ub, id, 0, false});
   };
-  // The node's Taylor bracket, when its remainder can halve the piece.
-  const auto try_taylor = [&](const Piece& piece) {
+  // Brackets of the node's sum from one batch of integrations under the shared
+  // covariance S_0 = P + C - eta I_active (docs/design.md#exact-pc), g_0(m) =
+  // P(||m + e|| <= 1), e ~ N(0, S_0); each component is N(mu_j, S_0) blurred by
+  // N(0, D_j), D_j = C_j - C + eta I_active >= 0:
+  //  * Taylor (absolute): W g_0(a - c) +- phi(1) V / lambda_min(S_0)
+  //    (ComponentTree::TaylorRemainder);
+  //  * log-concave (relative, the tails): log g_0 is concave with Hessian >=
+  //    -S_0^{-1} (Prekopa; the Hessian is S_0^{-1} (Cov - S_0) S_0^{-1} for the
+  //    truncated Gaussian's Cov), so by Jensen
+  //      sum_j w_j P_j >= W g_0(a - c) exp(-V / (2 W lambda_min)),
+  //    and with v = grad log g_0 at a - c (its components bracketed by the
+  //    chords of the concave log g_0 through a - c -+ h e_k) and Hoeffding's
+  //    lemma over the means (|v . (mu_j - c)| <= |v| radius),
+  //      sum_j w_j P_j <= W g_0(a - c) exp(|v|^2 (radius^2 + lambda_max(D)) / 2).
+  // Taken when one of them can narrow the piece; returns false otherwise.
+  const auto try_whole = [&](const Piece& piece) {
     const ComponentTree::Node& node = tree.nodes()[piece.node];
     const uint8_t support = own_support | node.active;
     if (own_min_eigenvalue[support] < 0.0)
       own_min_eigenvalue[support] = std::max(0.0, MinEigenvalueOn(own_cov, support));
     const double remainder =
         ComponentTree::TaylorRemainder(node, support, own_min_eigenvalue[support]);
-    if (!(2.0 * remainder < 0.5 * piece.width)) return false;
-    ++g_dbg_taylor;
+    if (!std::isfinite(remainder) || !(node.spread > 0.0)) return false;
+    const double lambda_min = 0.24197073 * node.spread / remainder;  // as TaylorRemainder's
+    const double loss = 0.5 * node.spread / (node.weight * lambda_min);
+    const bool taylor = 2.0 * remainder < 0.5 * piece.width;
+    const bool concave = loss < 0.1;
+    if (!taylor && !concave) return false;
     const Matrix3d c0 = ComponentTree::TaylorCovariance(node);
-    const double m[3] = {a[0] - node.center[0], a[1] - node.center[1], a[2] - node.center[2]};
     const double s0[6] = {p[0] + c0(0, 0), p[1] + c0(0, 1), p[2] + c0(0, 2),
                           p[3] + c0(1, 1), p[4] + c0(1, 2), p[5] + c0(2, 2)};
-    BallSum sum(options_.component);
-    sum.Add(node.weight, m, s0);
-    sum.Flush();
-    const double lower = std::max(piece.lower, sum.lower - remainder);
-    const double upper = std::max(lower, std::min(piece.upper, sum.upper + remainder));
-    push({upper - lower, lower, upper, std::clamp(sum.estimate, lower, upper), piece.node, 0,
-          true});
+    // Points: the center, then center -+ h e_k on the support's dims.
+    double m[kBallBatch][3];
+    const double center[3] = {a[0] - node.center[0], a[1] - node.center[1],
+                              a[2] - node.center[2]};
+    for (int k = 0; k < 3; ++k) m[0][k] = center[k];
+    int n = 1, dims[3], nd = 0;
+    const double h = std::max(node.radius, 1e-3 * std::sqrt(lambda_min));
+    if (concave) {
+      for (int k = 0; k < 3; ++k) {
+        if (!(support & (1 << k))) continue;
+        dims[nd++] = k;
+        for (int sign : {+1, -1}) {
+          for (int q = 0; q < 3; ++q) m[n][q] = center[q];
+          m[n][k] += sign * h;
+          ++n;
+        }
+      }
+    }
+    BallBracket g[kBallBatch];
+    BracketEach(m, n, s0, options_.component, g);
+    double lower = piece.lower, upper = piece.upper;
+    if (taylor) {
+      lower = std::max(lower, node.weight * g[0].lower - remainder);
+      upper = std::min(upper, node.weight * g[0].upper + remainder);
+    }
+    if (concave && g[0].lower > 0.0) {
+      lower = std::max(lower, node.weight * g[0].lower * std::exp(-loss) * (1.0 - 1e-12));
+      // |v_k| from the chords: (log g(+h) - log g(0)) / h <= v_k <= (log g(0) - log g(-h)) / h.
+      double v2 = 0.0;
+      bool bounded = true;
+      for (int d = 0; d < nd; ++d) {
+        const BallBracket& plus = g[1 + 2 * d];
+        const BallBracket& minus = g[2 + 2 * d];
+        if (!(plus.lower > 0.0) || !(minus.lower > 0.0)) {
+          bounded = false;
+          break;
+        }
+        const double lo = (std::log(plus.lower) - std::log(g[0].upper)) / h;
+        const double hi = (std::log(g[0].upper) - std::log(minus.lower)) / h;
+        v2 += std::max(lo * lo, hi * hi);
+      }
+      if (bounded) {
+        const double spread2 = node.radius * node.radius + node.eta_plus + node.eta;
+        upper = std::min(upper, node.weight * g[0].upper * std::exp(0.5 * v2 * spread2) *
+                                    (1.0 + 1e-12));
+      }
+    }
+    upper = std::max(lower, upper);
+    push({upper - lower, lower, upper, std::clamp(node.weight * g[0].estimate, lower, upper),
+          piece.node, 0, true});
     return true;
   };
   // Integrates a leaf's components (tolerances divided by kTighten per level).
   const auto integrate_leaf = [&](int32_t id, int level) {
     const ComponentTree::Node& node = tree.nodes()[id];
-    ++g_dbg_leaves; g_dbg_comps += node.end - node.begin;
     BallBracketOptions opts = options_.component;
     for (int l = 1; l < level; ++l) {
       opts.abs_tolerance *= kTighten;
       opts.rel_tolerance *= kTighten;
+      opts.max_intervals *= 8;
     }
     BallSum sum(opts);
     const double* mx = tree.mean_x();
@@ -221,7 +310,8 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
       const double m[3] = {a[0] - mx[i], a[1] - my[i], a[2] - mz[i]};
       double s[6];  // eq. 13: P_A + P_B
       for (int e = 0; e < 6; ++e) s[e] = p[e] + c[e][i];
-      sum.Add(tree.weight(i), m, s);
+      const double w = tree.weight(i);
+      sum.Add(w, m, s);
     }
     sum.Flush();
     const double upper = std::min(sum.upper, node.weight);
@@ -236,7 +326,7 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
     heap.pop_back();
     open_lower -= piece.lower, open_upper -= piece.upper, open_estimate -= piece.estimate;
     const ComponentTree::Node& node = tree.nodes()[piece.node];
-    if (piece.level == 0 && !piece.taylor_tried && try_taylor(piece)) return;
+    if (piece.level == 0 && !piece.taylor_tried && try_whole(piece)) return;
     if (piece.level == 0 && !node.leaf()) {
       bound_node(node.left);
       bound_node(node.right);
@@ -269,14 +359,17 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
     }
     refine();
   }
+  // How much of the value the caller wants: the stated accuracy, ranking
+  // accuracy, or (decision only) none.
+  const bool value = stop_above_pc >= kFullValue;
+  const double rel = value ? options_.value_rel_tolerance : options_.ranking_rel_tolerance;
   const auto accurate = [&] {
     const double lo = lower_sum(), hi = upper_sum();
     const double est = fixed_estimate + open_estimate;
-    return hi - lo <= std::max(options_.value_rel_tolerance * est, options_.value_abs_tolerance);
+    return hi - lo <= std::max(rel * est, options_.value_abs_tolerance);
   };
-  const bool full = stop_above_pc >= 1.0;
   bool exact = accurate();
-  if (full) {
+  if (stop_above_pc >= 1.0) {
     while (!exact && !heap.empty()) {
       refine();
       exact = accurate();

@@ -37,12 +37,16 @@ namespace cdr {
 
 struct ExactPcOptions {
   double threshold = 1e-3;  // delta of eq. 14, tested as upper bound >= delta
-  // A full value (stop_above_pc >= 1) is refined until upper - lower <=
-  // max(value_rel_tolerance * pc, value_abs_tolerance): PCs to three digits,
-  // and anything below 1e-12 only bounded.
-  double value_rel_tolerance = 1e-3;
-  double value_abs_tolerance = 1e-12;
-  int leaf_size = 32;              // components per k-d tree leaf
+  // A full value (stop_above_pc >= kFullValue) is refined until upper - lower
+  // <= max(value_rel_tolerance * pc, value_abs_tolerance): PCs to 1 %, and
+  // anything below 1e-10 only bounded (the series' rounding allowance is
+  // ~1e-13 a component).
+  double value_rel_tolerance = 1e-2;
+  double value_abs_tolerance = 1e-10;
+  // Values for ranking conflicts (kRankingValue, or below stop_above_pc):
+  // upper - lower <= ranking_rel_tolerance * pc.
+  double ranking_rel_tolerance = 1e-2;
+  int leaf_size = 64;              // components per k-d tree leaf
   // Per-component integration, first pass: each component to 1e-4 of its
   // value; a leaf that still decides the answer is integrated again at
   // 1e-3 of that, twice at most.

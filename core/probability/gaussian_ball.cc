@@ -12,13 +12,14 @@
 namespace cdr {
 
 using namespace internal;  // NOLINT: this library's own helpers
-long g_dbg_ruben_calls=0, g_dbg_ruben_terms=0, g_dbg_cond=0, g_dbg_quick_done=0;
 namespace {
 
-// Conditioning (step 4) covers |z| <= kZmax; the rest, 2 Phi(-kZmax) =
+// Conditioning (step 5) covers |z| <= kZmax; the rest, 2 Phi(-kZmax) =
 // 1.9e-17, goes to the upper bound.
 constexpr double kZmax = 8.5;
-constexpr int kInitialIntervals = 8;
+constexpr double kInitialGrid[] = {-kZmax, -5.5, -4.0, -3.0, -2.25, -1.5, -1.0, -0.5, 0.0,
+                                   0.5,    1.0,  1.5,  2.25, 3.0,   4.0,  5.5,  kZmax};
+constexpr int kInitialPoints = sizeof(kInitialGrid) / sizeof(kInitialGrid[0]);
 
 
 BallBracket Exactly(double p) { return {p, p, p}; }
@@ -132,7 +133,6 @@ BallBracket RubenSeries(const double* l, const double* p, double t,
     }
     f = Clamp01(f);
   }
-  ++g_dbg_ruben_calls;
   double half_nu = 0.5 * R;
   double sum_w = 0.0, prob = 0.0;
   for (int k = 0;; ++k) {
@@ -163,7 +163,6 @@ BallBracket RubenSeries(const double* l, const double* p, double t,
       }
     }
     half_nu += 1.0;
-    ++g_dbg_ruben_terms;
     if (f < 0.0) f = 0.0;
     // Rounding: each F (a difference ladder) and the weight sum carry at most
     // ~(k+1) eps absolute error.
@@ -196,7 +195,7 @@ BallBracket RubenBracket(const double* l, const double* p, int r, double t,
   return r == 2 ? RubenSeries<2>(l, p, t, options) : RubenSeries<3>(l, p, t, options);
 }
 
-// Step 4: condition on the thinnest axis k.
+// Step 5: condition on the thinnest axis k.
 BallBracket ConditionedBracket(const double* l, const double* p, int r, double t, int k,
                                const BallBracketOptions& options) {
   double inner_l[2], inner_p[2];
@@ -221,8 +220,9 @@ BallBracket ConditionedBracket(const double* l, const double* p, int r, double t
   Point points[kMaxPoints];
   int n = 0;
   const double z_zero = -mu / s;
-  for (int i = 0; i <= kInitialIntervals; ++i) {
-    const double z = -kZmax + 2.0 * kZmax * i / kInitialIntervals;
+  // The initial grid is denser where the normal mass is.
+  for (int i = 0; i < kInitialPoints; ++i) {
+    const double z = kInitialGrid[i];
     if (n > 0 && z_zero > points[n - 1].z && z_zero < z) points[n++] = {z_zero, inner(z_zero)};
     points[n++] = {z, inner(z)};
   }
@@ -261,6 +261,30 @@ BallBracket ConditionedBracket(const double* l, const double* p, int r, double t
 
 }  // namespace
 
+namespace {
+
+// Step 4: near-point covariances, the ball flat on their scale.
+BallBracket FlatBracket(const double* l, const double* p, int r, double t, double lmax) {
+  double d2 = 0.0, su = 0.0;
+  for (int j = 0; j < r; ++j) {
+    d2 += p[j] * p[j];
+    su += l[j] * p[j] * p[j];
+  }
+  const double radius = std::sqrt(t);
+  if (!(d2 > 0.0)) return Make(0.0, 1.0);  // mean at the center: the shell bound decides
+  const double d = std::sqrt(d2), sigma = std::sqrt(su / d2);
+  if (!(sigma > 0.0)) return Make(0.0, 1.0);
+  // h: the orthogonal part leaves the cylinder with probability
+  // P(l_max chi^2_{r-1} > 2Rh - h^2) ~ e^{-40}.
+  const double h = std::min(0.5 * radius, 40.0 * lmax / radius);
+  const double tail = r > 1 ? ChiSquareTail(r - 1, (2.0 * radius * h - h * h) / lmax) : 0.0;
+  const double upper = NormalCdf((radius - d) / sigma);
+  const double lower = NormalMass((-(radius - h) - d) / sigma, ((radius - h) - d) / sigma) - tail;
+  return Widen(Make(lower, upper), 0.0);
+}
+
+}  // namespace
+
 namespace internal {
 const double* Reciprocals() {
   static const double* table = [] {
@@ -280,21 +304,28 @@ BallBracket AxesBracket(const double* l, const double* p, int r, double t,
   if (!(t > 0.0)) return Exactly(0.0);
   if (r == 0) return Exactly(1.0);
   const BallBracket quick = AxesQuickBracket(l, p, r, t);
-  if (Done(quick, options)) { ++g_dbg_quick_done; return quick; }
+  if (Done(quick, options)) return quick;
   if (r == 1) {
     const double s = std::sqrt(l[0]), rt = std::sqrt(t);
     const double v = NormalMass((-rt - p[0]) / s, (rt - p[0]) / s);
     return Intersect(quick, Widen(Make(v, v), 4.0 * kEps * v));
   }
   int thinnest = 0;
-  for (int j = 1; j < r; ++j)
+  double lmax = l[0];
+  for (int j = 1; j < r; ++j) {
     if (l[j] < l[thinnest]) thinnest = j;
+    lmax = std::max(lmax, l[j]);
+  }
+  BallBracket best = quick;
+  if (lmax <= 1e-8 * t) {
+    best = Intersect(best, FlatBracket(l, p, r, t, lmax));
+    if (Done(best, options)) return best;
+  }
   const double x = t / l[thinnest];
   const double predicted_terms = 0.5 * x + 4.0 * std::sqrt(x) + 10.0;
   if (predicted_terms <= options.max_terms)
-    return Intersect(quick, RubenBracket(l, p, r, t, options));
-  ++g_dbg_cond;
-  return Intersect(quick, ConditionedBracket(l, p, r, t, thinnest, options));
+    return Intersect(best, RubenBracket(l, p, r, t, options));
+  return Intersect(best, ConditionedBracket(l, p, r, t, thinnest, options));
 }
 
 BallBracket UnitBallBracket(const Vector3d& mean, const Matrix3d& cov, int dim,

@@ -20,7 +20,11 @@
 //      so stopping after K terms leaves an error in
 //      [0, (1 - sum_{k<=K} e_k) F_{r+2K+2}(t / beta)]. It needs about
 //      t / (2 beta) terms: fine unless some direction is thin.
-//   4. A thin direction (the series would need too many terms): condition on
+//   4. Near-point covariances (every variance below 1e-8 t): the ball is flat
+//      on their scale; with s = u'y, u = m / ||m||, P <= P(s <= R) and the ball
+//      contains {|s| <= R - h, ||y_perp||^2 <= 2Rh - h^2}, R = sqrt(t), so
+//      P >= P(|s| <= R - h) - P(||y_perp||^2 > 2Rh - h^2).
+//   5. A thin direction (the series would need too many terms): condition on
 //      it. Given z_k the other principal coordinates are independent of it, and
 //      the conditional probability is the lower-dimensional problem with
 //      t - y_k^2 in place of t, which decreases in |y_k|. Over an interval of
@@ -43,10 +47,13 @@ struct BallBracketOptions {
   double rel_tolerance = 1e-6;
   // Ruben's series is used when it needs at most this many terms (predicted
   // from the smallest variance); otherwise the thinnest direction is
-  // conditioned on (step 4).
+  // conditioned on (step 5).
   int max_terms = 3000;
-  // Step 4: most intervals per conditioned direction.
-  int max_intervals = 512;
+  // Step 5: most intervals per conditioned direction (at least the 16 of its
+  // initial grid). Its bracket narrows like 1 / intervals, so a thin
+  // direction that matters is only as tight as this allows (a few per cent
+  // at 64, a few per mille at 512).
+  int max_intervals = 64;
 };
 
 // lower <= P <= upper, always; `estimate` is the method's best value in

@@ -39,6 +39,12 @@ struct PcResult {
   double pruned_weight = 0.0;
 };
 
+// stop_above_pc values with a meaning of their own (PcEstimator::Evaluate):
+// the value to the estimator's stated accuracy, and a value accurate enough to
+// rank conflicts by (the least-risk candidate; exact PC: 1 %).
+inline constexpr double kFullValue = 2.0;
+inline constexpr double kRankingValue = 1.5;
+
 class PcEstimator {
  public:
   virtual ~PcEstimator() = default;
@@ -50,10 +56,13 @@ class PcEstimator {
   // `stop_above_pc` — the search then needs no more (the default: never stop).
   // `conflict` is always exact. Thread-compatible: const calls may run
   // concurrently.
+  // With stop_above_pc in (0, 1] the caller ranks conflicts below it by pc: an
+  // estimator may compute such a pc only to ranking accuracy, as it does for
+  // every value with kRankingValue; kFullValue asks for the stated accuracy.
   virtual PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
                             double stop_above_pc) const = 0;
   PcResult Evaluate(int intruder, int step, const OwnshipPosition& own) const {
-    return Evaluate(intruder, step, own, 2.0);
+    return Evaluate(intruder, step, own, kFullValue);
   }
   // The upper bound reported with `result` (an Evaluate result of this
   // estimator): result.upper_bound, unless the estimator computes it only on

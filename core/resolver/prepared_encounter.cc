@@ -109,8 +109,10 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
   t.earliest_conflict_step.assign(b_count, 0);
   const bool bounds = pc_method_ != PcMethod::kMonteCarlo;
   if (bounds) t.pc_upper_bound.assign(b_count, std::vector<double>(modes.size(), 0.0));
-  if (pc_method_ == PcMethod::kExact)
+  if (pc_method_ == PcMethod::kExact) {
     t.pc_error_bound.assign(b_count, std::vector<double>(modes.size(), 0.0));
+    t.pc_pruned_weight.assign(b_count, std::vector<double>(modes.size(), 0.0));
+  }
   Gaussian g = encounter_->ownship.state;
   out.track.push_back(g);
   for (size_t n = 1; n <= modes.size(); ++n) {
@@ -121,7 +123,10 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
       const PcResult r = pc_->Evaluate(b, static_cast<int>(n), own);
       t.pc[b][n - 1] = r.pc;
       if (bounds) t.pc_upper_bound[b][n - 1] = pc_->UpperBound(r);
-      if (!t.pc_error_bound.empty()) t.pc_error_bound[b][n - 1] = r.error_bound;
+      if (!t.pc_error_bound.empty()) {
+        t.pc_error_bound[b][n - 1] = r.error_bound;
+        t.pc_pruned_weight[b][n - 1] = r.pruned_weight;
+      }
       t.max_pc = std::max(t.max_pc, r.pc);
       if (r.conflict) {
         t.conflict = true;

@@ -82,6 +82,9 @@ struct PcTable {
   // bound); empty for kMonteCarlo. pc_error_bound: kExact only.
   std::vector<std::vector<double>> pc_upper_bound;
   std::vector<std::vector<double>> pc_error_bound;
+  // kExact: the mixture weight the component budget cut, [intruder][step - 1]
+  // (part of pc_error_bound and pc_upper_bound).
+  std::vector<std::vector<double>> pc_pruned_weight;
   std::vector<int> earliest_conflict_step;    // per intruder; 0 = none
   int earliest_conflict_step_any = 0;         // over all intruders; 0 = none
   double max_pc = 0.0;                        // eq. 3 over intruders and steps

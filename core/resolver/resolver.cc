@@ -29,7 +29,10 @@ absl::StatusOr<PlanEvaluation> EvaluateWithAlerts(const PreparedEncounter& prepa
                                                   const std::vector<int>& modes,
                                                   const ResolverOptions& options) {
   CDR_ASSIGN_OR_RETURN(PlanEvaluation plan, prepared.Evaluate(modes));
-  plan.alerts = ClassifyPlanAlerts(plan.pc.pc, prepared.encounter().step_s, options.alerts);
+  // Alert levels read the quantity the conflict test reads: the upper bound
+  // where the method has one (exact PC, confidence bound), else the estimate.
+  const auto& alert_pc = plan.pc.pc_upper_bound.empty() ? plan.pc.pc : plan.pc.pc_upper_bound;
+  plan.alerts = ClassifyPlanAlerts(alert_pc, prepared.encounter().step_s, options.alerts);
   return plan;
 }
 

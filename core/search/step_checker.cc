@@ -18,7 +18,7 @@ StepChecker::Outcome StepChecker::Check(int step, const OwnshipPosition& own) {
     // entry cannot enter it: the estimator may stop counting there.
     const double stop_above = conflict_only_                         ? 0.0
                               : candidates_.size() == kCandidates ? candidates_.back().pc
-                                                                  : 2.0;
+                                                                  : kRankingValue;
     const PcResult r = problem_.pc->Evaluate(b, step, own, stop_above);
     if (r.conflict) {  // eq. 16 violated
       out.conflict = true;

@@ -117,8 +117,7 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
   std::vector<IntruderTruthState> intruders(b_count);
   for (size_t b = 0; b < b_count; ++b) {
     const Intruder& in = scenario.intruders[b];
-    const ProcessNoise truth_noise{in.noise.horizontal_mps2 * options.truth_process_noise_scale,
-                                   in.noise.vertical_mps2 * options.truth_process_noise_scale};
+    const ProcessNoise truth_noise = in.noise.Scaled(options.truth_process_noise_scale);
     intruder_dynamics.emplace_back(in.modes, step_s, truth_noise, substeps);
     std::vector<double> weights;
     for (const FilterComponent& c : in.filter) {

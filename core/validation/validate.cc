@@ -71,6 +71,12 @@ absl::Status ValidateNoise(const ProcessNoise& q, const std::string& path) {
       CheckCap(q.horizontal_mps2, kMaxProcessNoiseMps2, "m/s^2", path + ".horizontal_mps2"));
   CDR_RETURN_IF_ERROR(
       CheckCap(q.vertical_mps2, kMaxProcessNoiseMps2, "m/s^2", path + ".vertical_mps2"));
+  for (const auto& [axis, name] : {std::pair{q.x_mps2, ".x_mps2"}, std::pair{q.y_mps2, ".y_mps2"}}) {
+    if (!axis) continue;
+    CDR_RETURN_IF_ERROR(ValidateFinite(*axis, path + name));
+    if (*axis < 0) return Invalid(path + name, "negative");
+    CDR_RETURN_IF_ERROR(CheckCap(*axis, kMaxProcessNoiseMps2, "m/s^2", path + name));
+  }
   return absl::OkStatus();
 }
 

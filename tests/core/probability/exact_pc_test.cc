@@ -3,8 +3,11 @@
 // bookkeeping of its error bound (pruned weight, skipped components, early stop).
 #include "core/probability/exact_pc.h"
 #include "core/probability/binomial_bound.h"
+#include "core/probability/gaussian_ball.h"
+#include "core/prediction/mixture_prediction.h"
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -112,8 +115,9 @@ TEST(ExactPc, AgreesWithMonteCarloWithinTheCombinedErrorOnRandomCases) {
     ASSERT_THAT(est, testing::IsOk());
     const PcResult r = (*est)->Evaluate(0, 1, c.own);
     ASSERT_TRUE(r.exact);
-    EXPECT_LE(r.error_bound, 1e-8) << seed;
-    EXPECT_DOUBLE_EQ(r.upper_bound, r.pc + r.error_bound);
+    // The stated accuracy of a full value: 1 % or 1e-10.
+    EXPECT_LE(r.error_bound, std::max(1e-2 * r.pc, 1e-10)) << seed;
+    EXPECT_LE(r.upper_bound, r.pc + r.error_bound) << seed;
     const int64_t hits = MonteCarloHits(c, kSamples, seed);
     double lo, hi;
     ClopperPearson(hits, kSamples, 0.999, &lo, &hi);
@@ -148,6 +152,7 @@ TEST(ExactPc, ErrorBoundCarriesPrunedWeightAndDecidesTheConflict) {
   EXPECT_LT(r.pc, 1e-3);
   EXPECT_GT(r.pc, 0.0);
   EXPECT_GE(r.error_bound, 2e-3);
+  EXPECT_EQ(r.pruned_weight, 2e-3);  // reported apart from the numerical error
   EXPECT_TRUE(r.conflict);
   // Without the pruned weight: no conflict, and the estimate is unchanged.
   c.mixture.discarded_weight = 0.0;
@@ -155,8 +160,9 @@ TEST(ExactPc, ErrorBoundCarriesPrunedWeightAndDecidesTheConflict) {
   ASSERT_THAT(clean, testing::IsOk());
   const PcResult q = (*clean)->Evaluate(0, 1, c.own);
   EXPECT_FALSE(q.conflict);
-  EXPECT_DOUBLE_EQ(q.pc, r.pc);
-  EXPECT_LT(q.error_bound, 1e-9);
+  EXPECT_NEAR(q.pc, r.pc, 1e-2 * r.pc);
+  EXPECT_EQ(q.pruned_weight, 0.0);
+  EXPECT_LE(q.error_bound, 1e-2 * q.pc);
 }
 
 TEST(ExactPc, StopsEarlyOnlyWithAConflictAboveTheRequestedLevel) {
@@ -174,12 +180,143 @@ TEST(ExactPc, StopsEarlyOnlyWithAConflictAboveTheRequestedLevel) {
   const PcResult full = (*est)->Evaluate(0, 1, c.own);
   ASSERT_TRUE(full.exact);
   EXPECT_GT(full.pc, 0.5);
+  // Asked to refine only below 0.1: it stops once the lower bound passes it
+  // (pc is then that lower bound), or has ranking accuracy (1 %) by then.
   const PcResult early = (*est)->Evaluate(0, 1, c.own, 0.1);
-  EXPECT_FALSE(early.exact);
   EXPECT_TRUE(early.conflict);
-  EXPECT_GT(early.pc, 0.1);
-  EXPECT_LE(early.pc, full.pc + 1e-12);
-  EXPECT_GE(early.upper_bound, full.pc - 1e-12);  // the unseen weight is in the bound
+  if (!early.exact) EXPECT_GT(early.pc, 0.1);
+  EXPECT_LE(early.pc - early.error_bound, full.pc + full.error_bound);
+  EXPECT_GE(early.upper_bound, full.pc - full.error_bound);  // the unseen weight is in the bound
+  // Decision only (0): a lower bound that reaches delta, no more.
+  const PcResult decided = (*est)->Evaluate(0, 1, c.own, 0.0);
+  EXPECT_TRUE(decided.conflict);
+  EXPECT_GE(decided.pc, 1e-3);
+  EXPECT_LE(decided.pc, full.pc + full.error_bound);
+}
+
+// A realistic mixture: the paper's intruder model (CV, CT +-1 deg/s, its mu_0
+// and pi, q = 5 m/s^2; with vertical modes and noise in 3-D), expanded exactly
+// over `steps` steps with identical components merged.
+std::vector<PredictedMixture> PaperMixtures(bool three_d, int steps, uint64_t seed) {
+  CounterRng rng(seed, RandomStream::kSimulation, 3, 1, 4);
+  Intruder in;
+  in.modes = {{"CV", 0.0, 0.0}, {"CT+1", 1.0, three_d ? 10.0 : 0.0},
+              {"CT-1", -1.0, three_d ? -10.0 : 0.0}};
+  in.transition_probabilities = {0.8, 0.1, 0.1, 0.9, 0.1, 0.0, 0.9, 0.0, 0.1};
+  in.noise = {5.0, three_d ? 1.0 : 0.0};
+  Gaussian g;
+  g.mean = Vector5d(15000.0 * rng.Uniform(), -200.0 + 40 * rng.Normal(), 3000.0 * rng.Normal(),
+                    30.0 * rng.Normal(), 0.0);
+  const double sd[5] = {200, 5.5, 200, 5.5, three_d ? 30.0 : 0.0};
+  for (int k = 0; k < 5; ++k) g.covariance(k, k) = sd[k] * sd[k];
+  for (int mode = 0; mode < 3; ++mode) in.filter.push_back({mode, mode == 0 ? 0.8 : 0.1, g});
+  MixturePredictionOptions options;
+  options.merge_identical = true;
+  return PredictMixture(in, 5.0, steps, options).value();
+}
+
+// The brute-force reference: every component integrated on its own to 1e-9.
+void BruteForce(const PredictedMixture& mixture, const OwnshipPosition& own, double* lower,
+                double* upper) {
+  const Vector3d scale(1 / kZone.horizontal_m, 1 / kZone.horizontal_m, 1 / kZone.vertical_m);
+  const Matrix3d own_cov = own.factor * own.factor.transpose();
+  BallBracketOptions tight;
+  tight.rel_tolerance = 1e-9;
+  tight.abs_tolerance = 1e-18;
+  *lower = *upper = 0.0;
+  for (const MixtureComponent& c : mixture.components) {
+    const Vector3d m = (own.mean - PositionOf(c.state.mean)).cwiseProduct(scale);
+    const Matrix3d s = scale.asDiagonal() * (own_cov + PositionCovarianceOf(c.state.covariance)) *
+                       scale.asDiagonal();
+    const BallBracket b = UnitBallBracket(m, s, 3, tight);
+    *lower += c.weight * b.lower;
+    *upper += c.weight * b.upper;
+  }
+}
+
+// The tree, its bounds (half-space, Taylor, log-concave) and the refinement
+// against integrating every component, at ownship positions from the
+// mixture's core to its far tail: the bracket always holds, a conflict is
+// decided the same way whatever the caller asks for next, and a full value
+// meets its stated accuracy.
+TEST(ExactPc, TreeBracketsMatchIntegratingEveryComponentOnPaperMixtures) {
+  int checks = 0, conflicts = 0, near_threshold = 0;
+  for (uint64_t seed = 0; seed < 6; ++seed) {
+    const bool three_d = seed % 2 == 1;
+    const int steps = 6 + static_cast<int>(seed % 3);
+    const std::vector<PredictedMixture> mixtures = PaperMixtures(three_d, steps, seed);
+    auto est = ExactPcEstimator::Create({mixtures}, kZone, steps, {});
+    ASSERT_THAT(est, testing::IsOk());
+    CounterRng rng(seed, RandomStream::kSimulation, 8, 8, 8);
+    for (int k = 0; k < 40; ++k) {
+      const int n = 1 + static_cast<int>(rng.Uniform() * steps);
+      const PredictedMixture& mix = mixtures[n - 1];
+      // Near the heaviest component, 0-12 km off.
+      const Vector3d center = PositionOf(mix.components[0].state.mean);
+      const double dist = 12000.0 * rng.Uniform(), a = 6.283185307179586 * rng.Uniform();
+      OwnshipPosition own;
+      own.mean = center + Vector3d(dist * std::cos(a), dist * std::sin(a),
+                                   three_d ? 400.0 * rng.Normal() : 0.0);
+      own.factor = Vector3d(80.0, 80.0, three_d ? 20.0 : 0.0).asDiagonal();
+      double lo, hi;
+      BruteForce(mix, own, &lo, &hi);
+      const std::string where = "seed " + std::to_string(seed) + " check " + std::to_string(k) +
+                                " step " + std::to_string(n) + " brute [" + std::to_string(lo) +
+                                ", " + std::to_string(hi) + "]";
+      const PcResult full = (*est)->Evaluate(0, n, own);
+      EXPECT_LE(full.pc - full.error_bound, hi * (1 + 1e-9) + 1e-15) << where;
+      EXPECT_GE(full.pc + full.error_bound, lo * (1 - 1e-9) - 1e-15) << where;
+      EXPECT_GE(full.upper_bound, lo * (1 - 1e-9) - 1e-15) << where;
+      EXPECT_TRUE(full.exact) << where;
+      // The stated accuracy: 1 % or 1e-10.
+      EXPECT_LE(full.error_bound, std::max(1e-2 * full.pc, 1e-10) * 1.001) << where;
+      // The conflict decision is the same in every mode and matches the truth
+      // wherever the truth is clear of the threshold.
+      for (double stop : {0.0, 0.5e-3, 0.3, kRankingValue}) {
+        const PcResult r = (*est)->Evaluate(0, n, own, stop);
+        EXPECT_EQ(r.conflict, full.conflict) << where << " stop " << stop;
+        EXPECT_LE(r.pc - r.error_bound, hi * (1 + 1e-9) + 1e-15) << where;
+        EXPECT_GE(r.upper_bound, lo * (1 - 1e-9) - 1e-15) << where;
+        if (!r.exact) {  // stopped at the decision: pc is a lower bound
+          EXPECT_LE(r.pc, hi * (1 + 1e-9) + 1e-15) << where;
+          // A conflict stops refining only once it is above the requested level.
+          if (r.conflict && stop > 0.0 && stop < 1.0) EXPECT_GT(r.pc, stop) << where;
+        }
+      }
+      if (lo >= 1e-3) EXPECT_TRUE(full.conflict) << where;
+      if (hi < 1e-3) EXPECT_FALSE(full.conflict) << where;
+      ++checks;
+      conflicts += full.conflict;
+      near_threshold += lo > 0.5e-3 && hi < 2e-3;
+    }
+  }
+  EXPECT_EQ(checks, 240);
+  EXPECT_GE(conflicts, 40);
+  EXPECT_LE(conflicts, 200);
+}
+
+TEST(ExactPc, IdenticalComponentsAreMergedWithTheirWeightsAdded) {
+  Case c;
+  c.own.mean = Vector3d(4000, 0, 0);
+  c.own.factor = Matrix3d::Identity() * 100.0;
+  c.own.factor(2, 2) = 0.0;
+  MixtureComponent a;
+  a.weight = 0.25;
+  a.state = PositionGaussian(Vector3d(0, 0, 0), Vector3d(4e5, 4e5, 0).asDiagonal());
+  MixtureComponent b = a;
+  b.state.mean[kVx] = 50.0;  // another velocity, the same position distribution
+  MixtureComponent far = a;
+  far.state.mean[kX] = 30000.0;
+  c.mixture.components = {a, b, a, far};
+  auto merged = ExactPcEstimator::Create({{c.mixture}}, kZone, 1, {});
+  ASSERT_THAT(merged, testing::IsOk());
+  EXPECT_EQ((*merged)->components(0, 1), 2);
+  Case one = c;
+  one.mixture.components = {a, far};
+  one.mixture.components[0].weight = 0.75;
+  auto single = ExactPcEstimator::Create({{one.mixture}}, kZone, 1, {});
+  ASSERT_THAT(single, testing::IsOk());
+  EXPECT_EQ((*merged)->Evaluate(0, 1, c.own).pc, (*single)->Evaluate(0, 1, c.own).pc);
 }
 
 TEST(ExactPc, RejectsBadInput) {

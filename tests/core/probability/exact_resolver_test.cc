@@ -17,6 +17,8 @@
 #include "core/probability/exact_pc.h"
 #include "core/resolver/prepared_encounter.h"
 #include "core/resolver/resolver.h"
+#include "tests/core/probability/ball_reference.h"
+#include "tests/core/testing_encounters.h"
 #include "tests/testing/status_matchers.h"
 
 namespace cdr {
@@ -59,9 +61,10 @@ TEST_P(ExactResolver, ResolvesThePaperScenarioDeterministicallyAndSafely) {
   for (size_t b = 0; b < t.pc.size(); ++b) {
     for (size_t n = 0; n < t.pc[b].size(); ++n) {
       EXPECT_LT(t.pc_upper_bound[b][n], delta) << b << " " << n;
-      EXPECT_DOUBLE_EQ(t.pc_upper_bound[b][n], t.pc[b][n] + t.pc_error_bound[b][n]);
-      // The bound is small next to delta: the decision is about the PC.
-      EXPECT_LT(t.pc_error_bound[b][n], 0.1 * delta);
+      EXPECT_LE(t.pc_upper_bound[b][n], (t.pc[b][n] + t.pc_error_bound[b][n]) * (1 + 1e-12));
+      // The stated accuracy: 1 % of the PC, or 1e-10; nothing pruned.
+      EXPECT_LE(t.pc_error_bound[b][n], std::max(1e-2 * t.pc[b][n], 1e-10)) << b << " " << n;
+      EXPECT_EQ(t.pc_pruned_weight[b][n], 0.0) << b << " " << n;
     }
   }
   if (std::string(GetParam()) != "h2-1.json") return;  // one repeat keeps the test short
@@ -104,12 +107,15 @@ TEST(ExactResolver, ComponentBudgetWidensTheBoundAroundTheSamePc) {
   const PcTable& c = cut->current_plan.pc;
   bool wider = false;
   for (size_t n = 0; n < f.pc[0].size(); ++n) {
-    EXPECT_GE(c.pc_error_bound[0][n], f.pc_error_bound[0][n]) << n;
-    EXPECT_LE(c.pc[0][n], f.pc[0][n] + 1e-12) << n;
-    EXPECT_GE(c.pc[0][n] + c.pc_error_bound[0][n], f.pc[0][n] - 1e-12) << n;
-    wider = wider || c.pc_error_bound[0][n] > 10 * f.pc_error_bound[0][n];
+    // Both brackets hold the full expansion's PC: they overlap.
+    EXPECT_LE(c.pc[0][n] - c.pc_error_bound[0][n], f.pc[0][n] + f.pc_error_bound[0][n]) << n;
+    EXPECT_GE(c.pc_upper_bound[0][n], f.pc[0][n] - f.pc_error_bound[0][n]) << n;
+    // What the budget cut is reported, and is part of the bound.
+    EXPECT_GE(c.pc_error_bound[0][n], c.pc_pruned_weight[0][n]) << n;
+    EXPECT_EQ(f.pc_pruned_weight[0][n], 0.0) << n;
+    wider = wider || c.pc_pruned_weight[0][n] > 1e-6;
   }
-  EXPECT_TRUE(wider);  // 200 of the ~18k components at the last steps cut real weight
+  EXPECT_TRUE(wider);  // 200 of the ~8k merged components at the last steps cut real weight
   EXPECT_TRUE(c.conflict);  // the nominal plan still conflicts
 }
 
@@ -132,6 +138,134 @@ TEST(ExactResolver, LongHorizonStaysWithinTheComponentBudget) {
   auto r = Detect(s.encounter, s.options);
   ASSERT_THAT(r, testing::IsOk());
   for (double pc : r->current_plan.pc.pc_upper_bound[0]) EXPECT_TRUE(std::isfinite(pc));
+}
+
+// Defect 2 of the certified-PC work: with standard deviations of 0.01 m and no
+// process noise, an ownship flying through the intruder got PC 0 +- 1 at every
+// step in the zone: the conflict held, but max PC was 0 and the alert NONE.
+TEST(ExactResolver, NearPointCovariancesGiveACollisionAPcOfOneAndAnAlert) {
+  Encounter e = testing::BasicEncounter(6);
+  e.ownship.state.covariance = testing::DiagonalCovariance(0.01, 0.01, 0.0);
+  e.ownship.noise = {0.0, 0.0};
+  Gaussian b;
+  b.mean = testing::StateVector(4000, -200, 0, 0, 3000);  // meets the ownship at 10 s
+  b.covariance = testing::DiagonalCovariance(0.01, 0.01, 0.0);
+  e.intruders = {testing::PaperIntruder(b, 0.0, 0.0)};
+  ResolverOptions options;
+  options.pc_method = PcMethod::kExact;
+  auto r = Detect(e, options);
+  ASSERT_THAT(r, testing::IsOk());
+  const PlanEvaluation& plan = r->current_plan;
+  EXPECT_TRUE(plan.pc.conflict);
+  EXPECT_GT(plan.pc.max_pc, 0.99);
+  EXPECT_NE(plan.alerts.overall.level, AlertLevel::kNone);
+  // Far from the zone (step 6: 8 km apart) the PC is 0 with certainty.
+  EXPECT_LE(plan.pc.pc_upper_bound[0][5], 1e-12);
+}
+
+// Defect 4: mixture weight pruning (components under 1e-8 dropped, their
+// weight added to the bound) put up to 1e-5 of slack into every bound at N =
+// 10, deciding near-threshold checks. Now nothing is pruned below the
+// component budget and the bound is the stated accuracy, on every paper
+// scenario and step.
+TEST(ExactResolver, NothingIsPrunedAndTheBoundIsTheStatedAccuracy) {
+  for (const char* file : {"h1-1.json", "h1-2.json", "h2-1.json", "h2-2.json", "v-1.json",
+                           "v-2.json"}) {
+    Loaded s = Load(file);
+    s.options.pc_method = PcMethod::kExact;
+    auto r = Detect(s.encounter, s.options);
+    ASSERT_THAT(r, testing::IsOk());
+    const PcTable& t = r->current_plan.pc;
+    for (size_t b = 0; b < t.pc.size(); ++b) {
+      for (size_t n = 0; n < t.pc[b].size(); ++n) {
+        EXPECT_EQ(t.pc_pruned_weight[b][n], 0.0) << file << " " << b << " " << n;
+        EXPECT_LE(t.pc_error_bound[b][n], std::max(1e-2 * t.pc[b][n], 1e-10))
+            << file << " " << b << " " << n;
+      }
+    }
+  }
+}
+
+// Defect 3: alert levels read the point PC while the conflict test of the
+// bounded methods reads the upper bound, so a conflicting plan could show
+// alert NONE. With the confidence bound at R = 1000 every check conflicts (0
+// hits still has a 95 % bound of 3e-3); a far intruder has PC 0 at each step.
+TEST(ConfidenceResolver, AlertLevelsReadTheQuantityTheConflictTestReads) {
+  Encounter e = testing::BasicEncounter(6);
+  e.intruders[0].filter[0].state.mean[kX] = 60000.0;  // far: no sample ever hits
+  for (auto& c : e.intruders[0].filter) c.state.mean[kX] = 60000.0;
+  ResolverOptions options;
+  options.pc_method = PcMethod::kMonteCarloConfidence;
+  options.samples = 1000;
+  auto r = Detect(e, options);
+  ASSERT_THAT(r, testing::IsOk());
+  const PlanEvaluation& plan = r->current_plan;
+  EXPECT_TRUE(plan.pc.conflict);
+  EXPECT_EQ(plan.pc.max_pc, 0.0);
+  EXPECT_GE(plan.pc.pc_upper_bound[0][0], options.pc_threshold);
+  EXPECT_EQ(plan.alerts.intruders[0].level, AlertLevel::kWarning);  // bound >= delta within 25 s
+  EXPECT_EQ(plan.alerts.overall.step, 1);
+}
+
+// Per-axis process noise states the paper's vertical model (eq. 21, plane Oxz)
+// exactly: with x and z noise only, an exact-zero y spread. One intruder mode,
+// a deterministic start and ownship: after n steps of T the relative position
+// is x ~ N(mx, qx^2 (n^3 T^4 / 3 + ...)) by the white-noise-acceleration
+// recursion (summed by hand below), z ~ N(mz, n (qz T^2 / 2)^2), y = 0, and
+// PC = int phi_x(x) [Phi((h(x) - mz) / sz) - Phi((-h(x) - mz) / sz)] dx with
+// h(x) = lz sqrt(1 - (x / lxy)^2).
+TEST(ExactResolver, PerAxisNoiseMatchesTheHandDerivedVerticalPlanePc) {
+  Encounter e;
+  e.step_s = 5.0;
+  e.horizon_steps = 4;
+  e.zone = {5000.0, 1000.0};
+  e.ownship.state.mean = testing::StateVector(0, 0, 0, 0, 0);
+  e.ownship.modes = {{"CH", 0.0, 0.0}};
+  e.ownship.noise = {0.0, 0.0};
+  e.ownship.transition_cost = {0.0};
+  e.ownship.plan.assign(4, 0);
+  Intruder in;
+  in.id = "B";
+  in.modes = {{"CH", 0.0, 0.0}};
+  in.transition_probabilities = {1.0};
+  const double qx = 20.0, qz = 30.0;
+  in.noise = {qx, qz, std::nullopt, 0.0};  // x from horizontal_mps2, y_mps2 = 0
+  Gaussian g;
+  g.mean = testing::StateVector(4000.0, 0.0, 0.0, 0.0, 700.0);
+  in.filter = {{0, 1.0, g}};
+  e.intruders = {in};
+  ResolverOptions options;
+  options.pc_method = PcMethod::kExact;
+  auto r = Detect(e, options);
+  ASSERT_THAT(r, testing::IsOk());
+  const double t = e.step_s;
+  // [x, vx] covariance by P <- F P F' + G G' qx^2, F = [1 T; 0 1], G = [T^2/2; T].
+  double pxx = 0, pxv = 0, pvv = 0;
+  for (int n = 1; n <= 4; ++n) {
+    const double nxx = pxx + 2 * t * pxv + t * t * pvv + std::pow(t * t / 2, 2) * qx * qx;
+    const double nxv = pxv + t * pvv + (t * t / 2) * t * qx * qx;
+    const double nvv = pvv + t * t * qx * qx;
+    pxx = nxx, pxv = nxv, pvv = nvv;
+    const double sx = std::sqrt(pxx), sz = std::sqrt(n * std::pow(t * t / 2 * qz, 2));
+    const auto f = [&](double x) {
+      const double u = x / 5000.0;
+      if (std::abs(u) >= 1) return 0.0;
+      const double h = 1000.0 * std::sqrt(1 - u * u);
+      const double dens = std::exp(-0.5 * std::pow((x - 4000.0) / sx, 2)) /
+                          (sx * std::sqrt(2 * 3.141592653589793));
+      return dens * (testing::NormalCdf((h - 700.0) / sz) - testing::NormalCdf((-h - 700.0) / sz));
+    };
+    const double truth = testing::Integrate(f, 4000.0 - 12 * sx, std::min(5000.0, 4000.0 + 12 * sx), 400);
+    const double pc = r->current_plan.pc.pc[0][n - 1];
+    const double err = r->current_plan.pc.pc_error_bound[0][n - 1];
+    EXPECT_NEAR(pc, truth, err + 1e-9 * truth) << "step " << n;
+    EXPECT_GT(truth, 1e-3) << "step " << n;  // a value that matters
+  }
+  // The old model (y noise = horizontal noise) spreads y too: another PC.
+  e.intruders[0].noise.y_mps2.reset();
+  auto spread = Detect(e, options);
+  ASSERT_THAT(spread, testing::IsOk());
+  EXPECT_LT(spread->current_plan.pc.pc[0][3], 0.99 * r->current_plan.pc.pc[0][3]);
 }
 
 TEST(ConfidenceResolver, NeedsEnoughSamplesAndReportsItsBound) {
@@ -207,8 +341,10 @@ TEST(PcMethodOptions, ResponseCarriesTheBounds) {
   const v1::IntruderPc& pc = response->maneuver().intruders(0);
   ASSERT_EQ(pc.pc_error_bound_size(), pc.pc_size());
   ASSERT_EQ(pc.pc_upper_bound_size(), pc.pc_size());
+  ASSERT_EQ(pc.pc_pruned_weight_size(), pc.pc_size());
   for (int n = 0; n < pc.pc_size(); ++n)
-    EXPECT_DOUBLE_EQ(pc.pc_upper_bound(n), std::min(1.0, pc.pc(n) + pc.pc_error_bound(n)));
+    EXPECT_LE(pc.pc_upper_bound(n), std::min(1.0, pc.pc(n) + pc.pc_error_bound(n)) * (1 + 1e-12));
+  EXPECT_EQ(response->diagnostics().safety_guarantee(), v1::SAFETY_GUARANTEE_CERTIFIED);
   // The default method adds no bound fields and is named in the answer.
   request->mutable_options()->clear_pc_method();
   auto mc = api::ResolveRequestProto(*request);
