@@ -1,5 +1,8 @@
 #include "api/json.h"
 
+#include <fstream>
+#include <sstream>
+
 #include <google/protobuf/util/json_util.h>
 
 #include "absl/strings/str_cat.h"
@@ -28,6 +31,24 @@ absl::StatusOr<v1::ResolveRequest> ParseResolveRequestJson(const std::string& js
 absl::StatusOr<v1::DetectRequest> ParseDetectRequestJson(const std::string& json) {
   v1::DetectRequest request;
   if (absl::Status s = JsonToMessage(json, &request); !s.ok()) return s;
+  return request;
+}
+
+absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) return absl::NotFoundError(absl::StrCat(path, ": cannot read"));
+  return text.str();
+}
+
+absl::StatusOr<v1::ResolveRequest> LoadResolveRequestFile(const std::string& path) {
+  auto text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  auto request = ParseResolveRequestJson(*text);
+  if (!request.ok())
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", request.status().message()));
   return request;
 }
 

@@ -25,6 +25,15 @@ absl::Status JsonToMessage(const std::string& json, google::protobuf::Message* m
 absl::StatusOr<v1::ResolveRequest> ParseResolveRequestJson(const std::string& json);
 absl::StatusOr<v1::DetectRequest> ParseDetectRequestJson(const std::string& json);
 
+// The whole content of the file at `path`.
+// Errors: kNotFound naming the path when it cannot be opened or read.
+absl::StatusOr<std::string> ReadTextFile(const std::string& path);
+
+// A request file (a ResolveRequest in protobuf's JSON mapping; it serves
+// Detect too). Errors: kNotFound for an unreadable file, kInvalidArgument
+// prefixed with the path for bad JSON.
+absl::StatusOr<v1::ResolveRequest> LoadResolveRequestFile(const std::string& path);
+
 // The JSON mapping of `message`: lowerCamelCase keys, every primitive field
 // printed even when zero (so zero counts are visible), indented when
 // `pretty`. Cannot fail for cdr::v1 messages; an internal printer error

@@ -36,6 +36,18 @@ int RunTable(const TableOptions& options);
 // the file, MC with the 95 % confidence bound at R = 10000, and EXACT.
 int RunPcMethods(const TableOptions& options);
 
+struct ExactWorstOptions {
+  std::string scenario_dir;
+  int random_encounters = 220;  // as tests/core/search/search_equivalence_test.cc
+  int repeats = 3;
+  bool json = false;
+};
+
+// EXACT Resolve (best-first) on every scenario file and on the random
+// encounters the test suite draws: median, 90th percentile and slowest
+// resolve time, the slowest named. Returns a process exit code.
+int RunExactWorst(const ExactWorstOptions& options);
+
 struct MicroOptions {
   int samples = 1000;
   bool json = false;

@@ -1,10 +1,16 @@
 // cdr-bench: `cdr-bench table` (default) reproduces the paper's Table IV for
 // our scenario files and algorithms; `cdr-bench micro` times the hot paths.
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 
 #include "bench/bench.h"
 
 int main(int argc, char** argv) {
+  // The server's allocator settings (server/main.cc): per-request arrays are
+  // reused instead of mapped afresh, as in service.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"cdr-bench: search and PC timings (medians of interleaved repeats)"};
   app.require_subcommand(0, 1);
   cdr::bench::TableOptions table;
@@ -30,6 +36,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   methods_cmd->add_option("--max-seconds", methods.max_seconds_per_cell,
                           "time budget per cell (at least 3 runs)");
+  methods_cmd->add_flag("--json", methods.json, "JSON instead of markdown");
+  cdr::bench::ExactWorstOptions worst;
+  worst.scenario_dir = CDR_DEFAULT_SCENARIO_DIR;
+  CLI::App* worst_cmd = app.add_subcommand(
+      "exact-worst", "EXACT resolve time over the test suite's encounters: median and slowest");
+  worst_cmd->add_option("--scenarios", worst.scenario_dir, "folder with the paper scenario files");
+  worst_cmd->add_option("--random", worst.random_encounters,
+                        "random test-suite encounters (tests/core/testing_encounters.h)");
+  worst_cmd->add_option("--repeats", worst.repeats, "timed runs per encounter (the median counts)")
+      ->check(CLI::PositiveNumber);
+  worst_cmd->add_flag("--json", worst.json, "JSON instead of markdown");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -37,5 +54,6 @@ int main(int argc, char** argv) {
   }
   if (micro_cmd->parsed()) return cdr::bench::RunMicro(micro);
   if (methods_cmd->parsed()) return cdr::bench::RunPcMethods(methods);
+  if (worst_cmd->parsed()) return cdr::bench::RunExactWorst(worst);
   return cdr::bench::RunTable(table);
 }

@@ -26,6 +26,9 @@ struct FlightMode {
 
 // Standard deviations q of the white acceleration noise, Q = q^2 I (eqs. 19, 21).
 struct ProcessNoise {
+  ProcessNoise() = default;
+  ProcessNoise(double horizontal, double vertical)
+      : horizontal_mps2(horizontal), vertical_mps2(vertical) {}
   double horizontal_mps2 = 5.0;  // both horizontal axes (paper, horizontal scenarios)
   double vertical_mps2 = 1.0;    // paper, vertical scenarios
   // Per-axis overrides of horizontal_mps2 for east (x) and north (y): y = 0
@@ -35,7 +38,7 @@ struct ProcessNoise {
   double y() const { return y_mps2.value_or(horizontal_mps2); }
   // Every axis scaled by `s` (the overrides too).
   ProcessNoise Scaled(double s) const {
-    ProcessNoise out{horizontal_mps2 * s, vertical_mps2 * s, std::nullopt, std::nullopt};
+    ProcessNoise out(horizontal_mps2 * s, vertical_mps2 * s);
     if (x_mps2) out.x_mps2 = *x_mps2 * s;
     if (y_mps2) out.y_mps2 = *y_mps2 * s;
     return out;

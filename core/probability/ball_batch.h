@@ -28,6 +28,20 @@ struct BallBatch2 {
 void BallBracketBatch2(const BallBatch2& batch, const BallBracketOptions& options,
                        BallBracket* out);
 
+// Three-dimensional problems whose covariance is a 2 x 2 block and one
+// independent axis (a horizontal encounter with its own vertical
+// uncertainty): P((m1 + e1)^2 + (m2 + e2)^2 + (m3 + e3)^2 <= 1), (e1, e2) ~
+// N(0, [s11 s12; s12 s22]) independent of e3 ~ N(0, s33). The same series in
+// three dimensions, lanes in lockstep; the rest one by one.
+struct BallBatch3 {
+  int size = 0;  // <= kBallBatch
+  double m1[kBallBatch], m2[kBallBatch], m3[kBallBatch];
+  double s11[kBallBatch], s12[kBallBatch], s22[kBallBatch], s33[kBallBatch];
+};
+
+void BallBracketBatch3(const BallBatch3& batch, const BallBracketOptions& options,
+                       BallBracket* out);
+
 }  // namespace cdr
 
 #endif  // CDR_CORE_PROBABILITY_BALL_BATCH_H_

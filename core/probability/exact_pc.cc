@@ -74,86 +74,147 @@ namespace {
 // Accumulates weighted brackets of ball problems in the Lambda-scaled frame:
 // those with a direction of zero variance through the 2-D batch (eight at a
 // time), the others one by one.
+// Below this variance (Lambda-scaled, i.e. a standard deviation under 4.5 % of
+// the zone radius) a component's series runs over ~250 terms: the cheap bounds
+// are tried first.
+constexpr double kLongSeriesVariance = 2e-3;
+
+// The axis the batches split off (entries as BallSum): one of zero variance
+// (then the problem is 2-D), else one uncorrelated with the other two (a 2 x 2
+// block and an independent axis); z first, then y, then x. -1: neither.
+int SplitAxis(const double s[6]) {
+  static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  for (int k = 2; k >= 0; --k)
+    if (!(s[kEntry[k][k]] > 0.0)) return k;
+  for (int k = 2; k >= 0; --k) {
+    const int i = k == 0 ? 1 : 0, j = k == 2 ? 1 : 2;
+    if (s[kEntry[k][i]] == 0.0 && s[kEntry[k][j]] == 0.0) return k;
+  }
+  return -1;
+}
+
 class BallSum {
  public:
   explicit BallSum(const BallBracketOptions& options) : options_(options) {}
   // Adds w P(||m + e|| <= 1), e ~ N(0, S), S given by its entries
   // (xx, xy, xz, yy, yz, zz).
   void Add(double w, const double m[3], const double s[6]) {
-    int dead = -1;
-    if (!(s[5] > 0.0)) dead = 2;
-    else if (!(s[3] > 0.0)) dead = 1;
-    else if (!(s[0] > 0.0)) dead = 0;
-    if (dead < 0) {
+    static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    // Small variances make a long series (about 1 / (2 var) terms): first see
+    // whether the cheap bounds already settle the component.
+    const double least = std::min({s[0] > 0.0 ? s[0] : 1.0, s[3] > 0.0 ? s[3] : 1.0,
+                                   s[5] > 0.0 ? s[5] : 1.0});
+    if (least < kLongSeriesVariance) {
+      Matrix3d cov;
+      cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+      const BallBracket quick = UnitBallQuickBracket(Vector3d(m[0], m[1], m[2]), cov);
+      if (quick.width() <= std::max(options_.abs_tolerance, options_.rel_tolerance * quick.estimate)) {
+        Accumulate(w, quick);
+        return;
+      }
+    }
+    const int axis = SplitAxis(s);
+    if (axis < 0) {
       Matrix3d cov;
       cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
       Accumulate(w, UnitBallBracket(Vector3d(m[0], m[1], m[2]), cov, 3, options_));
       return;
     }
-    // The two live axes: (x, y), (x, z) or (y, z); a dead axis has zero
-    // variance, so (PSD) zero covariance with the others.
-    static constexpr int kI1[3] = {1, 0, 0}, kI2[3] = {2, 2, 1};
-    static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-    const int i1 = kI1[dead], i2 = kI2[dead];
-    const int b = batch_.size++;
-    batch_.m1[b] = m[i1];
-    batch_.m2[b] = m[i2];
-    batch_.s11[b] = s[kEntry[i1][i1]];
-    batch_.s12[b] = s[kEntry[i1][i2]];
-    batch_.s22[b] = s[kEntry[i2][i2]];
-    batch_.t[b] = 1.0 - m[dead] * m[dead];
-    weight_[b] = w;
-    if (batch_.size == kBallBatch) Flush();
+    const int i1 = axis == 0 ? 1 : 0, i2 = axis == 2 ? 1 : 2;
+    if (!(s[kEntry[axis][axis]] > 0.0)) {  // no variance along it: a 2-D problem
+      const int b = batch2_.size++;
+      batch2_.m1[b] = m[i1];
+      batch2_.m2[b] = m[i2];
+      batch2_.s11[b] = s[kEntry[i1][i1]];
+      batch2_.s12[b] = s[kEntry[i1][i2]];
+      batch2_.s22[b] = s[kEntry[i2][i2]];
+      batch2_.t[b] = 1.0 - m[axis] * m[axis];
+      weight2_[b] = w;
+      if (batch2_.size == kBallBatch) Flush2();
+      return;
+    }
+    const int b = batch3_.size++;
+    batch3_.m1[b] = m[i1];
+    batch3_.m2[b] = m[i2];
+    batch3_.m3[b] = m[axis];
+    batch3_.s11[b] = s[kEntry[i1][i1]];
+    batch3_.s12[b] = s[kEntry[i1][i2]];
+    batch3_.s22[b] = s[kEntry[i2][i2]];
+    batch3_.s33[b] = s[kEntry[axis][axis]];
+    weight3_[b] = w;
+    if (batch3_.size == kBallBatch) Flush3();
   }
   void Flush() {
-    if (batch_.size == 0) return;
-    BallBracketBatch2(batch_, options_, out_);
-    for (int k = 0; k < batch_.size; ++k) Accumulate(weight_[k], out_[k]);
-    batch_.size = 0;
+    Flush2();
+    Flush3();
   }
   double lower = 0.0, upper = 0.0, estimate = 0.0;
 
  private:
+  void Flush2() {
+    if (batch2_.size == 0) return;
+    BallBracketBatch2(batch2_, options_, out_);
+    for (int k = 0; k < batch2_.size; ++k) Accumulate(weight2_[k], out_[k]);
+    batch2_.size = 0;
+  }
+  void Flush3() {
+    if (batch3_.size == 0) return;
+    BallBracketBatch3(batch3_, options_, out_);
+    for (int k = 0; k < batch3_.size; ++k) Accumulate(weight3_[k], out_[k]);
+    batch3_.size = 0;
+  }
   void Accumulate(double w, const BallBracket& p) {
     lower += w * p.lower;
     upper += w * p.upper;
     estimate += w * p.estimate;
   }
   const BallBracketOptions& options_;
-  BallBatch2 batch_;
-  double weight_[kBallBatch];
+  BallBatch2 batch2_;
+  BallBatch3 batch3_;
+  double weight2_[kBallBatch], weight3_[kBallBatch];
   BallBracket out_[kBallBatch];
 };
 
 // Brackets of up to kBallBatch problems with one covariance s (entries as
-// BallSum) and means m[i].
+// BallSum) and means m[i]: one batch of BallSum's kind.
 void BracketEach(const double (*m)[3], int n, const double s[6], const BallBracketOptions& options,
                  BallBracket* out) {
-  int dead = -1;
-  if (!(s[5] > 0.0)) dead = 2;
-  else if (!(s[3] > 0.0)) dead = 1;
-  else if (!(s[0] > 0.0)) dead = 0;
-  if (dead < 0) {
+  static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  const int axis = SplitAxis(s);
+  if (axis < 0) {
     Matrix3d cov;
     cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
     for (int i = 0; i < n; ++i)
       out[i] = UnitBallBracket(Vector3d(m[i][0], m[i][1], m[i][2]), cov, 3, options);
     return;
   }
-  static constexpr int kI1[3] = {1, 0, 0}, kI2[3] = {2, 2, 1};
-  static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-  const int i1 = kI1[dead], i2 = kI2[dead];
-  BallBatch2 batch;
+  const int i1 = axis == 0 ? 1 : 0, i2 = axis == 2 ? 1 : 2;
+  if (!(s[kEntry[axis][axis]] > 0.0)) {
+    BallBatch2 batch;
+    batch.size = n;
+    for (int i = 0; i < n; ++i) {
+      batch.m1[i] = m[i][i1];
+      batch.m2[i] = m[i][i2];
+      batch.s11[i] = s[kEntry[i1][i1]];
+      batch.s12[i] = s[kEntry[i1][i2]];
+      batch.s22[i] = s[kEntry[i2][i2]];
+      batch.t[i] = 1.0 - m[i][axis] * m[i][axis];
+    }
+    BallBracketBatch2(batch, options, out);
+    return;
+  }
+  BallBatch3 batch;
   batch.size = n;
   for (int i = 0; i < n; ++i) {
     batch.m1[i] = m[i][i1];
     batch.m2[i] = m[i][i2];
+    batch.m3[i] = m[i][axis];
     batch.s11[i] = s[kEntry[i1][i1]];
     batch.s12[i] = s[kEntry[i1][i2]];
     batch.s22[i] = s[kEntry[i2][i2]];
-    batch.t[i] = 1.0 - m[i][dead] * m[i][dead];
+    batch.s33[i] = s[kEntry[axis][axis]];
   }
-  BallBracketBatch2(batch, options, out);
+  BallBracketBatch3(batch, options, out);
 }
 
 // Gershgorin: an upper bound of the largest eigenvalue (entries as BallSum).

@@ -48,7 +48,7 @@ struct BallBracketOptions {
   // Ruben's series is used when it needs at most this many terms (predicted
   // from the smallest variance); otherwise the thinnest direction is
   // conditioned on (step 5).
-  int max_terms = 3000;
+  int max_terms = 30000;
   // Step 5: most intervals per conditioned direction (at least the 16 of its
   // initial grid). Its bracket narrows like 1 / intervals, so a thin
   // direction that matters is only as tight as this allows (a few per cent

@@ -16,3 +16,11 @@ target_compile_definitions(cli_options_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
   CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_options_test cdr-cli cdr-server)
+
+# The default answer re-checked by the certified method, seeds 0-9 of every
+# paper scenario (two cdr-cli runs each).
+cdr_cc_test(NAME cli_certified_test
+  SRCS cli_certified_test.cc
+  DEPS cdr::api cdr::proto cdr::testing)
+target_compile_definitions(cli_certified_test PRIVATE CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>")
+add_dependencies(cli_certified_test cdr-cli)

@@ -45,7 +45,7 @@ inline BallBracket SeriesBracket(double prob, double bound, double rounding) {
 
 // 1 / k for k = 0..kReciprocals (entry 0 is 0): the series' divisions
 // become products.
-inline constexpr int kReciprocals = 8192;
+inline constexpr int kReciprocals = 65536;
 const double* Reciprocals();
 
 }  // namespace cdr::internal

@@ -229,7 +229,8 @@ TEST(ExactResolver, PerAxisNoiseMatchesTheHandDerivedVerticalPlanePc) {
   in.modes = {{"CH", 0.0, 0.0}};
   in.transition_probabilities = {1.0};
   const double qx = 20.0, qz = 30.0;
-  in.noise = {qx, qz, std::nullopt, 0.0};  // x from horizontal_mps2, y_mps2 = 0
+  in.noise = {qx, qz};  // x from horizontal_mps2
+  in.noise.y_mps2 = 0.0;
   Gaussian g;
   g.mean = testing::StateVector(4000.0, 0.0, 0.0, 0.0, 700.0);
   in.filter = {{0, 1.0, g}};

@@ -1,5 +1,5 @@
 // The key property of docs/design.md#guarantees: on real encounters (MJLS intruders, Monte
-// Carlo PC) all four algorithms return the first conflict-free path in
+// Carlo PC, and the certified exact PC) all four algorithms return the first conflict-free path in
 // (cost, lexicographic) order — the same path, cost, termination and depth —
 // with the PC-check counts the tightened Table III implies. The reference is
 // an independent walk over the brute-force order with full PC tables from
@@ -33,23 +33,32 @@ PathTable TableFromEvaluation(const PreparedEncounter& prepared, double threshol
   const PlanEvaluation ev = prepared.Evaluate(path).value();
   PathTable t;
   t.pc = ev.pc.pc;
-  for (const auto& row : ev.pc.pc) {
+  // The conflict test reads the upper bound where the method has one (eq. 14).
+  const auto& tested = ev.pc.pc_upper_bound.empty() ? ev.pc.pc : ev.pc.pc_upper_bound;
+  for (const auto& row : tested) {
     std::vector<bool> c;
-    for (double p : row) c.push_back(p >= threshold);  // eq. 14
+    for (double p : row) c.push_back(p >= threshold);
     t.conflict.push_back(c);
   }
   return t;
 }
 
-TEST(SearchEquivalence, AllAlgorithmsReturnTheFirstConflictFreePathOnRandomEncounters) {
+// Monte Carlo at R = 200 over 220 encounters; the exact PC over the first 90
+// (its full tables for the oracle cost more).
+class SearchEquivalence : public ::testing::TestWithParam<PcMethod> {};
+
+TEST_P(SearchEquivalence, AllAlgorithmsReturnTheFirstConflictFreePathOnRandomEncounters) {
+  const PcMethod method = GetParam();
+  const int wanted = method == PcMethod::kExact ? 90 : 220;
   std::mt19937_64 rng(20240611);
   int cases = 0, resolved = 0, no_safe = 0, unreachable = 0, masked = 0;
   std::map<std::string, int> depth_hist, kinds;
   uint64_t max_depth = 0;
-  while (cases < 220) {
+  while (cases < wanted) {
     testing::RandomEncounterInfo info;
     const Encounter e = testing::RandomConflictEncounter(rng, &info);
     ResolverOptions options;
+    options.pc_method = method;
     options.samples = 200;
     options.seed = static_cast<uint64_t>(cases) * 7919 + 1;
     const std::vector<RankedPath> order = testing::BruteForceOrder(testing::SpecOf(e));
@@ -126,12 +135,18 @@ TEST(SearchEquivalence, AllAlgorithmsReturnTheFirstConflictFreePathOnRandomEncou
   std::printf(" (max %llu)\n  kinds:", static_cast<unsigned long long>(max_depth));
   for (const auto& [k, v] : kinds) std::printf(" %s=%d", k.c_str(), v);
   std::printf("\n");
-  EXPECT_GE(resolved, 20);
-  EXPECT_GE(no_safe, 20);
-  EXPECT_GE(masked, 30);
+  EXPECT_GE(resolved, wanted / 11);
+  EXPECT_GE(no_safe, wanted / 11);
+  EXPECT_GE(masked, wanted / 8);
   // Non-trivial searches: answers deep in the order occur.
-  EXPECT_GE(depth_hist["11-100"] + depth_hist[">100"], 10);
+  EXPECT_GE(depth_hist["11-100"] + depth_hist[">100"], wanted / 22);
 }
+
+INSTANTIATE_TEST_SUITE_P(PcMethods, SearchEquivalence,
+                         ::testing::Values(PcMethod::kMonteCarlo, PcMethod::kExact),
+                         [](const ::testing::TestParamInfo<PcMethod>& info) {
+                           return info.param == PcMethod::kExact ? "Exact" : "MonteCarlo";
+                         });
 
 }  // namespace
 }  // namespace cdr
