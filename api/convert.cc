@@ -325,7 +325,9 @@ void EchoOptions(const ResolverOptions& options, v1::Diagnostics* d) {
   d->set_algorithm(AlgorithmToProto(options.algorithm));
   d->set_stop_reason(v1::STOP_REASON_NONE);
   d->set_pc_method(PcMethodToProto(options.pc_method));
-  d->set_samples(static_cast<uint32_t>(options.samples));
+  // Samples only where they were drawn (the exact method draws none).
+  if (options.pc_method != PcMethod::kExact)
+    d->set_samples(static_cast<uint32_t>(options.samples));
   d->set_pc_threshold(options.pc_threshold);
   if (options.pc_method == PcMethod::kMonteCarloConfidence)
     d->set_confidence_level(options.confidence_level);

@@ -163,9 +163,9 @@ void AddCommonFlags(CLI::App* cmd, Flags& f) {
   cmd->add_option("--seed", f.seed, "seed of all random draws (overrides the file)");
   cmd->add_option("--samples", f.samples, "Monte Carlo samples R per PC (overrides the file)");
   cmd->add_option("--pc-method", f.pc_method,
-                  "PC estimator (overrides the file): monte-carlo (hits / R), confidence "
-                  "(Clopper-Pearson upper bound of hits / R), exact (deterministic, with an "
-                  "error bound)")
+                  "PC estimator (overrides the file): exact (the default: deterministic, "
+                  "safe certified by an upper bound), monte-carlo (the paper's hits / R), "
+                  "confidence (Clopper-Pearson upper bound of hits / R)")
       ->check(CLI::IsMember(Keys(PcMethods())));
   cmd->add_option("--confidence-level", f.confidence_level,
                   "with --pc-method confidence: the bound's level in (0, 1) (default 0.95)");

@@ -51,6 +51,8 @@ absl::StatusOr<v1::ResolveResponse> ResolveWithPicture(const v1::ResolveRequest&
 
   plot::PictureOptions picture_options;
   picture_options.title = FirstSentence(request.encounter().description());
+  picture_options.cloud_seed = options.seed;
+  picture_options.cloud_samples = options.samples;
   CDR_ASSIGN_OR_RETURN(const plot::EncounterPicture picture,
                        plot::PictureOfResolution(prepared, resolution, picture_options));
   const std::string svg = plot::RenderSvg(picture);

@@ -221,9 +221,23 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
   if (d.pc_method() == v1::PC_METHOD_MONTE_CARLO_CONFIDENCE)
     absl::StrAppend(&method, " at level ", absl::StrFormat("%g", d.confidence_level()));
   kv.Add("PC method", method);
-  kv.Add("samples R", absl::StrCat(d.samples()));
+  switch (d.safety_guarantee()) {
+    case v1::SAFETY_GUARANTEE_CERTIFIED:
+      kv.Add("safety guarantee", "certified (upper bound of the exact PC)");
+      break;
+    case v1::SAFETY_GUARANTEE_STATISTICAL:
+      kv.Add("safety guarantee", "statistical (Monte Carlo estimate)");
+      break;
+    case v1::SAFETY_GUARANTEE_CONFIDENCE_BOUND:
+      kv.Add("safety guarantee", "confidence bound (Monte Carlo upper bound)");
+      break;
+    default: break;
+  }
+  if (d.samples() > 0) {
+    kv.Add("samples R", absl::StrCat(d.samples()));
+    kv.Add("seed", absl::StrCat(d.seed()));
+  }
   kv.Add("PC threshold", absl::StrFormat("%g", d.pc_threshold()));
-  kv.Add("seed", absl::StrCat(d.seed()));
   const v1::Timing& t = d.timing();
   std::string timing = absl::StrCat("prediction ", Ms(t.prediction_s()), ", detection ",
                                     Ms(t.detection_s()));

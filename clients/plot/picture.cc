@@ -7,6 +7,8 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "core/prediction/intruder_samples.h"
+#include "core/random/standard_draws.h"
 
 namespace cdr::plot {
 namespace {
@@ -93,7 +95,21 @@ absl::StatusOr<EncounterPicture> PictureOfResolution(const PreparedEncounter& pr
   const Encounter& e = prepared.encounter();
   if (absl::Status s = CheckPlan(resolution.current_plan, e, "current_plan"); !s.ok()) return s;
   if (absl::Status s = CheckPlan(resolution.maneuver, e, "maneuver"); !s.ok()) return s;
-  const std::vector<SampleCloud>& samples = prepared.clouds();
+  if (options.cloud_samples < 1)
+    return absl::InvalidArgumentError("options.cloud_samples: must be >= 1");
+  // The engine's samples, or (a method without samples) the ones Monte Carlo
+  // would draw with the same seed.
+  std::vector<SampleCloud> drawn;
+  if (prepared.clouds().empty()) {
+    for (std::size_t b = 0; b < e.intruders.size(); ++b) {
+      const auto draws = GetStandardDraws(options.cloud_seed, static_cast<int>(b),
+                                          options.cloud_samples, e.horizon_steps);
+      auto cloud = SampleIntruder(e.intruders[b], e.step_s, e.horizon_steps, *draws);
+      if (!cloud.ok()) return cloud.status();
+      drawn.push_back(*std::move(cloud));
+    }
+  }
+  const std::vector<SampleCloud>& samples = drawn.empty() ? prepared.clouds() : drawn;
   if (samples.size() != e.intruders.size())
     return absl::InvalidArgumentError("prepared: one sample cloud per intruder expected");
 

@@ -69,6 +69,11 @@ struct PictureOptions {
   int cloud_every_steps = 1;
   // Title; empty = derived from the termination and cost.
   std::string title;
+  // When the prepared encounter holds no samples (the exact PC method works on
+  // the mixture, not on samples), the clouds are drawn here as the Monte Carlo
+  // method would draw them: this many samples per intruder from this seed.
+  uint64_t cloud_seed = 0;
+  int cloud_samples = 1000;
 };
 
 // The plane an encounter is drawn in: kVertical when no mode of the ownship or
@@ -80,7 +85,8 @@ Plane PlaneOf(const Encounter& encounter);
 //  * the current plan dashed, the maneuver thick with step labels (when the
 //    termination is kNoConflict only the current plan, labelled);
 //  * per intruder and step, up to max_points_per_cloud of the predicted
-//    samples (PreparedEncounter::clouds()), at_conflict on the step where the
+//    samples (PreparedEncounter::clouds(), or drawn with cloud_seed and
+//    cloud_samples when the PC method keeps none), at_conflict on the step where the
 //    current plan first conflicts with that intruder, and each intruder's
 //    mean sample path;
 //  * the protected zone centred on the current plan's ownship position at its

@@ -57,6 +57,8 @@ absl::StatusOr<RunPicture> PictureOfFirstAlertedRun(const Encounter& scenario,
                        PreparedEncounter::Create(*trace.first_alert_encounter, engine));
   plot::PictureOptions drawing = picture_options.picture;
   drawing.title.clear();  // the termination's title, e.g. "conflict resolved"
+  drawing.cloud_seed = engine.seed;
+  drawing.cloud_samples = engine.samples;
   CDR_ASSIGN_OR_RETURN(out.picture,
                        plot::PictureOfResolution(prepared, *trace.first_resolution, drawing));
 

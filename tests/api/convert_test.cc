@@ -267,11 +267,12 @@ TEST(ApiConvert, ResponseCarriesTracksIdsNamesAndDiagnostics) {
   const v1::Diagnostics& d = r->diagnostics();
   // The defaults used are named, never UNSPECIFIED.
   EXPECT_EQ(d.algorithm(), v1::ALGORITHM_BEST_FIRST);
-  EXPECT_EQ(d.pc_method(), v1::PC_METHOD_MONTE_CARLO);
+  EXPECT_EQ(d.pc_method(), v1::PC_METHOD_EXACT);
+  EXPECT_EQ(d.safety_guarantee(), v1::SAFETY_GUARANTEE_CERTIFIED);
   EXPECT_GT(d.search_depth(), 0u);
   EXPECT_GT(d.pc_checks(), 0u);
   EXPECT_EQ(d.stop_reason(), v1::STOP_REASON_NONE);
-  EXPECT_EQ(d.samples(), 1000u);
+  EXPECT_EQ(d.samples(), 0u);  // the exact method draws none
   EXPECT_EQ(d.pc_threshold(), 1e-3);
   EXPECT_GT(d.timing().total_s(), 0.0);
 }
@@ -314,6 +315,8 @@ TEST(ApiConvert, DiagnosticsNameTheAlgorithmAndPcMethodUsedNeverUnspecified) {
   };
   for (const Case& c :
        {Case{v1::ALGORITHM_UNSPECIFIED, v1::PC_METHOD_UNSPECIFIED, v1::ALGORITHM_BEST_FIRST,
+             v1::PC_METHOD_EXACT},
+        Case{v1::ALGORITHM_SLVA, v1::PC_METHOD_MONTE_CARLO, v1::ALGORITHM_SLVA,
              v1::PC_METHOD_MONTE_CARLO},
         Case{v1::ALGORITHM_CSLVA, v1::PC_METHOD_EXACT, v1::ALGORITHM_CSLVA, v1::PC_METHOD_EXACT},
         Case{v1::ALGORITHM_UNSPECIFIED, v1::PC_METHOD_MONTE_CARLO_CONFIDENCE,
@@ -334,6 +337,11 @@ TEST(ApiConvert, DiagnosticsNameTheAlgorithmAndPcMethodUsedNeverUnspecified) {
       EXPECT_EQ(diag->stop_reason(), v1::STOP_REASON_NONE);
       EXPECT_EQ(diag->confidence_level() > 0,
                 c.used_method == v1::PC_METHOD_MONTE_CARLO_CONFIDENCE);
+      EXPECT_EQ(diag->safety_guarantee(),
+                c.used_method == v1::PC_METHOD_EXACT ? v1::SAFETY_GUARANTEE_CERTIFIED
+                : c.used_method == v1::PC_METHOD_MONTE_CARLO
+                    ? v1::SAFETY_GUARANTEE_STATISTICAL
+                    : v1::SAFETY_GUARANTEE_CONFIDENCE_BOUND);
     }
   }
 }

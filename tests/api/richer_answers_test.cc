@@ -84,7 +84,8 @@ TEST(SeparationPresets, AreSelectableByNameInJsonAndChangeTheAnswer) {
   auto nmac = ResolveRequestProto(*parsed);
   ASSERT_THAT(nmac, IsOk());
   EXPECT_EQ(nmac->termination(), v1::TERMINATION_NO_CONFLICT);
-  EXPECT_EQ(nmac->current_plan().max_pc(), 0.0);
+  EXPECT_LT(nmac->current_plan().max_pc(), 1e-12);
+  EXPECT_LT(nmac->current_plan().intruders(0).pc_upper_bound(5), 1e-12);
 }
 
 // ------------------------------------------------------------ alert levels
@@ -94,14 +95,16 @@ TEST(AlertLevelsApi, EachIntruderAndPlanReportTheLevelOfItsPcTable) {
   ASSERT_THAT(r, IsOk());
   const double step_s = 5.0;
   // The defaults read directly: warning PC >= 1e-3 within 25 s, corrective
-  // PC >= 1e-3 within 55 s, preventive PC >= 1e-4 within 55 s.
+  // PC >= 1e-3 within 55 s, preventive PC >= 1e-4 within 55 s; the PC read is
+  // the conflict test's (the exact method's upper bound).
   for (const v1::PlanAssessment* plan : {&r->current_plan(), &r->maneuver()}) {
     ASSERT_EQ(plan->intruders_size(), 1);
     const v1::IntruderPc& in = plan->intruders(0);
     v1::AlertLevel want = v1::ALERT_LEVEL_NONE;
     double want_time = 0;
     for (int n = in.pc_size(); n >= 1; --n) {  // the earliest step of the highest level
-      const double t = n * step_s, pc = in.pc(n - 1);
+      ASSERT_EQ(in.pc_upper_bound_size(), in.pc_size());
+      const double t = n * step_s, pc = in.pc_upper_bound(n - 1);
       v1::AlertLevel l = v1::ALERT_LEVEL_NONE;
       if (pc >= 1e-3 && t <= 25) l = v1::ALERT_LEVEL_WARNING;
       else if (pc >= 1e-3 && t <= 55) l = v1::ALERT_LEVEL_CORRECTIVE;
@@ -117,9 +120,9 @@ TEST(AlertLevelsApi, EachIntruderAndPlanReportTheLevelOfItsPcTable) {
     EXPECT_EQ(plan->alert_time_s(), want_time);
   }
   // This conflict is at steps 5-6 (25-30 s): the current plan alerts, the
-  // resolution does not.
+  // resolution at most preventively (its PCs are below delta).
   EXPECT_GE(r->current_plan().alert_level(), v1::ALERT_LEVEL_CORRECTIVE);
-  EXPECT_EQ(r->maneuver().alert_level(), v1::ALERT_LEVEL_NONE);
+  EXPECT_LT(r->maneuver().alert_level(), v1::ALERT_LEVEL_CORRECTIVE);
 }
 
 TEST(AlertLevelsApi, ThresholdsFromTheRequestApplyToDetectionAndAreValidated) {
@@ -271,7 +274,7 @@ TEST(ManeuverOptionsApi, OffByDefaultAndOnRequestOneSafePlanPerFirstMode) {
     ASSERT_EQ(o.plan().mode_indices_size(), 6);
     EXPECT_EQ(o.plan().mode_indices(0), o.first_mode());
     EXPECT_FALSE(o.plan().conflict());
-    EXPECT_EQ(o.plan().alert_level(), v1::ALERT_LEVEL_NONE);
+    EXPECT_LT(o.plan().alert_level(), v1::ALERT_LEVEL_CORRECTIVE);  // PCs below delta
     if (cheapest == nullptr || o.plan().cost() < cheapest->plan().cost()) cheapest = &o;
   }
   ASSERT_NE(cheapest, nullptr);

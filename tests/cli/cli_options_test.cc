@@ -195,7 +195,7 @@ TEST(CliFlagsOverServer, ServerAnswersWhatTheEmbeddedEngineAnswers) {
   ASSERT_TRUE(server.started()) << server.Log();
   const std::string at = " --server " + server.grpc_address();
   for (const std::string& flags :
-       {std::string("--maneuver-options"), std::string("--pc-method exact"),
+       {std::string("--maneuver-options"), std::string("--pc-method monte-carlo"),
         std::string("--pc-method confidence --confidence-level 0.9 --samples 3000")}) {
     SCOPED_TRACE(flags);
     const std::string args = "resolve " + Scenario("h2-1") + " " + flags + " --json";
@@ -211,7 +211,7 @@ TEST(CliFlagsOverServer, ServerAnswersWhatTheEmbeddedEngineAnswers) {
         << diff;
     const bool options = flags == "--maneuver-options";
     EXPECT_EQ(b.maneuver_options_size() > 0, options);
-    EXPECT_EQ(b.diagnostics().pc_method() != v1::PC_METHOD_MONTE_CARLO, !options);
+    EXPECT_EQ(b.diagnostics().pc_method() != v1::PC_METHOD_EXACT, !options);
   }
 }
 

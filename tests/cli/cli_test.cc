@@ -87,7 +87,8 @@ TEST_F(CliEndToEnd, ResolveJsonPrintsOnlyTheResponse) {
 }
 
 TEST_F(CliEndToEnd, FlagsOverrideTheFileOptions) {
-  const CliRun r = Cli("resolve " + GoodRequestFile() + " --json --samples 200 --seed 7");
+  const CliRun r = Cli("resolve " + GoodRequestFile() +
+                       " --json --pc-method monte-carlo --samples 200 --seed 7");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   cdr::v1::ResolveResponse response;
   ASSERT_THAT(cdr::api::JsonToMessage(r.out, &response), IsOk());
@@ -115,7 +116,8 @@ TEST_F(CliEndToEnd, HumanReportShowsOutcomeTablesAndDiagnostics) {
   EXPECT_THAT(r.out, HasSubstr("paths rejected without PC"));
   // What was used, the defaults included, by the enum value without its prefix.
   EXPECT_THAT(r.out, ::testing::ContainsRegex("algorithm +BEST_FIRST\n"));
-  EXPECT_THAT(r.out, ::testing::ContainsRegex("PC method +MONTE_CARLO\n"));
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("PC method +EXACT\n"));
+  EXPECT_THAT(r.out, ::testing::ContainsRegex("safety guarantee +certified"));
   EXPECT_THAT(r.err, IsEmpty());
 }
 

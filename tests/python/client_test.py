@@ -32,8 +32,8 @@ class SchemaTest(unittest.TestCase):
                 if f.message_type is not None and f.message_type.full_name not in seen:
                     seen.add(f.message_type.full_name)
                     todo.append(f.message_type)
-        self.assertEqual(sorted(enums), ["AlertLevel", "Algorithm", "PcMethod", "StopReason",
-                                         "Termination"])
+        self.assertEqual(sorted(enums), ["AlertLevel", "Algorithm", "PcMethod", "SafetyGuarantee",
+                                         "StopReason", "Termination"])
         for name, descriptor in enums.items():
             with self.subTest(enum=name):
                 typed = getattr(cdr_client, name)
@@ -86,7 +86,9 @@ class ClientTest(unittest.TestCase):
                 self.assertEqual(r.safe, r.termination in (Termination.TERMINATION_RESOLVED,
                                                            Termination.TERMINATION_NO_CONFLICT))
                 self.assertEqual(r.diagnostics.algorithm, cdr_client.Algorithm.ALGORITHM_BEST_FIRST)
-                self.assertEqual(r.diagnostics.pc_method, cdr_client.PcMethod.PC_METHOD_MONTE_CARLO)
+                self.assertEqual(r.diagnostics.pc_method, cdr_client.PcMethod.PC_METHOD_EXACT)
+                self.assertEqual(r.diagnostics.safety_guarantee,
+                                 cdr_client.SafetyGuarantee.SAFETY_GUARANTEE_CERTIFIED)
 
     def test_paper_answers(self):
         h12 = self.client.resolve(scenario("h1-2"))
@@ -122,11 +124,16 @@ class ClientTest(unittest.TestCase):
                 self.assertEqual(self.client.resolve(encounter, options=options), want)
 
     def test_options_override_the_request_file(self):
-        # h1-2 at seed 3 is NO_SAFE_MANEUVER (its description; docs/design.md#paper-scenarios).
-        r = self.client.resolve(scenario("h1-2"), options={"seed": "3"})
+        # h1-2 with the paper's Monte Carlo at seed 3 is NO_SAFE_MANEUVER (its
+        # description; docs/design.md#paper-scenarios).
+        r = self.client.resolve(scenario("h1-2"),
+                                options={"pcMethod": "PC_METHOD_MONTE_CARLO", "seed": "3"})
         self.assertEqual(r.termination, Termination.TERMINATION_NO_SAFE_MANEUVER)
         self.assertFalse(r.safe)
-        self.assert_matches_json(r, cli_json("resolve", scenario("h1-2"), "--seed", "3"))
+        self.assertEqual(r.diagnostics.safety_guarantee,
+                         cdr_client.SafetyGuarantee.SAFETY_GUARANTEE_STATISTICAL)
+        self.assert_matches_json(r, cli_json("resolve", scenario("h1-2"), "--seed", "3",
+                                             "--pc-method", "monte-carlo"))
         cslva = self.client.resolve(scenario("h1-2"),
                                     options=cdr_pb2.Options(algorithm=cdr_pb2.ALGORITHM_CSLVA))
         self.assertEqual(cslva.diagnostics.algorithm, cdr_client.Algorithm.ALGORITHM_CSLVA)

@@ -126,17 +126,23 @@ class ExampleTest(unittest.TestCase):
             for intruder in want[key]["intruders"]:
                 pcs = plan["pc"][intruder["intruderId"]]
                 self.assertEqual(len(pcs), len(intruder["pc"]))
-                for shown, pc, mark in zip(pcs, intruder["pc"], plan["marks"][intruder["intruderId"]]):
+                tested = intruder.get("pcUpperBound", intruder["pc"])
+                for shown, pc, upper, mark in zip(pcs, intruder["pc"], tested,
+                                                  plan["marks"][intruder["intruderId"]]):
                     self.assertAlmostEqual(shown, pc, delta=5e-4)
-                    self.assertEqual(mark, pc >= threshold)
+                    self.assertEqual(mark, upper >= threshold)
         d, wd = got["diagnostics"], want["diagnostics"]
         self.assertEqual(d["algorithm"], unprefixed(wd["algorithm"]))
         self.assertEqual(d["PC method"], unprefixed(wd["pcMethod"]))
         self.assertEqual(int(d["search depth"]), int(wd["searchDepth"]))
         self.assertEqual(int(d["PC checks"]), int(wd["pcChecks"]))
         self.assertEqual(int(d["nodes"]), int(wd["nodes"]))
-        self.assertEqual(int(d["samples R"]), wd["samples"])
-        self.assertEqual(int(d["seed"]), int(wd["seed"]))
+        self.assertEqual(int(d.get("samples R", 0)), wd.get("samples", 0))
+        if "samples R" in d:  # the seed matters only where samples were drawn
+            self.assertEqual(int(d["seed"]), int(wd.get("seed", 0)))
+        self.assertEqual(d["safety guarantee"].split()[0],
+                         wd["safetyGuarantee"].removeprefix("SAFETY_GUARANTEE_").lower()
+                         .replace("_", " ").split()[0])
         if not flags:  # the project's reference answer (tests/scenarios/golden)
             golden = load_json(os.path.join(SOURCE_DIR, "tests/scenarios/golden", name + ".json"))
             self.assertEqual(got["termination"], unprefixed(golden["termination"]))
@@ -157,7 +163,8 @@ class ExampleTest(unittest.TestCase):
                 self.check_against_cli(name)
 
     def test_flags_override_the_file(self):
-        got = self.check_against_cli("h1-2", "--seed", "3", "--algorithm", "cslva")
+        got = self.check_against_cli("h1-2", "--seed", "3", "--algorithm", "cslva",
+                                     "--pc-method", "monte-carlo")
         self.assertEqual(got["termination"], "NO_SAFE_MANEUVER")
         self.assertFalse(got["safe"])
 

@@ -16,9 +16,10 @@ from .errors import CdrError
 from .requests import EncounterLike, OptionsLike, build_request, load_request
 from .results import (AlertLevel, Algorithm, Detection, Diagnostics, Guidance, IntruderPc,
                       Kinematics, ManeuverOption, PcMethod, PlanAssessment, Resolution,
+                      SafetyGuarantee,
                       StopReason, Termination, Timing, TrackPoint, mode_runs)
 
 __all__ = ["Client", "CdrError", "EncounterLike", "OptionsLike", "build_request", "load_request",
            "AlertLevel", "Algorithm", "Detection", "Diagnostics", "Guidance", "IntruderPc",
-           "Kinematics", "ManeuverOption", "PcMethod", "PlanAssessment", "Resolution",
+           "Kinematics", "ManeuverOption", "PcMethod", "PlanAssessment", "Resolution", "SafetyGuarantee",
            "StopReason", "Termination", "Timing", "TrackPoint", "mode_runs"]

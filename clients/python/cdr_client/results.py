@@ -29,6 +29,7 @@ AlertLevel = _proto_enum(cdr_pb2.AlertLevel)    # DO-365's alert levels, lowest 
 PcMethod = _proto_enum(cdr_pb2.PcMethod)        # how PC was computed
 Algorithm = _proto_enum(cdr_pb2.Algorithm)      # the search algorithm
 StopReason = _proto_enum(cdr_pb2.StopReason)    # which limit stopped the search
+SafetyGuarantee = _proto_enum(cdr_pb2.SafetyGuarantee)  # what "safe" means
 
 
 def mode_runs(mode_names: Sequence[str]) -> str:
@@ -80,14 +81,15 @@ class IntruderPc:
     max_pc: float
     alert_level: AlertLevel
     alert_time_s: float          # s from now of the first step at that level; 0 = none
-    pc_upper_bound: tuple[float, ...]  # steps 1..N; empty for MONTE_CARLO
+    pc_upper_bound: tuple[float, ...]  # steps 1..N; the conflict test reads it; empty for MONTE_CARLO
     pc_error_bound: tuple[float, ...]  # EXACT: |true PC - pc| <= this
+    pc_pruned_weight: tuple[float, ...]  # EXACT: mixture weight cut by the budget (in the bound)
 
     @classmethod
     def from_proto(cls, m: cdr_pb2.IntruderPc) -> IntruderPc:
         return cls(m.intruder_id, tuple(m.pc), m.earliest_conflict_step, m.max_pc,
                    AlertLevel(m.alert_level), m.alert_time_s, tuple(m.pc_upper_bound),
-                   tuple(m.pc_error_bound))
+                   tuple(m.pc_error_bound), tuple(m.pc_pruned_weight))
 
 
 @dataclass(frozen=True)
@@ -176,8 +178,9 @@ class Diagnostics:
     stop_reason: StopReason         # TERMINATION_LIMIT_REACHED: which limit; else STOP_REASON_NONE
     options_pc_checks: int          # PC checks of the maneuver-options search
     options_nodes: int
-    pc_method: PcMethod             # the method used
-    samples: int                    # Monte Carlo runs R
+    pc_method: PcMethod             # the method used (PC_METHOD_EXACT by default)
+    safety_guarantee: SafetyGuarantee  # CERTIFIED (EXACT), STATISTICAL, CONFIDENCE_BOUND
+    samples: int                    # Monte Carlo runs R (0 with EXACT)
     pc_threshold: float
     confidence_level: float         # PC_METHOD_MONTE_CARLO_CONFIDENCE only
     seed: int
@@ -187,7 +190,8 @@ class Diagnostics:
     def from_proto(cls, m: cdr_pb2.Diagnostics) -> Diagnostics:
         return cls(Algorithm(m.algorithm), m.search_depth, m.paths_enumerated,
                    m.paths_rejected_without_pc, m.pc_checks, m.nodes, StopReason(m.stop_reason),
-                   m.options_pc_checks, m.options_nodes, PcMethod(m.pc_method), m.samples,
+                   m.options_pc_checks, m.options_nodes, PcMethod(m.pc_method),
+                   SafetyGuarantee(m.safety_guarantee), m.samples,
                    m.pc_threshold, m.confidence_level, m.seed, Timing.from_proto(m.timing))
 
 

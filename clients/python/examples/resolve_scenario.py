@@ -4,6 +4,7 @@
     PYTHONPATH=build/clients/python /usr/bin/python3 \
         clients/python/examples/resolve_scenario.py SCENARIO.json [--target HOST:PORT]
         [--timeout S] [--seed N] [--algorithm best-first|cslva|slva|brute]
+        [--pc-method exact|monte-carlo|confidence]
 
 SCENARIO.json is a cdr.v1.ResolveRequest in protobuf's JSON mapping (the format
 cdr-cli reads, e.g. clients/scenarios/paper/h1-2.json). Prints the termination, the
@@ -19,11 +20,17 @@ import sys
 
 import grpc
 
-from cdr_client import (Algorithm, CdrError, Client, PlanAssessment, Resolution, StopReason,
-                        Termination, mode_runs)
+from cdr_client import (Algorithm, CdrError, Client, PcMethod, PlanAssessment, Resolution,
+                        SafetyGuarantee, StopReason, Termination, mode_runs)
 
 ALGORITHMS = {"best-first": Algorithm.ALGORITHM_BEST_FIRST, "cslva": Algorithm.ALGORITHM_CSLVA,
               "slva": Algorithm.ALGORITHM_SLVA, "brute": Algorithm.ALGORITHM_BRUTE}
+PC_METHODS = {"exact": PcMethod.PC_METHOD_EXACT, "monte-carlo": PcMethod.PC_METHOD_MONTE_CARLO,
+              "confidence": PcMethod.PC_METHOD_MONTE_CARLO_CONFIDENCE}
+GUARANTEES = {SafetyGuarantee.SAFETY_GUARANTEE_CERTIFIED: "certified (upper bound of the exact PC)",
+              SafetyGuarantee.SAFETY_GUARANTEE_STATISTICAL: "statistical (Monte Carlo estimate)",
+              SafetyGuarantee.SAFETY_GUARANTEE_CONFIDENCE_BOUND:
+                  "confidence bound (Monte Carlo upper bound)"}
 
 OUTCOMES = {
     Termination.TERMINATION_NO_CONFLICT: "the current plan is conflict-free; keep it",
@@ -51,7 +58,7 @@ def plan_block(title: str, plan: PlanAssessment, threshold: float) -> str:
                 else "no conflict")
     lines = [f"{title}: {mode_runs(plan.mode_names)}",
              f"  cost {cost_text(plan.cost)}, max PC {plan.max_pc:.3f}, {conflict}",
-             f"  (* = PC >= {threshold:g})"]
+             f"  (* = conflict: PC, or its upper bound where the method gives one, >= {threshold:g})"]
     header = ["step", "mode", "x (m)", "y (m)", "z (m)"] + [i.intruder_id for i in plan.intruders]
     rows = []
     for n, point in enumerate(plan.track):
@@ -59,7 +66,9 @@ def plan_block(title: str, plan: PlanAssessment, threshold: float) -> str:
                f"{point.mean.x_m:.0f}", f"{point.mean.y_m:.0f}", f"{point.mean.z_m:.0f}"]
         for intruder in plan.intruders:
             pc = intruder.pc[n - 1] if 0 < n <= len(intruder.pc) else None
-            row.append("" if pc is None else f"{pc:.3f}" + ("*" if pc >= threshold else " "))
+            # The conflict test reads the upper bound where there is one (EXACT, confidence).
+            tested = intruder.pc_upper_bound[n - 1] if pc is not None and intruder.pc_upper_bound else pc
+            row.append("" if pc is None else f"{pc:.3f}" + ("*" if tested >= threshold else " "))
         rows.append(row)
     widths = [max(len(r[c]) for r in [header] + rows) for c in range(len(header))]
     for r in [header, ["-" * w for w in widths]] + rows:
@@ -93,8 +102,12 @@ def report(r: Resolution) -> str:
              ("PC checks", d.pc_checks), ("nodes", d.nodes)] if searched else []
     if d.stop_reason != StopReason.STOP_REASON_NONE:
         items.append(("stop reason", short(d.stop_reason)))
-    items += [("PC method", short(d.pc_method)), ("samples R", d.samples),
-              ("PC threshold", f"{d.pc_threshold:g}"), ("seed", d.seed),
+    items.append(("PC method", short(d.pc_method)))
+    if d.safety_guarantee in GUARANTEES:
+        items.append(("safety guarantee", GUARANTEES[d.safety_guarantee]))
+    if d.samples > 0:
+        items += [("samples R", d.samples), ("seed", d.seed)]
+    items += [("PC threshold", f"{d.pc_threshold:g}"),
               ("wall time (ms)", f"total {d.timing.total_s * 1e3:.3f}")]
     out += [f"  {key:<27} {value}" for key, value in items]
     if r.guidance is not None:
@@ -112,12 +125,16 @@ def main(argv=None) -> int:
     parser.add_argument("--timeout", type=float, default=30.0, help="deadline in seconds")
     parser.add_argument("--seed", type=int, help="seed of all random draws (overrides the file)")
     parser.add_argument("--algorithm", choices=sorted(ALGORITHMS), help="search algorithm")
+    parser.add_argument("--pc-method", choices=sorted(PC_METHODS),
+                        help="PC method (default exact: certified)")
     args = parser.parse_args(argv)
     options = {}
     if args.seed is not None:
         options["seed"] = str(args.seed)
     if args.algorithm:
         options["algorithm"] = ALGORITHMS[args.algorithm].name
+    if args.pc_method:
+        options["pcMethod"] = PC_METHODS[args.pc_method].name
     try:
         with Client(args.target, timeout=args.timeout) as client:
             resolution = client.resolve(args.scenario, options=options)

@@ -301,6 +301,10 @@ TEST(ConfidenceResolver, NeedsEnoughSamplesAndReportsItsBound) {
 
 TEST(PcMethodOptions, MapFromTheWireWithTheirDefaults) {
   v1::Options wire;
+  auto unset = api::OptionsFromProto(wire, ResolverOptions{});
+  ASSERT_THAT(unset, testing::IsOk());
+  EXPECT_EQ(unset->pc_method, PcMethod::kExact);  // the certified method by default
+  wire.set_pc_method(v1::PC_METHOD_MONTE_CARLO);
   auto mc = api::OptionsFromProto(wire, ResolverOptions{});
   ASSERT_THAT(mc, testing::IsOk());
   EXPECT_EQ(mc->pc_method, PcMethod::kMonteCarlo);
@@ -346,11 +350,18 @@ TEST(PcMethodOptions, ResponseCarriesTheBounds) {
   for (int n = 0; n < pc.pc_size(); ++n)
     EXPECT_LE(pc.pc_upper_bound(n), std::min(1.0, pc.pc(n) + pc.pc_error_bound(n)) * (1 + 1e-12));
   EXPECT_EQ(response->diagnostics().safety_guarantee(), v1::SAFETY_GUARANTEE_CERTIFIED);
-  // The default method adds no bound fields and is named in the answer.
+  // No method given: the same (certified) answer, named in the response.
   request->mutable_options()->clear_pc_method();
+  auto unset = api::ResolveRequestProto(*request);
+  ASSERT_THAT(unset, testing::IsOk());
+  EXPECT_EQ(unset->diagnostics().pc_method(), v1::PC_METHOD_EXACT);
+  EXPECT_EQ(unset->maneuver().intruders(0).pc_upper_bound_size(), pc.pc_size());
+  // The paper's Monte Carlo adds no bound fields and says its guarantee.
+  request->mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);
   auto mc = api::ResolveRequestProto(*request);
   ASSERT_THAT(mc, testing::IsOk());
   EXPECT_EQ(mc->diagnostics().pc_method(), v1::PC_METHOD_MONTE_CARLO);
+  EXPECT_EQ(mc->diagnostics().safety_guarantee(), v1::SAFETY_GUARANTEE_STATISTICAL);
   EXPECT_EQ(mc->maneuver().intruders(0).pc_upper_bound_size(), 0);
 }
 

@@ -167,9 +167,10 @@ TEST(UnitBallBracket, HoldsAgainstQuadratureOnRandomCasesUpToRatioOneMillion) {
     const BallBracket b = UnitBallBracket(m, s, dim);
     ExpectContains(b, Reference(m, s, dim, dim == 2 ? 600 : 60), where);
     EXPECT_LE(b.upper, UnitBallTailBound(m, s) * (1 + 1e-9) + 1e-300) << where;
-    // Rounding of a long series: ~k eps absolute.
-    if (b.width() <= std::max(1e-11, 1e-6 * b.estimate) * 1.01) ++tight;
-    EXPECT_LE(b.width(), std::max(1e-11, 5e-2 * b.estimate)) << where;
+    // Rounding of a long series: ~4 k eps absolute (up to max_terms = 30000
+    // terms: ~3e-11).
+    if (b.width() <= std::max(1e-10, 1e-6 * b.estimate) * 1.01) ++tight;
+    EXPECT_LE(b.width(), std::max(1e-10, 5e-2 * b.estimate)) << where;
   }
   // The exceptions: thin directions that matter, conditioned on (a bracket
   // that narrows like 1 / intervals), within a few per cent at the default 64.
