@@ -1,11 +1,42 @@
 #include "core/probability/exact_pc.h"
 
 #include <algorithm>
-#include <numeric>
+#include <cmath>
+
+#include <Eigen/Eigenvalues>
 
 #include "absl/strings/str_cat.h"
+#include "core/probability/ball_batch.h"
 
 namespace cdr {
+namespace {
+
+// Integrated leaves are tightened at most this many times (each pass divides
+// the per-component tolerances by kTighten and allows 8 times the
+// conditioning intervals).
+constexpr int kMaxLevel = 3;
+constexpr double kTighten = 1e-3;
+// Relative allowance for the rounding of the running sums.
+constexpr double kSumRounding = 1e-12;
+
+// One open piece of the bracket: a tree node bounded as a whole (level 0), or
+// a leaf whose components were integrated `level` times.
+struct Piece {
+  double width;
+  double lower, upper, estimate;
+  int32_t node;
+  int16_t level;
+  bool taylor_tried;
+};
+
+// Widest first; ties by node id, so the refinement order is deterministic.
+struct NarrowerFirst {
+  bool operator()(const Piece& a, const Piece& b) const {
+    return a.width < b.width || (a.width == b.width && a.node > b.node);
+  }
+};
+
+}  // namespace
 
 absl::StatusOr<std::unique_ptr<ExactPcEstimator>> ExactPcEstimator::Create(
     const std::vector<std::vector<PredictedMixture>>& mixtures, const ProtectedZone& zone,
@@ -17,71 +48,406 @@ absl::StatusOr<std::unique_ptr<ExactPcEstimator>> ExactPcEstimator::Create(
   e->steps_ = steps;
   e->options_ = options;
   e->scale_ = Vector3d(1.0 / zone.horizontal_m, 1.0 / zone.horizontal_m, 1.0 / zone.vertical_m);
-  const Matrix3d lambda = e->scale_.asDiagonal();
+  e->blocks_.reserve(mixtures.size() * static_cast<std::size_t>(std::max(steps, 0)));
   for (size_t b = 0; b < mixtures.size(); ++b) {
     if (static_cast<int>(mixtures[b].size()) < steps)
       return absl::InvalidArgumentError(absl::StrCat("intruder ", b, ": ", mixtures[b].size(),
                                                      " predicted steps, need ", steps));
     for (int n = 1; n <= steps; ++n) {
       const PredictedMixture& mix = mixtures[b][n - 1];
-      std::vector<size_t> order(mix.components.size());
-      std::iota(order.begin(), order.end(), size_t{0});
-      std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) {
-        return mix.components[i].weight > mix.components[j].weight;
-      });
-      Block block{e->weight_.size(), 0, std::max(0.0, mix.discarded_weight)};
-      for (size_t i : order) {
-        const MixtureComponent& c = mix.components[i];
+      for (const MixtureComponent& c : mix.components)
         if (!(c.weight >= 0.0))
           return absl::InvalidArgumentError(absl::StrCat("intruder ", b, ": negative weight"));
-        if (c.weight == 0.0) continue;
-        e->weight_.push_back(c.weight);
-        e->mean_.push_back(PositionOf(c.state.mean).cwiseProduct(e->scale_));
-        e->cov_.push_back(lambda * PositionCovarianceOf(c.state.covariance) * lambda);
-      }
-      block.end = e->weight_.size();
-      e->blocks_.push_back(block);
+      e->blocks_.push_back(
+          {ComponentTree(mix, e->scale_, options.leaf_size), std::max(0.0, mix.discarded_weight)});
     }
   }
   return e;
 }
 
 int ExactPcEstimator::components(int intruder, int step) const {
-  const Block& block = BlockAt(intruder, step);
-  return static_cast<int>(block.end - block.begin);
+  return static_cast<int>(BlockAt(intruder, step).tree.size());
 }
+
+namespace {
+
+// Accumulates weighted brackets of ball problems in the Lambda-scaled frame:
+// those with a direction of zero variance through the 2-D batch (eight at a
+// time), the others one by one.
+// Below this variance (Lambda-scaled, i.e. a standard deviation under 4.5 % of
+// the zone radius) a component's series runs over ~250 terms: the cheap bounds
+// are tried first.
+constexpr double kLongSeriesVariance = 2e-3;
+
+// The axis the batches split off (entries as BallSum): one of zero variance
+// (then the problem is 2-D), else one uncorrelated with the other two (a 2 x 2
+// block and an independent axis); z first, then y, then x. -1: neither.
+int SplitAxis(const double s[6]) {
+  static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  for (int k = 2; k >= 0; --k)
+    if (!(s[kEntry[k][k]] > 0.0)) return k;
+  for (int k = 2; k >= 0; --k) {
+    const int i = k == 0 ? 1 : 0, j = k == 2 ? 1 : 2;
+    if (s[kEntry[k][i]] == 0.0 && s[kEntry[k][j]] == 0.0) return k;
+  }
+  return -1;
+}
+
+class BallSum {
+ public:
+  explicit BallSum(const BallBracketOptions& options) : options_(options) {}
+  // Adds w P(||m + e|| <= 1), e ~ N(0, S), S given by its entries
+  // (xx, xy, xz, yy, yz, zz).
+  void Add(double w, const double m[3], const double s[6]) {
+    static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+    // Small variances make a long series (about 1 / (2 var) terms): first see
+    // whether the cheap bounds already settle the component.
+    const double least = std::min({s[0] > 0.0 ? s[0] : 1.0, s[3] > 0.0 ? s[3] : 1.0,
+                                   s[5] > 0.0 ? s[5] : 1.0});
+    if (least < kLongSeriesVariance) {
+      Matrix3d cov;
+      cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+      const BallBracket quick = UnitBallQuickBracket(Vector3d(m[0], m[1], m[2]), cov);
+      if (quick.width() <= std::max(options_.abs_tolerance, options_.rel_tolerance * quick.estimate)) {
+        Accumulate(w, quick);
+        return;
+      }
+    }
+    const int axis = SplitAxis(s);
+    if (axis < 0) {
+      Matrix3d cov;
+      cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+      Accumulate(w, UnitBallBracket(Vector3d(m[0], m[1], m[2]), cov, 3, options_));
+      return;
+    }
+    const int i1 = axis == 0 ? 1 : 0, i2 = axis == 2 ? 1 : 2;
+    if (!(s[kEntry[axis][axis]] > 0.0)) {  // no variance along it: a 2-D problem
+      const int b = batch2_.size++;
+      batch2_.m1[b] = m[i1];
+      batch2_.m2[b] = m[i2];
+      batch2_.s11[b] = s[kEntry[i1][i1]];
+      batch2_.s12[b] = s[kEntry[i1][i2]];
+      batch2_.s22[b] = s[kEntry[i2][i2]];
+      batch2_.t[b] = 1.0 - m[axis] * m[axis];
+      weight2_[b] = w;
+      if (batch2_.size == kBallBatch) Flush2();
+      return;
+    }
+    const int b = batch3_.size++;
+    batch3_.m1[b] = m[i1];
+    batch3_.m2[b] = m[i2];
+    batch3_.m3[b] = m[axis];
+    batch3_.s11[b] = s[kEntry[i1][i1]];
+    batch3_.s12[b] = s[kEntry[i1][i2]];
+    batch3_.s22[b] = s[kEntry[i2][i2]];
+    batch3_.s33[b] = s[kEntry[axis][axis]];
+    weight3_[b] = w;
+    if (batch3_.size == kBallBatch) Flush3();
+  }
+  void Flush() {
+    Flush2();
+    Flush3();
+  }
+  double lower = 0.0, upper = 0.0, estimate = 0.0;
+
+ private:
+  void Flush2() {
+    if (batch2_.size == 0) return;
+    BallBracketBatch2(batch2_, options_, out_);
+    for (int k = 0; k < batch2_.size; ++k) Accumulate(weight2_[k], out_[k]);
+    batch2_.size = 0;
+  }
+  void Flush3() {
+    if (batch3_.size == 0) return;
+    BallBracketBatch3(batch3_, options_, out_);
+    for (int k = 0; k < batch3_.size; ++k) Accumulate(weight3_[k], out_[k]);
+    batch3_.size = 0;
+  }
+  void Accumulate(double w, const BallBracket& p) {
+    lower += w * p.lower;
+    upper += w * p.upper;
+    estimate += w * p.estimate;
+  }
+  const BallBracketOptions& options_;
+  BallBatch2 batch2_;
+  BallBatch3 batch3_;
+  double weight2_[kBallBatch], weight3_[kBallBatch];
+  BallBracket out_[kBallBatch];
+};
+
+// Brackets of up to kBallBatch problems with one covariance s (entries as
+// BallSum) and means m[i]: one batch of BallSum's kind.
+void BracketEach(const double (*m)[3], int n, const double s[6], const BallBracketOptions& options,
+                 BallBracket* out) {
+  static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  const int axis = SplitAxis(s);
+  if (axis < 0) {
+    Matrix3d cov;
+    cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
+    for (int i = 0; i < n; ++i)
+      out[i] = UnitBallBracket(Vector3d(m[i][0], m[i][1], m[i][2]), cov, 3, options);
+    return;
+  }
+  const int i1 = axis == 0 ? 1 : 0, i2 = axis == 2 ? 1 : 2;
+  if (!(s[kEntry[axis][axis]] > 0.0)) {
+    BallBatch2 batch;
+    batch.size = n;
+    for (int i = 0; i < n; ++i) {
+      batch.m1[i] = m[i][i1];
+      batch.m2[i] = m[i][i2];
+      batch.s11[i] = s[kEntry[i1][i1]];
+      batch.s12[i] = s[kEntry[i1][i2]];
+      batch.s22[i] = s[kEntry[i2][i2]];
+      batch.t[i] = 1.0 - m[i][axis] * m[i][axis];
+    }
+    BallBracketBatch2(batch, options, out);
+    return;
+  }
+  BallBatch3 batch;
+  batch.size = n;
+  for (int i = 0; i < n; ++i) {
+    batch.m1[i] = m[i][i1];
+    batch.m2[i] = m[i][i2];
+    batch.m3[i] = m[i][axis];
+    batch.s11[i] = s[kEntry[i1][i1]];
+    batch.s12[i] = s[kEntry[i1][i2]];
+    batch.s22[i] = s[kEntry[i2][i2]];
+    batch.s33[i] = s[kEntry[axis][axis]];
+  }
+  BallBracketBatch3(batch, options, out);
+}
+
+// Gershgorin: an upper bound of the largest eigenvalue (entries as BallSum).
+double MaxEigenvalueBound(const double s[6]) {
+  return std::max({s[0] + std::abs(s[1]) + std::abs(s[2]), s[3] + std::abs(s[1]) + std::abs(s[4]),
+                   s[5] + std::abs(s[2]) + std::abs(s[4])});
+}
+
+}  // namespace
 
 PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,
                                     double stop_above_pc) const {
   const Block& block = BlockAt(intruder, step);
-  const Vector3d own_mean = own.mean.cwiseProduct(scale_);
+  const ComponentTree& tree = block.tree;
+  const double delta = options_.threshold;
+  PcResult result;
+  result.pruned_weight = block.pruned_weight;
+  if (tree.empty()) {
+    result.pc = 0.0;
+    result.upper_bound = std::min(1.0, block.pruned_weight);
+    result.error_bound = result.upper_bound;
+    result.conflict = result.upper_bound >= delta;
+    return result;
+  }
+  const Vector3d a = own.mean.cwiseProduct(scale_);
   const Matrix3d own_factor = scale_.asDiagonal() * own.factor;
   const Matrix3d own_cov = own_factor * own_factor.transpose();
-  const double stop = std::max(options_.threshold, std::min(stop_above_pc, 1.0));
-  double pc = 0.0, error = block.discarded_weight;
-  PcResult result;
-  for (std::size_t i = block.begin; i < block.end; ++i) {
-    const Vector3d m = own_mean - mean_[i];
-    const Matrix3d s = own_cov + cov_[i];  // eq. 13: P_A + P_B
-    const double w = weight_[i];
-    const double tail = UnitBallTailBound(m, s);
-    if (tail <= options_.skip_below) {
-      error += w * tail;
-      continue;
+  const double p[6] = {own_cov(0, 0), own_cov(0, 1), own_cov(0, 2),
+                       own_cov(1, 1), own_cov(1, 2), own_cov(2, 2)};
+  const double own_max_variance = std::max(0.0, MaxEigenvalueBound(p));
+  uint8_t own_support = 0;
+  for (int k = 0; k < 3; ++k)
+    if (own_cov(k, k) > 0.0) own_support |= 1 << k;
+  double own_min_eigenvalue[8];
+  std::fill(own_min_eigenvalue, own_min_eigenvalue + 8, -1.0);
+
+  // The open pieces (a max-heap by width) and the settled sums.
+  thread_local std::vector<Piece> heap;
+  heap.clear();
+  double fixed_lower = 0.0, fixed_upper = 0.0, fixed_estimate = 0.0;
+  double open_lower = 0.0, open_upper = 0.0, open_estimate = 0.0;
+  const auto push = [&](const Piece& piece) {
+    if (piece.width <= 0.0) {
+      fixed_lower += piece.lower, fixed_upper += piece.upper, fixed_estimate += piece.estimate;
+      return;
     }
-    const BallProbability p = UnitBallProbability(m, s, 3, options_.series);
-    pc += w * p.probability;
-    error += w * p.error_bound;
-    if (pc >= stop && pc > stop_above_pc && i + 1 < block.end) {
-      result.exact = false;  // the rest is unknown: up to its whole weight
-      for (std::size_t k = i + 1; k < block.end; ++k) error += weight_[k];
+    open_lower += piece.lower, open_upper += piece.upper, open_estimate += piece.estimate;
+    heap.push_back(piece);
+    std::push_heap(heap.begin(), heap.end(), NarrowerFirst());
+  };
+  const auto bound_node = [&](int32_t id) {
+    const double ub = tree.NodeUpperBound(tree.nodes()[id], a, own_max_variance);
+    push({ub, 0.0, ub, 0.5 * ub, id, 0, false});
+  };
+  // Brackets of the node's sum from one batch of integrations under the shared
+  // covariance S_0 = P + C - eta I_active (docs/design.md#exact-pc), g_0(m) =
+  // P(||m + e|| <= 1), e ~ N(0, S_0); each component is N(mu_j, S_0) blurred by
+  // N(0, D_j), D_j = C_j - C + eta I_active >= 0:
+  //  * Taylor (absolute): W g_0(a - c) +- phi(1) V / lambda_min(S_0)
+  //    (ComponentTree::TaylorRemainder);
+  //  * log-concave (relative, the tails): log g_0 is concave with Hessian >=
+  //    -S_0^{-1} (Prekopa; the Hessian is S_0^{-1} (Cov - S_0) S_0^{-1} for the
+  //    truncated Gaussian's Cov), so by Jensen
+  //      sum_j w_j P_j >= W g_0(a - c) exp(-V / (2 W lambda_min)),
+  //    and with v = grad log g_0 at a - c (its components bracketed by the
+  //    chords of the concave log g_0 through a - c -+ h e_k) and Hoeffding's
+  //    lemma over the means (|v . (mu_j - c)| <= |v| radius),
+  //      sum_j w_j P_j <= W g_0(a - c) exp(|v|^2 (radius^2 + lambda_max(D)) / 2).
+  // Taken when one of them can narrow the piece; returns false otherwise.
+  const auto try_whole = [&](const Piece& piece) {
+    const ComponentTree::Node& node = tree.nodes()[piece.node];
+    const uint8_t support = own_support | node.active;
+    if (own_min_eigenvalue[support] < 0.0)
+      own_min_eigenvalue[support] = std::max(0.0, MinEigenvalueOn(own_cov, support));
+    const double remainder =
+        ComponentTree::TaylorRemainder(node, support, own_min_eigenvalue[support]);
+    if (!std::isfinite(remainder) || !(node.spread > 0.0)) return false;
+    const double lambda_min = 0.24197073 * node.spread / remainder;  // as TaylorRemainder's
+    const double loss = 0.5 * node.spread / (node.weight * lambda_min);
+    const bool taylor = 2.0 * remainder < 0.5 * piece.width;
+    const bool concave = loss < 0.1;
+    if (!taylor && !concave) return false;
+    const Matrix3d c0 = ComponentTree::TaylorCovariance(node);
+    const double s0[6] = {p[0] + c0(0, 0), p[1] + c0(0, 1), p[2] + c0(0, 2),
+                          p[3] + c0(1, 1), p[4] + c0(1, 2), p[5] + c0(2, 2)};
+    // Points: the center, then center -+ h e_k on the support's dims.
+    double m[kBallBatch][3];
+    const double center[3] = {a[0] - node.center[0], a[1] - node.center[1],
+                              a[2] - node.center[2]};
+    for (int k = 0; k < 3; ++k) m[0][k] = center[k];
+    int n = 1, dims[3], nd = 0;
+    const double h = std::max(node.radius, 1e-3 * std::sqrt(lambda_min));
+    if (concave) {
+      for (int k = 0; k < 3; ++k) {
+        if (!(support & (1 << k))) continue;
+        dims[nd++] = k;
+        for (int sign : {+1, -1}) {
+          for (int q = 0; q < 3; ++q) m[n][q] = center[q];
+          m[n][k] += sign * h;
+          ++n;
+        }
+      }
+    }
+    BallBracket g[kBallBatch];
+    BracketEach(m, n, s0, options_.component, g);
+    double lower = piece.lower, upper = piece.upper;
+    if (taylor) {
+      lower = std::max(lower, node.weight * g[0].lower - remainder);
+      upper = std::min(upper, node.weight * g[0].upper + remainder);
+    }
+    if (concave && g[0].lower > 0.0) {
+      lower = std::max(lower, node.weight * g[0].lower * std::exp(-loss) * (1.0 - 1e-12));
+      // |v_k| from the chords: (log g(+h) - log g(0)) / h <= v_k <= (log g(0) - log g(-h)) / h.
+      double v2 = 0.0;
+      bool bounded = true;
+      for (int d = 0; d < nd; ++d) {
+        const BallBracket& plus = g[1 + 2 * d];
+        const BallBracket& minus = g[2 + 2 * d];
+        if (!(plus.lower > 0.0) || !(minus.lower > 0.0)) {
+          bounded = false;
+          break;
+        }
+        const double lo = (std::log(plus.lower) - std::log(g[0].upper)) / h;
+        const double hi = (std::log(g[0].upper) - std::log(minus.lower)) / h;
+        v2 += std::max(lo * lo, hi * hi);
+      }
+      if (bounded) {
+        const double spread2 = node.radius * node.radius + node.eta_plus + node.eta;
+        upper = std::min(upper, node.weight * g[0].upper * std::exp(0.5 * v2 * spread2) *
+                                    (1.0 + 1e-12));
+      }
+    }
+    upper = std::max(lower, upper);
+    push({upper - lower, lower, upper, std::clamp(node.weight * g[0].estimate, lower, upper),
+          piece.node, 0, true});
+    return true;
+  };
+  // Integrates a leaf's components (tolerances divided by kTighten per level).
+  const auto integrate_leaf = [&](int32_t id, int level) {
+    const ComponentTree::Node& node = tree.nodes()[id];
+    BallBracketOptions opts = options_.component;
+    for (int l = 1; l < level; ++l) {
+      opts.abs_tolerance *= kTighten;
+      opts.rel_tolerance *= kTighten;
+      opts.max_intervals *= 8;
+    }
+    BallSum sum(opts);
+    const double* mx = tree.mean_x();
+    const double* my = tree.mean_y();
+    const double* mz = tree.mean_z();
+    const double* c[6];
+    for (int e = 0; e < 6; ++e) c[e] = tree.cov_entry(e);
+    for (int i = node.begin; i < node.end; ++i) {
+      const double m[3] = {a[0] - mx[i], a[1] - my[i], a[2] - mz[i]};
+      double s[6];  // eq. 13: P_A + P_B
+      for (int e = 0; e < 6; ++e) s[e] = p[e] + c[e][i];
+      const double w = tree.weight(i);
+      sum.Add(w, m, s);
+    }
+    sum.Flush();
+    const double upper = std::min(sum.upper, node.weight);
+    const double lower = std::min(sum.lower, upper);
+    const double width = level >= kMaxLevel ? 0.0 : upper - lower;
+    push({width, lower, upper, std::clamp(sum.estimate, lower, upper), id,
+          static_cast<int16_t>(level), true});
+  };
+  const auto refine = [&] {
+    std::pop_heap(heap.begin(), heap.end(), NarrowerFirst());
+    const Piece piece = heap.back();
+    heap.pop_back();
+    open_lower -= piece.lower, open_upper -= piece.upper, open_estimate -= piece.estimate;
+    const ComponentTree::Node& node = tree.nodes()[piece.node];
+    if (piece.level == 0 && !piece.taylor_tried && try_whole(piece)) return;
+    if (piece.level == 0 && !node.leaf()) {
+      bound_node(node.left);
+      bound_node(node.right);
+    } else {
+      integrate_leaf(piece.node, piece.level + 1);
+    }
+  };
+  const auto lower_sum = [&] {
+    return std::max(0.0, (fixed_lower + open_lower) * (1.0 - kSumRounding));
+  };
+  const auto upper_sum = [&] {
+    return (fixed_upper + open_upper) * (1.0 + kSumRounding) + block.pruned_weight;
+  };
+
+  bound_node(0);
+  // Decision first, identical whatever the caller asks for next.
+  bool conflict;
+  while (true) {
+    if (lower_sum() >= delta) {
+      conflict = true;
       break;
     }
+    if (upper_sum() < delta) {
+      conflict = false;
+      break;
+    }
+    if (heap.empty()) {
+      conflict = true;  // cannot be narrowed below delta
+      break;
+    }
+    refine();
   }
-  result.pc = std::min(pc, 1.0);
-  result.error_bound = error;
-  result.upper_bound = std::min(1.0, pc + error);
-  result.conflict = pc + error >= options_.threshold;
+  // How much of the value the caller wants: the stated accuracy, ranking
+  // accuracy, or (decision only) none.
+  const bool value = stop_above_pc >= kFullValue;
+  const double rel = value ? options_.value_rel_tolerance : options_.ranking_rel_tolerance;
+  const auto accurate = [&] {
+    const double lo = lower_sum(), hi = upper_sum();
+    const double est = fixed_estimate + open_estimate;
+    return hi - lo <= std::max(rel * est, options_.value_abs_tolerance);
+  };
+  bool exact = accurate();
+  if (stop_above_pc >= 1.0) {
+    while (!exact && !heap.empty()) {
+      refine();
+      exact = accurate();
+    }
+  } else if (conflict) {
+    while (!exact && !heap.empty() && !(lower_sum() > stop_above_pc)) {
+      refine();
+      exact = accurate();
+    }
+  }
+  const double lo = lower_sum(), hi = std::min(1.0, upper_sum());
+  const double est = std::clamp(fixed_estimate + open_estimate, lo, hi);
+  result.exact = exact;
+  result.pc = exact ? est : lo;
+  result.upper_bound = hi;
+  result.error_bound = std::max(hi - result.pc, result.pc - lo);
+  result.conflict = conflict;
   return result;
 }
 
