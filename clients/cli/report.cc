@@ -68,10 +68,13 @@ std::string AlertLine(const v1::PlanAssessment& plan) {
   return out;
 }
 
+// Three significant digits: a max PC of 8.6e-4 must not read as delta = 0.001.
+std::string FormatMaxPc(double pc) { return absl::StrFormat("%.3g", pc); }
+
 // "cost 4, max PC 0.043, conflict from step 8\n  alert ...".
 std::string PlanSummary(const v1::PlanAssessment& plan) {
   std::string out = absl::StrCat("cost ", FormatCost(plan.cost()), ", max PC ",
-                                 FormatPc(plan.max_pc(), false), ", ");
+                                 FormatMaxPc(plan.max_pc()), ", ");
   if (plan.conflict())
     absl::StrAppend(&out, "CONFLICT from step ", plan.earliest_conflict_step());
   else
@@ -270,7 +273,7 @@ std::string ResolveReport(const v1::ResolveResponse& r) {
 
   const v1::PlanAssessment& m = r.maneuver();
   absl::StrAppend(&out, "Maneuver: ", searched ? ModeRuns(m) : "keep the current plan",
-                  "\n  cost ", FormatCost(m.cost()), ", max PC ", FormatPc(m.max_pc(), false),
+                  "\n  cost ", FormatCost(m.cost()), ", max PC ", FormatMaxPc(m.max_pc()),
                   ", ", r.safe() ? "safe" : "NOT SAFE", "\n\n");
 
   absl::StrAppend(&out, "Current plan: ", ModeRuns(r.current_plan()), "\n  ",
