@@ -68,10 +68,13 @@ std::string AlertLine(const v1::PlanAssessment& plan) {
   return out;
 }
 
+// Three significant digits: a max PC of 8.6e-4 must not read as delta = 0.001.
+std::string FormatMaxPc(double pc) { return absl::StrFormat("%.3g", pc); }
+
 // "cost 4, max PC 0.043, conflict from step 8\n  alert ...".
 std::string PlanSummary(const v1::PlanAssessment& plan) {
   std::string out = absl::StrCat("cost ", FormatCost(plan.cost()), ", max PC ",
-                                 FormatPc(plan.max_pc(), false), ", ");
+                                 FormatMaxPc(plan.max_pc()), ", ");
   if (plan.conflict())
     absl::StrAppend(&out, "CONFLICT from step ", plan.earliest_conflict_step());
   else
@@ -221,9 +224,23 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
   if (d.pc_method() == v1::PC_METHOD_MONTE_CARLO_CONFIDENCE)
     absl::StrAppend(&method, " at level ", absl::StrFormat("%g", d.confidence_level()));
   kv.Add("PC method", method);
-  kv.Add("samples R", absl::StrCat(d.samples()));
+  switch (d.safety_guarantee()) {
+    case v1::SAFETY_GUARANTEE_CERTIFIED:
+      kv.Add("safety guarantee", "certified (upper bound of the exact PC)");
+      break;
+    case v1::SAFETY_GUARANTEE_STATISTICAL:
+      kv.Add("safety guarantee", "statistical (Monte Carlo estimate)");
+      break;
+    case v1::SAFETY_GUARANTEE_CONFIDENCE_BOUND:
+      kv.Add("safety guarantee", "confidence bound (Monte Carlo upper bound)");
+      break;
+    default: break;
+  }
+  if (d.samples() > 0) {
+    kv.Add("samples R", absl::StrCat(d.samples()));
+    kv.Add("seed", absl::StrCat(d.seed()));
+  }
   kv.Add("PC threshold", absl::StrFormat("%g", d.pc_threshold()));
-  kv.Add("seed", absl::StrCat(d.seed()));
   const v1::Timing& t = d.timing();
   std::string timing = absl::StrCat("prediction ", Ms(t.prediction_s()), ", detection ",
                                     Ms(t.detection_s()));
@@ -256,7 +273,7 @@ std::string ResolveReport(const v1::ResolveResponse& r) {
 
   const v1::PlanAssessment& m = r.maneuver();
   absl::StrAppend(&out, "Maneuver: ", searched ? ModeRuns(m) : "keep the current plan",
-                  "\n  cost ", FormatCost(m.cost()), ", max PC ", FormatPc(m.max_pc(), false),
+                  "\n  cost ", FormatCost(m.cost()), ", max PC ", FormatMaxPc(m.max_pc()),
                   ", ", r.safe() ? "safe" : "NOT SAFE", "\n\n");
 
   absl::StrAppend(&out, "Current plan: ", ModeRuns(r.current_plan()), "\n  ",

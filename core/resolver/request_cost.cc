@@ -81,19 +81,45 @@ Expansion ExpandIntruder(const Intruder& in, int horizon, double share) {
   }
   const int m = ModeCount(in);
   const bool matrix_ok = in.transition_probabilities.size() == static_cast<size_t>(m) * m;
-  // Components per mode: v[j] at step n + 1 = sum over i with pi_ij > 0 of v[i].
+  auto allowed = [&](int i, int j) {
+    return !matrix_ok || in.transition_probabilities[i * m + j] > 0;
+  };
+  // Components per mode: v[j] at step n + 1 = sum over i with pi_ij > 0 of
+  // v[i]. The exact expansion merges bit-identical Gaussians: filter
+  // components sharing one state (an intruder given as a `state`: one per
+  // mode) give one component per reachable mode at step 1, not one per
+  // transition. Later merges (arithmetic that happens to be exact) are not
+  // foreseen: the count stays an upper bound.
   std::vector<double> v(std::max(m, 1), 0.0);
-  for (const FilterComponent& c : in.filter)
-    if (c.mode >= 0 && c.mode < m) v[c.mode] += 1;
+  std::vector<bool> grouped(in.filter.size(), false);
+  std::vector<double> first(std::max(m, 1), 0.0);  // step 1 after the merge
+  for (std::size_t a = 0; a < in.filter.size(); ++a) {
+    if (grouped[a]) continue;
+    std::vector<bool> from(std::max(m, 1), false);
+    for (std::size_t c = a; c < in.filter.size(); ++c) {
+      const FilterComponent& f = in.filter[c];
+      if (grouped[c] || !(f.state.mean == in.filter[a].state.mean) ||
+          !(f.state.covariance == in.filter[a].state.covariance))
+        continue;
+      grouped[c] = true;
+      if (f.mode >= 0 && f.mode < m) from[f.mode] = true;
+    }
+    for (int j = 0; j < m; ++j) {
+      bool reached = false;
+      for (int i = 0; i < m && !reached; ++i) reached = from[i] && allowed(i, j);
+      if (reached) first[j] += 1;
+    }
+  }
   for (int n = 1; n <= horizon; ++n) {
-    std::vector<double> next(v.size(), 0.0);
+    std::vector<double> next = first;
+    if (n > 1) {
+      std::fill(next.begin(), next.end(), 0.0);
+      for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+          if (allowed(i, j)) next[j] += v[i];
+    }
     double total_before_cut = 0;
-    for (int i = 0; i < m; ++i)
-      for (int j = 0; j < m; ++j)
-        if (!matrix_ok || in.transition_probabilities[i * m + j] > 0) {
-          next[j] += v[i];
-          total_before_cut += v[i];
-        }
+    for (double x : next) total_before_cut += x;
     out.largest_step = std::max(out.largest_step, total_before_cut);
     const double kept = std::min(total_before_cut, share);
     if (total_before_cut > kept && total_before_cut > 0)

@@ -55,11 +55,11 @@ struct Manifest {
   std::vector<std::pair<std::string, std::string>> env;  // CDR_* settings
 };
 
-// deploy/k8s/deployment.yaml: resources.limits.memory, the env list, and
+// deploy/k8s/base/deployment.yaml: resources.limits.memory, the env list, and
 // CDR_WORKERS from the CPU limit (resourceFieldRef limits.cpu).
 Manifest Kubernetes() {
   Manifest m;
-  m.name = "deploy/k8s/deployment.yaml";
+  m.name = "deploy/k8s/base/deployment.yaml";
   const std::string y = Read(SourceDir() + "/" + m.name);
   std::smatch s;
   if (std::regex_search(y, s, std::regex(R"re(limits:\s*\n\s*cpu:\s*"?(\d+)"?\s*\n\s*memory:\s*(\S+))re")))

@@ -107,7 +107,6 @@ std::vector<Case> Cases() {
     Case c{"exact PC, 4 intruders, N = 30, 2^18 components", WithIntruders(BasicEncounter(30), 4), {}};
     c.options.pc_method = PcMethod::kExact;
     c.options.exact_max_components = 1 << 18;
-    c.options.exact_min_component_weight = 0;
     c.options.limits.max_memory_bytes = 16 << 20;
     out.push_back(c);
   }
@@ -184,14 +183,16 @@ TEST(RequestCost, ExactComponentEstimateBoundsTheComponentsKept) {
       ResolverOptions o;
       o.pc_method = PcMethod::kExact;
       o.exact_max_components = cap;
-      o.exact_min_component_weight = 0;  // no weight pruning: the bound is reached
       const Encounter e = WithIntruders(BasicEncounter(horizon), 2);
       const uint64_t kept = KeptComponents(e, o);
       const uint64_t estimate = EstimateExactComponents(e, o);
       EXPECT_LE(kept, estimate);
-      // The paper intruder (one zero transition per switching mode) without
-      // pruning: the estimate is the count itself when no cap binds.
-      if (cap == (std::size_t{1} << 19) && horizon <= 6) EXPECT_EQ(kept, estimate);
+      // The paper intruder (one zero transition per switching mode) with
+      // identical components merged: the estimate foresees the merge of the
+      // first step, not the rare later ones (Gaussians that arithmetic makes
+      // bit-identical), so it is the count within 5 % when no cap binds.
+      if (cap == (std::size_t{1} << 19) && horizon <= 6)
+        EXPECT_LE(static_cast<double>(estimate), 1.05 * static_cast<double>(kept));
     }
   }
 }
@@ -214,7 +215,6 @@ TEST(PreparedEncounterStop, CancelFlagAndDeadlineStopThePreparationWithinMillise
   o.limits.deadline = absl::InfiniteFuture();
   ResolverOptions exact = o;
   exact.pc_method = PcMethod::kExact;
-  exact.exact_min_component_weight = 0;
   if (kAddressSanitizer) exact.exact_max_components = 1 << 16;
   for (const ResolverOptions* opts : {&o, &exact}) {
     SCOPED_TRACE(opts == &o ? "Monte Carlo" : "exact PC");
