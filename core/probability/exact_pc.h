@@ -38,13 +38,10 @@ namespace cdr {
 struct ExactPcOptions {
   double threshold = 1e-3;  // delta of eq. 14, tested as upper bound >= delta
   // A full value (stop_above_pc >= kFullValue) is refined until upper - lower
-  // <= max(value_rel_tolerance * pc, value_abs_tolerance): PCs to 5 % (the
-  // estimate inside the bracket is usually far closer; Monte Carlo at R = 1000
-  // is 20-60 % off at these PCs), and anything below 1e-10 only bounded (the
-  // series' rounding allowance is ~1e-13 a component). The certified upper
-  // bound is reported beside it. 1 % would cost 1.7-2x the time on the paper
-  // scenarios.
-  double value_rel_tolerance = 5e-2;
+  // <= max(value_rel_tolerance * pc, value_abs_tolerance): PCs to 1 %, and
+  // anything below 1e-10 only bounded (the series' rounding allowance is
+  // ~1e-13 a component).
+  double value_rel_tolerance = 1e-2;
   double value_abs_tolerance = 1e-10;
   // Values for ranking conflicts (kRankingValue, or below stop_above_pc):
   // upper - lower <= ranking_rel_tolerance * pc.
