@@ -3,6 +3,7 @@
 // server's own cdr_requests_total shows its share), open loop at a fixed rate.
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <sstream>
 #include <string>
 #include <sys/wait.h>
@@ -87,12 +88,28 @@ TEST(LoadScaleOut, RoundRobinOverTwoServersGivesEachAtLeastThirtyPercent) {
   EXPECT_GE(got_b, 0.3 * 600) << "a " << got_a << ", b " << got_b;
 }
 
+// The scenario as a Monte Carlo request (~1 ms a call): the open loop's pacing
+// is what is tested, with headroom for a busy machine.
+std::string MonteCarloCopy(const std::string& name) {
+  std::ifstream in(ScenarioPath(name));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string json = text.str();
+  const std::string key = "\"options\": {";
+  const std::size_t at = json.find(key);
+  if (at != std::string::npos)
+    json.insert(at + key.size(), "\"pcMethod\": \"PC_METHOD_MONTE_CARLO\", ");
+  const std::string path = ::testing::TempDir() + "/load_mc_" + name + ".json";
+  std::ofstream(path) << json;
+  return path;
+}
+
 TEST(LoadOpenLoop, TwoHundredPerSecondForOneAndAHalfSecondsSendsAboutThreeHundred) {
   ServerProcess server;
   ASSERT_TRUE(server.started()) << server.Log();
   const LoadResult r = RunLoad("--target " + server.grpc_address() +
                                " --rate 200 --duration-s 1.5 --scenarios " +
-                               ScenarioPath("h1-1") + "," + ScenarioPath("v-2"));
+                               MonteCarloCopy("h1-1") + "," + MonteCarloCopy("v-2"));
   ExpectAllOk(r);
   EXPECT_EQ(r.json.fields().at("mode").string_value(), "open");
   EXPECT_NEAR(r.Number("sent"), 300, 0.15 * 300) << r.out;
