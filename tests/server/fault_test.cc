@@ -48,7 +48,7 @@ bool CheapResolveOk(const ServerProcess& server) {
   grpc::ClientContext ctx;
   ctx.set_deadline(In(10'000));
   v1::ResolveResponse resp;
-  return server.Stub()->Resolve(&ctx, LoadResolve("h2-1"), &resp).ok();
+  return server.Stub()->Resolve(&ctx, CheapResolveRequest(), &resp).ok();
 }
 
 int RestDetectStatus(const ServerProcess& server) {

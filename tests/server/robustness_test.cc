@@ -36,9 +36,7 @@ CallResult Call(v1::ConflictResolutionService::Stub* stub, const v1::ResolveRequ
 
 // A cheap call, answered promptly only when a worker is free.
 CallResult CheapCall(v1::ConflictResolutionService::Stub* stub) {
-  v1::ResolveRequest r = LoadResolve("h2-1");
-  r.mutable_options()->set_samples(200);
-  return Call(stub, r, 10'000);
+  return Call(stub, CheapResolveRequest(), 10'000);
 }
 
 TEST(ServerOverload, OneWorkerQueueOneTwentyConcurrentHardRequests) {

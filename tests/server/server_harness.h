@@ -71,6 +71,16 @@ inline v1::DetectRequest LoadDetect(const std::string& name) {
   return *r;
 }
 
+// A call that costs a few milliseconds on an idle worker: h2-1 with Monte
+// Carlo at R = 200 (the default EXACT costs ~10x more, and under a loaded
+// machine that eats the margin of the "worker freed" checks).
+inline v1::ResolveRequest CheapResolveRequest() {
+  v1::ResolveRequest r = LoadResolve("h2-1");
+  r.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);
+  r.mutable_options()->set_samples(200);
+  return r;
+}
+
 // cslva on the unavoidable head-on encounter: every path conflicts, the list
 // search runs long (~0.5 s) — the "hard request" of the robustness tests.
 inline v1::ResolveRequest HardRequest() {
