@@ -2,8 +2,8 @@
 # request files; reports as markdown and JSON; --svg pictures when cdr::plot
 # (clients/plot) is built.
 cdr_cc_library(NAME sim_report
-  SRCS report.cc
-  HDRS report.h
+  SRCS report.cc trace_report.cc
+  HDRS report.h trace_report.h
   DEPS cdr::simulation absl::strings absl::str_format)
 
 add_executable(cdr-sim main.cc)

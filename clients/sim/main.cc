@@ -3,13 +3,16 @@
 // markdown and JSON.
 //
 //   cdr-sim [--scenario FILE]... [--runs 5000] [--threads 0] [--seed 0]
-//           [--estimates truth|imm] [--resolution on|off|both] [--replan on|off]
-//           [--truth-noise-scale 1]
-//           [--markdown PATH] [--json PATH] [--svg DIR]
+//           [--estimates truth|imm] [--resolution on,off,clairvoyant|both]
+//           [--pc-method monte-carlo,exact] [--replan on|off] [--truth-noise-scale 1]
+//           [--markdown PATH] [--json PATH] [--svg DIR] [--trace-run R]
 //
 // Default scenarios: clients/scenarios/paper/{h1-1,h1-2,h2-1,h2-2,v-1,v-2}.json.
+// Every resolver (the engine with each PC method, the clairvoyant resolver,
+// none) flies the same runs; the report compares their losses run by run.
 // The markdown table goes to stdout unless --markdown or --json is "-".
 // Exit codes: 0 success; 2 bad usage or bad input; 1 any other error.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -29,6 +32,7 @@
 #include "api/convert.h"
 #include "api/json.h"
 #include "clients/sim/report.h"
+#include "clients/sim/trace_report.h"
 #include "core/simulation/batch.h"
 #ifdef CDR_SIM_WITH_PLOT
 #include "clients/sim/picture.h"
@@ -50,10 +54,12 @@ struct Flags {
   int threads = 0;
   uint64_t seed = 0;
   std::string estimates = "truth";
-  std::string resolution = "both";
+  std::vector<std::string> resolution = {"both"};
   std::string markdown, json, svg;
   std::optional<int> samples;
-  std::string pc_method = "monte-carlo";
+  std::vector<std::string> pc_methods = {"monte-carlo"};
+  std::optional<int> trace_run;
+  uint64_t clairvoyant_max_nodes = cdr::simulation::ClosedLoopOptions{}.clairvoyant_max_nodes;
   double confidence_level = cdr::ResolverOptions{}.confidence_level;
   uint64_t max_pc_checks = 20000;
   std::string on_unsafe = "candidate";
@@ -106,6 +112,29 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The scenario's engine options with PC method `method` and the flags' overrides.
+cdr::ResolverOptions EngineOptions(const cdr::ResolverOptions& scenario, const std::string& method,
+                                   const Flags& f) {
+  cdr::ResolverOptions o = scenario;
+  if (method == "confidence") {
+    o.pc_method = cdr::PcMethod::kMonteCarloConfidence;
+    o.confidence_level = f.confidence_level;
+    o.samples = f.samples.value_or(cdr::kConfidenceDefaultSamples);
+  } else if (method == "exact") {
+    o.pc_method = cdr::PcMethod::kExact;
+  } else {
+    o.pc_method = cdr::PcMethod::kMonteCarlo;
+  }
+  if (f.samples) o.samples = *f.samples;
+  if (f.max_pc_checks > 0) o.limits.max_pc_checks = f.max_pc_checks;
+  return o;
+}
+
+struct Resolver {
+  cdr::simulation::ResolutionMode mode;
+  std::string pc_method;  // kEngine only
+};
+
 int Fail(int code, const std::string& message) {
   std::cerr << "cdr-sim: " << message << "\n";
   return code;
@@ -125,8 +154,11 @@ int main(int argc, char** argv) {
   app.add_option("--estimates", f.estimates,
                  "truth: truth + error from the scenario covariance; imm: IMM on noisy positions")
       ->check(CLI::IsMember({"truth", "imm"}));
-  app.add_option("--resolution", f.resolution, "on, off, or both (the same runs)")
-      ->check(CLI::IsMember({"on", "off", "both"}));
+  app.add_option("--resolution", f.resolution,
+                 "comma-separated, flown on the same runs: on (the engine), off, both (= on,off), "
+                 "clairvoyant (the cheapest plan whose true separation holds, knowing the truth)")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"on", "off", "both", "clairvoyant"}));
   app.add_option("--markdown", f.markdown, "write the markdown table to PATH (- = stdout)");
   app.add_option("--json", f.json, "write the JSON report to PATH (- = stdout)");
   app.add_option("--svg", f.svg,
@@ -134,10 +166,20 @@ int main(int argc, char** argv) {
                  "first run of up to 50 with an alert, its first alert and the paths flown");
   app.add_option("--samples", f.samples, "override the scenario's Monte Carlo samples R")
       ->check(CLI::PositiveNumber);
-  app.add_option("--pc-method", f.pc_method,
-                 "engine PC: monte-carlo (hits / R, the paper's), confidence (Clopper-Pearson "
-                 "upper bound of hits / R; R defaults to 10000), exact (deterministic, slow)")
+  app.add_option("--pc-method", f.pc_methods,
+                 "engine PC, comma-separated for several on the same runs: monte-carlo (hits / R, "
+                 "the paper's), confidence (Clopper-Pearson upper bound of hits / R; R defaults "
+                 "to 10000), exact (certified: PC + error bound)")
+      ->delimiter(',')
       ->check(CLI::IsMember({"monte-carlo", "confidence", "exact"}));
+  app.add_option("--trace-run", f.trace_run,
+                 "instead of the runs: run R of each scenario and resolver, step by step "
+                 "(answers, PC, true separation), as markdown on stdout")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--clairvoyant-max-nodes", f.clairvoyant_max_nodes,
+                 "clairvoyant: most steps flown per phase of its search; a search stopped by it "
+                 "is LIMIT_REACHED")
+      ->check(CLI::PositiveNumber);
   app.add_option("--confidence-level", f.confidence_level,
                  "with --pc-method confidence: the bound's level")
       ->check(CLI::Range(0.5, 0.999999));
@@ -188,16 +230,30 @@ int main(int argc, char** argv) {
   for (const std::string& path : f.scenarios) {
     auto s = LoadScenario(path);
     if (!s.ok()) return Fail(kExitBadInput, std::string(s.status().message()));
-    if (f.pc_method == "confidence") {
-      s->options.pc_method = cdr::PcMethod::kMonteCarloConfidence;
-      s->options.confidence_level = f.confidence_level;
-      s->options.samples = f.samples.value_or(cdr::kConfidenceDefaultSamples);
-    } else if (f.pc_method == "exact") {
-      s->options.pc_method = cdr::PcMethod::kExact;
-    }
-    if (f.samples) s->options.samples = *f.samples;
     scenarios.push_back(*std::move(s));
   }
+  // The resolvers, in the order flown and reported.
+  std::vector<std::string> pc_methods;
+  for (const std::string& m : f.pc_methods)
+    if (std::find(pc_methods.begin(), pc_methods.end(), m) == pc_methods.end())
+      pc_methods.push_back(m);
+  auto wanted = [&](const char* r) {
+    for (const std::string& x : f.resolution)
+      if (x == r || (x == "both" && (std::string(r) == "on" || std::string(r) == "off")))
+        return true;
+    return false;
+  };
+  std::vector<Resolver> resolvers;
+  if (wanted("on"))
+    for (const std::string& m : pc_methods)
+      resolvers.push_back({cdr::simulation::ResolutionMode::kEngine, m});
+  if (wanted("clairvoyant")) {
+    if (f.replan == "off")
+      return Fail(kExitBadInput, "--resolution clairvoyant: plans once over the whole run; "
+                                 "--replan off does not apply");
+    resolvers.push_back({cdr::simulation::ResolutionMode::kClairvoyant, ""});
+  }
+  if (wanted("off")) resolvers.push_back({cdr::simulation::ResolutionMode::kOff, ""});
 
   const int threads =
       f.threads > 0 ? f.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
@@ -208,8 +264,10 @@ int main(int argc, char** argv) {
   report.estimates = f.estimates;
   report.replan = f.replan == "on";
   report.truth_noise_scale = f.truth_noise_scale;
-  report.pc_method = f.pc_method;
-  report.confidence_level = f.pc_method == "confidence" ? f.confidence_level : 0.0;
+  report.pc_methods = pc_methods;
+  const bool confidence =
+      std::find(pc_methods.begin(), pc_methods.end(), "confidence") != pc_methods.end();
+  report.confidence_level = confidence ? f.confidence_level : 0.0;
   report.measurement_sd_xy_m = f.estimates == "imm" ? f.measurement_sd_xy_m : 0.0;
   report.measurement_sd_z_m = f.estimates == "imm" ? f.measurement_sd_z_m : 0.0;
   const auto start = std::chrono::steady_clock::now();
@@ -222,29 +280,59 @@ int main(int argc, char** argv) {
     o.substeps = f.substeps;
     o.measurement_sd_xy_m = f.measurement_sd_xy_m;
     o.measurement_sd_z_m = f.measurement_sd_z_m;
-    o.resolver = s.options;
-    if (f.max_pc_checks > 0) o.resolver.limits.max_pc_checks = f.max_pc_checks;
+    o.clairvoyant_max_nodes = f.clairvoyant_max_nodes;
     o.replan = f.replan == "on";
     o.truth_process_noise_scale = f.truth_noise_scale;
     o.unsafe_policy = f.on_unsafe == "candidate" ? cdr::simulation::UnsafePolicy::kFlyCandidate
                                                  : cdr::simulation::UnsafePolicy::kKeepPlan;
-    report.samples = s.options.samples;
-    report.pc_threshold = s.options.pc_threshold;
-    report.algorithm = cdr::AlgorithmName(s.options.algorithm);
+    const cdr::ResolverOptions first = EngineOptions(s.options, pc_methods.front(), f);
+    report.samples = first.samples;
+    report.pc_threshold = first.pc_threshold;
+    report.algorithm = cdr::AlgorithmName(first.algorithm);
+    o.resolver = first;
     cdr::sim::ScenarioResult result;
     result.file = s.file;
     result.name = cdr::sim::ScenarioName(s.file);
     const auto scenario_start = std::chrono::steady_clock::now();
-    for (bool on : {true, false}) {
-      if ((on && f.resolution == "off") || (!on && f.resolution == "on")) continue;
-      o.resolution = on;
+    for (const Resolver& r : resolvers) {
+      o.resolution = r.mode;
+      if (r.mode == cdr::simulation::ResolutionMode::kEngine)
+        o.resolver = EngineOptions(s.options, r.pc_method, f);
+      if (f.trace_run) {
+        cdr::simulation::ClosedLoopOptions traced = o;
+        traced.record_trace = true;
+        auto record = cdr::simulation::SimulateRun(s.encounter, traced, *f.trace_run);
+        if (!record.ok())
+          return Fail(record.status().code() == absl::StatusCode::kInvalidArgument
+                          ? kExitBadInput
+                          : kExitError,
+                      absl::StrCat(s.file, ": ", record.status().message()));
+        const std::string label =
+            r.mode == cdr::simulation::ResolutionMode::kEngine
+                ? absl::StrCat("on, ", r.pc_method)
+                : std::string(cdr::simulation::ResolutionModeName(r.mode));
+        std::cout << cdr::sim::RunTraceToMarkdown(
+                         s.encounter, absl::StrCat(result.name, ", run ", *f.trace_run, ", ", label),
+                         *record)
+                  << "\n";
+        continue;
+      }
       auto records = cdr::simulation::SimulateRuns(s.encounter, o, f.runs, threads);
       if (!records.ok())
         return Fail(records.status().code() == absl::StatusCode::kInvalidArgument ? kExitBadInput
                                                                                   : kExitError,
                     absl::StrCat(s.file, ": ", records.status().message()));
-      (on ? result.on : result.off) = cdr::simulation::Summarise(*records);
+      cdr::sim::ResolverRow row;
+      row.resolution = r.mode;
+      row.pc_method = r.pc_method;
+      row.summary = cdr::simulation::Summarise(*records);
+      for (const cdr::simulation::RunRecord& record : *records)
+        if (record.loss_of_separation) row.los_runs.push_back(record.run);
+      result.rows.push_back(std::move(row));
     }
+    o.resolution = cdr::simulation::ResolutionMode::kEngine;  // --svg draws the engine's runs
+    o.resolver = first;
+    if (f.trace_run) continue;
     result.wall_time_s = SecondsSince(scenario_start);
     {
       cdr::sim::Report one = report;  // progress: this scenario's rows, as they come
@@ -269,6 +357,7 @@ int main(int argc, char** argv) {
 #endif
     report.scenarios.push_back(std::move(result));
   }
+  if (f.trace_run) return kExitOk;
   report.wall_time_s = SecondsSince(start);
 
   const std::string markdown = cdr::sim::ToMarkdown(report);

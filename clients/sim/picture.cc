@@ -32,7 +32,7 @@ absl::StatusOr<RunPicture> PictureOfFirstAlertedRun(const Encounter& scenario,
   if (picture_options.max_runs < 1)
     return absl::InvalidArgumentError("max_runs: must be >= 1");
   simulation::ClosedLoopOptions o = options;
-  o.resolution = true;
+  o.resolution = simulation::ResolutionMode::kEngine;
   o.record_trace = true;
   RunPicture out;
   for (int run = 0; run < picture_options.max_runs && out.run < 0; ++run) {

@@ -1,6 +1,7 @@
 #include "core/simulation/closed_loop.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -8,34 +9,13 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 #include "core/random/counter_rng.h"
+#include "core/simulation/clairvoyant.h"
+#include "core/simulation/run_truth.h"
 #include "core/simulation/truth.h"
 #include "core/tracking/imm_filter.h"
 
 namespace cdr::simulation {
 namespace {
-
-// The independent draw channels of a run (the `intruder` key of CounterRng).
-enum Channel : uint64_t {
-  kEngineSeed = 1,
-  kOwnshipTruth = 2,     // step 0: initial state; step k: acceleration over (k-1, k]
-  kOwnshipEstimate = 3,  // step k: estimate error at time k
-};
-// Intruder b: truth (step 0: component and state; step k: switch and
-// acceleration over (k-1, k]), estimate error at time k, measurement noise at time k.
-uint64_t IntruderTruth(size_t b) { return 16 + 4 * b; }
-uint64_t IntruderEstimate(size_t b) { return 16 + 4 * b + 1; }
-uint64_t IntruderMeasurement(size_t b) { return 16 + 4 * b + 2; }
-
-class RunRandom {
- public:
-  RunRandom(uint64_t seed, int run) : seed_(seed), run_(static_cast<uint64_t>(run)) {}
-  CounterRng Rng(uint64_t channel, int step) const {
-    return CounterRng(seed_, RandomStream::kSimulation, channel, static_cast<uint64_t>(step), run_);
-  }
-
- private:
-  uint64_t seed_, run_;
-};
 
 Vector5d Normals5(CounterRng& rng) {
   Vector5d n;
@@ -63,15 +43,23 @@ double TransitionCost(const Ownship& own, int from, int to) {
   return own.transition_cost[static_cast<size_t>(from) * own.modes.size() + to];
 }
 
-struct IntruderTruthState {
-  Vector5d state;
-  int mode = 0;
-};
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 }  // namespace
 
 const char* EstimateSourceName(EstimateSource s) {
   return s == EstimateSource::kImm ? "imm" : "truth";
+}
+
+const char* ResolutionModeName(ResolutionMode m) {
+  switch (m) {
+    case ResolutionMode::kOff: return "off";
+    case ResolutionMode::kEngine: return "on";
+    case ResolutionMode::kClairvoyant: return "clairvoyant";
+  }
+  return "?";
 }
 
 absl::Status ValidateClosedLoopOptions(const ClosedLoopOptions& o) {
@@ -81,6 +69,12 @@ absl::Status ValidateClosedLoopOptions(const ClosedLoopOptions& o) {
     return absl::InvalidArgumentError("truth_process_noise_scale: must be in [0, 1]");
   if (!(o.measurement_sd_xy_m > 0) || !(o.measurement_sd_z_m > 0))
     return absl::InvalidArgumentError("measurement_sd: must be > 0");
+  if (o.resolution == ResolutionMode::kClairvoyant && !o.replan)
+    return absl::InvalidArgumentError(
+        "replan: the clairvoyant resolver plans once over the whole run; replan = false does "
+        "not apply");
+  if (o.clairvoyant_max_nodes < 1)
+    return absl::InvalidArgumentError("clairvoyant_max_nodes: must be >= 1");
   return ValidateOptions(o.resolver);
 }
 
@@ -89,46 +83,33 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
   CDR_RETURN_IF_ERROR(ValidateClosedLoopOptions(options));
   const Ownship& own = scenario.ownship;
   const int horizon = scenario.horizon_steps;
-  const int substeps = options.substeps;
   const double step_s = scenario.step_s;
   if (static_cast<int>(own.plan.size()) != horizon || own.modes.empty() ||
       own.transition_cost.size() != own.modes.size() * own.modes.size())
     return absl::InvalidArgumentError("scenario: ownship plan, modes or costs malformed");
-  for (size_t b = 0; b < scenario.intruders.size(); ++b)
-    if (!scenario.intruders[b].predicted.empty() || scenario.intruders[b].filter.empty())
+  for (size_t b = 0; b < scenario.intruders.size(); ++b) {
+    const Intruder& in = scenario.intruders[b];
+    bool model = in.predicted.empty() && !in.filter.empty() && !in.modes.empty() &&
+                 in.transition_probabilities.size() == in.modes.size() * in.modes.size();
+    for (const FilterComponent& c : in.filter)
+      model = model && c.mode >= 0 && c.mode < static_cast<int>(in.modes.size());
+    if (!model)
       return absl::InvalidArgumentError(absl::StrCat(
           "encounter.intruders[", b, "]: the closed loop needs a filter density and a mode model"));
+  }
 
   const RunRandom random(options.seed, run);
   ResolverOptions engine = options.resolver;
-  engine.seed = random.Rng(kEngineSeed, 0).NextBits();
-
-  // The truth at step 0.
-  const TruthDynamics own_dynamics(own.modes, step_s, own.noise, substeps);
+  const RunTruth truth = DrawRunTruth(scenario, options, run);
+  const TrueFlight flight(scenario, truth);
+  engine.seed = truth.engine_seed;
   const Matrix5d own_factor = LowerFactorPsd<kStateDim>(own.state.covariance);
-  Vector5d own_truth;
-  {
-    CounterRng rng = random.Rng(kOwnshipTruth, 0);
-    own_truth = own.state.mean + own_factor * Normals5(rng);
-  }
+  Vector5d own_truth = truth.own_initial;
   const size_t b_count = scenario.intruders.size();
-  std::vector<TruthDynamics> intruder_dynamics;
   std::vector<std::vector<Matrix5d>> intruder_factors(b_count);
-  std::vector<IntruderTruthState> intruders(b_count);
-  for (size_t b = 0; b < b_count; ++b) {
-    const Intruder& in = scenario.intruders[b];
-    const ProcessNoise truth_noise = in.noise.Scaled(options.truth_process_noise_scale);
-    intruder_dynamics.emplace_back(in.modes, step_s, truth_noise, substeps);
-    std::vector<double> weights;
-    for (const FilterComponent& c : in.filter) {
-      weights.push_back(c.weight);
+  for (size_t b = 0; b < b_count; ++b)
+    for (const FilterComponent& c : scenario.intruders[b].filter)
       intruder_factors[b].push_back(LowerFactorPsd<kStateDim>(c.state.covariance));
-    }
-    CounterRng rng = random.Rng(IntruderTruth(b), 0);
-    const int c = SampleCategory(weights, rng.Uniform());  // eq. 8: component by mu_0
-    intruders[b].mode = in.filter[c].mode;
-    intruders[b].state = in.filter[c].state.mean + intruder_factors[b][c] * Normals5(rng);
-  }
 
   RunRecord record;
   record.run = run;
@@ -138,47 +119,61 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
     record.trace->intruders.resize(b_count);
     record.trace->intruder_modes.resize(b_count);
   }
-  auto trace_positions = [&]() {
+  auto trace_positions = [&](int k) {
     if (!record.trace) return;
     record.trace->ownship.push_back(PositionOf(own_truth));
     for (size_t b = 0; b < b_count; ++b) {
-      record.trace->intruders[b].push_back(PositionOf(intruders[b].state));
-      record.trace->intruder_modes[b].push_back(intruders[b].mode);
+      record.trace->intruders[b].push_back(PositionOf(truth.intruders[b].state[k]));
+      record.trace->intruder_modes[b].push_back(truth.intruders[b].mode[k]);
     }
   };
-  trace_positions();
-  record.min_separation = std::numeric_limits<double>::infinity();
-  auto observe = [&](const Vector5d& a, const Vector5d& b_state, size_t b, double t) {
-    const double s = ScaledSeparation(PositionOf(a), PositionOf(b_state), scenario.zone);
-    if (s < record.min_separation) {
-      record.min_separation = s;
-      record.min_separation_time_s = t;
-      record.min_separation_intruder = static_cast<int>(b);
-    }
-  };
-  for (size_t b = 0; b < b_count; ++b) observe(own_truth, intruders[b].state, b, 0.0);
+  trace_positions(0);
+  record.min_separation = flight.InitialSeparation(&record.min_separation_intruder);
+  record.min_separation_time_s = 0.0;
+
+  std::vector<int> plan = own.plan;
+  Termination clairvoyant_termination = Termination::kNoConflict;
+  if (options.resolution == ResolutionMode::kClairvoyant &&
+      TrueMinSeparation(flight, plan, own.end_mode) <= 1.0) {
+    const auto start = std::chrono::steady_clock::now();
+    ClairvoyantOptions clairvoyant;
+    clairvoyant.max_nodes = options.clairvoyant_max_nodes;
+    CDR_ASSIGN_OR_RETURN(const ClairvoyantPlan found,
+                         FindClairvoyantPlan(scenario, flight, clairvoyant));
+    record.alert_steps = 1;
+    const Termination termination = found.safe         ? Termination::kResolved
+                                    : found.exhaustive ? Termination::kNoSafeManeuver
+                                                       : Termination::kLimitReached;
+    ++record.resolutions[static_cast<int>(termination)];
+    record.resolution_times_s.push_back(SecondsSince(start));
+    plan = found.modes;
+    clairvoyant_termination = termination;
+  }
 
   std::vector<std::optional<tracking::ImmFilter>> imm(b_count);
-  std::vector<int> plan = own.plan;
   int current_mode = own.start_mode;
   double flown_cost = 0.0;
   int last_step = options.max_steps;  // replan = false: the resolved plan's end
   for (int k = 0; k < last_step; ++k) {
+    StepTrace step_trace;
+    step_trace.step = k;
+    if (k == 0) step_trace.termination = clairvoyant_termination;
     const bool resolved_once = record.resolutions[static_cast<int>(Termination::kResolved)] > 0;
-    if (options.resolution && (options.replan || !resolved_once)) {
+    if (options.resolution == ResolutionMode::kEngine && (options.replan || !resolved_once)) {
       // The estimates at time k and one engine call (Table III steps 1-2).
       Encounter enc = scenario;
       {
-        CounterRng rng = random.Rng(kOwnshipEstimate, k);
+        CounterRng rng = random.Rng(kOwnshipEstimateChannel, k);
         enc.ownship.state.mean = own_truth + own_factor * Normals5(rng);
       }
       enc.ownship.start_mode = current_mode;
       enc.ownship.plan = plan;
       for (size_t b = 0; b < b_count; ++b) {
         const Intruder& in = scenario.intruders[b];
-        CounterRng rng = random.Rng(IntruderEstimate(b), k);
+        CounterRng rng = random.Rng(IntruderEstimateChannel(b), k);
         std::vector<FilterComponent> estimate =
-            TruthBasedEstimate(in.filter, intruder_factors[b], intruders[b].state, Normals5(rng));
+            TruthBasedEstimate(in.filter, intruder_factors[b], truth.intruders[b].state[k],
+                               Normals5(rng));
         if (options.estimates == EstimateSource::kImm) {
           if (!imm[b]) {
             const tracking::ImmModel model{in.modes, in.transition_probabilities, in.noise,
@@ -189,9 +184,9 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
           } else {
             imm[b]->Predict();
           }
-          CounterRng noise = random.Rng(IntruderMeasurement(b), k);
+          CounterRng noise = random.Rng(IntruderMeasurementChannel(b), k);
           const Vector3d n = Normals3(noise);
-          const Vector3d z = PositionOf(intruders[b].state) +
+          const Vector3d z = PositionOf(truth.intruders[b].state[k]) +
                              Vector3d(options.measurement_sd_xy_m * n[0],
                                       options.measurement_sd_xy_m * n[1],
                                       options.measurement_sd_z_m * n[2]);
@@ -204,6 +199,18 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
       if (!res.ok())
         return absl::Status(res.status().code(), absl::StrCat("run ", run, " step ", k, ": ",
                                                               res.status().message()));
+      if (record.trace) {
+        const bool candidate = res->termination == Termination::kNoConflict ||
+                               res->termination == Termination::kResolved ||
+                               options.unsafe_policy == UnsafePolicy::kFlyCandidate;
+        const PcTable& pc = (candidate ? res->maneuver : res->current_plan).pc;
+        step_trace.termination = res->termination;
+        step_trace.max_pc = step_trace.max_pc_upper_bound = pc.max_pc;
+        for (const std::vector<double>& bounds : pc.pc_upper_bound)
+          for (double u : bounds)
+            step_trace.max_pc_upper_bound = std::max(step_trace.max_pc_upper_bound, u);
+        step_trace.conflict_step = pc.earliest_conflict_step_any;
+      }
       if (res->termination != Termination::kNoConflict) {
         ++record.alert_steps;
         ++record.resolutions[static_cast<int>(res->termination)];
@@ -223,42 +230,29 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
 
     // Fly one step: ownship on plan[0], intruders on their Markov modes.
     const int mode = plan.front();
+    const std::vector<int> plan_flown = record.trace ? plan : std::vector<int>{};
     flown_cost += TransitionCost(own, current_mode, mode);
     record.flown_modes.push_back(mode);
-    Vector3d own_w;
-    {
-      CounterRng rng = random.Rng(kOwnshipTruth, k + 1);
-      own_w = Normals3(rng);
+    const TrueFlight::Step step = flight.Fly(k, own_truth, mode);
+    if (step.min_separation < record.min_separation) {
+      record.min_separation = step.min_separation;
+      record.min_separation_time_s = step.min_time_s;
+      record.min_separation_intruder = step.min_intruder;
     }
-    std::vector<Vector3d> w(b_count);
-    for (size_t b = 0; b < b_count; ++b) {
-      const Intruder& in = scenario.intruders[b];
-      CounterRng rng = random.Rng(IntruderTruth(b), k + 1);
-      const int m = static_cast<int>(in.modes.size());
-      intruders[b].mode =
-          SampleCategory(Row(in.transition_probabilities, m, intruders[b].mode), rng.Uniform());
-      w[b] = Normals3(rng);
-    }
-    for (int j = 1; j <= substeps; ++j) {
-      const Vector5d a = own_dynamics.At(own_truth, mode, j, own_w);
-      const double t = (k + static_cast<double>(j) / substeps) * step_s;
-      for (size_t b = 0; b < b_count; ++b)
-        observe(a, intruder_dynamics[b].At(intruders[b].state, intruders[b].mode, j, w[b]), b, t);
-    }
-    own_truth = own_dynamics.Step(own_truth, mode, own_w);
-    for (size_t b = 0; b < b_count; ++b)
-      intruders[b].state = intruder_dynamics[b].Step(intruders[b].state, intruders[b].mode, w[b]);
+    own_truth = step.state;
     current_mode = mode;
     plan.erase(plan.begin());
     plan.push_back(own.end_mode);
     record.steps = k + 1;
-    trace_positions();
-
-    bool over = true;
-    for (size_t b = 0; b < b_count && over; ++b)
-      over = SeparationOpening(own_truth, own_dynamics.VerticalRate(current_mode),
-                               intruders[b].state,
-                               intruder_dynamics[b].VerticalRate(intruders[b].mode), scenario.zone);
+    trace_positions(k + 1);
+    if (record.trace) {
+      step_trace.plan = plan_flown;
+      step_trace.true_min_separation = step.min_separation;
+      for (size_t b = 0; b < b_count; ++b)
+        step_trace.intruder_modes.push_back(truth.intruders[b].mode[k + 1]);
+      record.trace->steps.push_back(std::move(step_trace));
+    }
+    const bool over = step.over;
     if (over) break;
   }
   // The rest of the plan in force completes the maneuver's cost.

@@ -25,6 +25,12 @@
 // the route is outside the loop, as in the paper. The engine's start mode is
 // the mode just flown, so a maneuver in progress is costed from where it is.
 // Resolution off: the ownship flies its nominal plan and the engine is not called.
+// Clairvoyant (core/simulation/clairvoyant.h): no engine; at step 0, when the
+// nominal plan truly loses separation over the run, the ownship flies the
+// cheapest trellis plan whose true separation holds over the whole run (or,
+// when none does, the one whose true minimum is largest), unchanged; its
+// search counts as RESOLVED (a safe plan), NO_SAFE_MANEUVER (none exists) or
+// LIMIT_REACHED (none found within clairvoyant_max_nodes).
 //
 // The estimates (EstimateSource):
 //  * kTruth: ownship and each intruder get mean = truth + an error drawn
@@ -76,10 +82,18 @@ enum class UnsafePolicy {
 
 const char* EstimateSourceName(EstimateSource s);  // "truth", "imm"
 
+// Who resolves conflicts in the loop.
+enum class ResolutionMode {
+  kOff,          // nobody: the nominal plan is flown
+  kEngine,       // cdr::Resolve at every step (the closed loop)
+  kClairvoyant,  // the clairvoyant resolver, once at step 0, knowing the run's truth
+};
+
+const char* ResolutionModeName(ResolutionMode m);  // "off", "on", "clairvoyant"
+
 struct ClosedLoopOptions {
   EstimateSource estimates = EstimateSource::kTruth;
-  // false: the ownship flies its nominal plan, the engine is never called.
-  bool resolution = true;
+  ResolutionMode resolution = ResolutionMode::kEngine;
   // Most steps (of T) in a run. The paper scenarios meet within ~15 steps.
   int max_steps = 30;
   // Sub-steps per T at which the true separation is sampled (>= 1). With 10
@@ -103,16 +117,40 @@ struct ClosedLoopOptions {
   // and the IMM keep the model's q.
   double truth_process_noise_scale = 1.0;
   // true: detection and, on an alert, resolution at every step (the closed loop).
-  // false: the paper's experiment, see above.
+  // false: the paper's experiment, see above. kClairvoyant plans once over the
+  // whole run and needs true.
   bool replan = true;
-  // Keep a RunTrace (true positions, the first alert) in the record.
+  // kClairvoyant: most prefix steps flown per phase of its search
+  // (ClairvoyantOptions::max_nodes).
+  uint64_t clairvoyant_max_nodes = 1'000'000;
+  // Keep a RunTrace (true positions, the first alert, every step) in the record.
   bool record_trace = false;
 };
 
 // Validates the options (kInvalidArgument naming the field).
 absl::Status ValidateClosedLoopOptions(const ClosedLoopOptions& options);
 
-// What a run leaves for pictures: true positions and the first alert.
+// One step of a traced run: what the resolver answered at time kT and what
+// the truth then did over (k, k+1].
+struct StepTrace {
+  int step = 0;  // k
+  // kEngine: the engine's answer (kNoConflict: no alert); kClairvoyant: its
+  // step-0 search; kOff, or kEngine without a call: kNoConflict.
+  Termination termination = Termination::kNoConflict;
+  std::vector<int> plan;  // the plan in force after the call: plan[0] is flown over (k, k+1]
+  // kEngine with a call: that plan as the engine evaluated it — max PC over
+  // intruders and steps (eq. 3), the largest upper bound where the method has
+  // them (kExact: PC + error bound; else the max PC), and the first step at
+  // which it conflicts (eq. 14; 0 = none). Otherwise 0.
+  double max_pc = 0.0;
+  double max_pc_upper_bound = 0.0;
+  int conflict_step = 0;
+  double true_min_separation = 0.0;  // min ||Lambda rho|| over (k, k+1] and intruders
+  std::vector<int> intruder_modes;   // [b]: the true mode flown over (k, k+1]
+};
+
+// What a run leaves for pictures and traces: true positions, the first
+// alert, and every step.
 struct RunTrace {
   std::vector<Vector3d> ownship;                 // true position at steps 0..K
   std::vector<std::vector<Vector3d>> intruders;  // [b][k], steps 0..K
@@ -122,6 +160,7 @@ struct RunTrace {
   std::optional<Encounter> first_alert_encounter;  // what the engine got then
   std::optional<Resolution> first_resolution;      // and what it answered
   uint64_t engine_seed = 0;
+  std::vector<StepTrace> steps;  // one per step flown
 };
 
 struct RunRecord {
@@ -131,13 +170,16 @@ struct RunRecord {
   double min_separation_time_s = 0.0;
   int min_separation_intruder = 0;
   bool loss_of_separation = false;   // min_separation <= 1
-  int alert_steps = 0;               // steps whose detection alerted (eq. 14)
+  // Steps whose detection alerted (eq. 14); kClairvoyant: 1 when the nominal
+  // plan truly loses separation, else 0.
+  int alert_steps = 0;
   // Searches by termination, indexed by cdr::Termination (kNoConflict stays 0).
   std::array<int, 4> resolutions{};
   // Cost (eq. 15, the scenario's unit) of the mode sequence flown plus the
   // rest of the plan in force at the end: the whole maneuver.
   double maneuver_cost = 0.0;
-  std::vector<double> resolution_times_s;  // wall time of each alerted Resolve call
+  // Wall time of each alerted Resolve call (kClairvoyant: of its search).
+  std::vector<double> resolution_times_s;
   std::vector<int> flown_modes;            // ownship mode of each step flown
   std::optional<RunTrace> trace;
 };
@@ -146,7 +188,9 @@ struct RunRecord {
 // encounter, e.g. from api::EncounterFromProto; its ownship plan is the
 // nominal plan, its intruders' filters the prior). Errors: kInvalidArgument
 // for bad options or a scenario the engine rejects, or an intruder given as
-// a predicted mixture (the truth needs its modes and pi).
+// a predicted mixture (the truth needs its modes and pi). The record's
+// loss_of_separation is the same whether the run is flown here or its plan
+// is flown as a nominal plan with resolution off: both fly one RunTruth.
 absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoopOptions& options,
                                       int run);
 

@@ -74,7 +74,7 @@ OnOff RunPaired(const std::string& stem, bool replan, double truth_noise_scale =
   o.resolver = scenario->second;
   o.resolver.limits.max_pc_checks = 20000;  // cdr-sim's default
   auto on = SimulateRuns(scenario->first, o, kRuns, 2);
-  o.resolution = false;
+  o.resolution = ResolutionMode::kOff;
   auto off = SimulateRuns(scenario->first, o, kRuns, 2);
   EXPECT_THAT(on, IsOk());
   EXPECT_THAT(off, IsOk());

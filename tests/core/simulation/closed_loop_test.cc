@@ -46,7 +46,7 @@ Encounter Noiseless(const Vector5d& own, const Vector5d& intruder, bool vertical
 
 ClosedLoopOptions Off() {
   ClosedLoopOptions o;
-  o.resolution = false;
+  o.resolution = ResolutionMode::kOff;
   return o;
 }
 
@@ -168,7 +168,7 @@ TEST(ClosedLoop, IntruderTruthIsPairedAcrossResolutionAndEstimates) {
   ClosedLoopOptions imm = on;
   imm.estimates = EstimateSource::kImm;
   ClosedLoopOptions off = on;
-  off.resolution = false;
+  off.resolution = ResolutionMode::kOff;
   for (int run = 0; run < 6; ++run) {
     auto a = SimulateRun(e, on, run), b = SimulateRun(e, imm, run), c = SimulateRun(e, off, run);
     ASSERT_THAT(a, IsOk());
