@@ -73,6 +73,9 @@ OnOff RunPaired(const std::string& stem, bool replan, double truth_noise_scale =
   o.truth_process_noise_scale = truth_noise_scale;
   o.resolver = scenario->second;
   o.resolver.limits.max_pc_checks = 20000;  // cdr-sim's default
+  // The paper's test, cdr-sim's default (the request files leave the method to
+  // the wire default, EXACT), as the counts above were measured.
+  o.resolver.pc_method = PcMethod::kMonteCarlo;
   auto on = SimulateRuns(scenario->first, o, kRuns, 2);
   o.resolution = ResolutionMode::kOff;
   auto off = SimulateRuns(scenario->first, o, kRuns, 2);
