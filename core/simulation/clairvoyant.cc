@@ -150,16 +150,8 @@ class MaxMinSearch {
 }  // namespace
 
 double TrueMinSeparation(const TrueFlight& flight, const std::vector<int>& plan, int end_mode) {
-  double min = flight.InitialSeparation();
-  Vector5d own = flight.truth().own_initial;
-  for (int k = 0; k < flight.max_steps(); ++k) {
-    const int mode = k < static_cast<int>(plan.size()) ? plan[k] : end_mode;
-    const TrueFlight::Step step = flight.Fly(k, own, mode);
-    min = std::min(min, step.min_separation);
-    own = step.state;
-    if (step.over) break;
-  }
-  return min;
+  const PlanSeparation s = FlyPlan(flight, 0, flight.truth().own_initial, plan, end_mode);
+  return std::min({flight.InitialSeparation(), s.within, s.after});
 }
 
 absl::StatusOr<ClairvoyantPlan> FindClairvoyantPlan(const Encounter& scenario,

@@ -157,6 +157,8 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
   for (int k = 0; k < last_step; ++k) {
     StepTrace step_trace;
     step_trace.step = k;
+    step_trace.plan_true_min_within = step_trace.plan_true_min_after =
+        std::numeric_limits<double>::quiet_NaN();
     if (k == 0) step_trace.termination = clairvoyant_termination;
     const bool resolved_once = record.resolutions[static_cast<int>(Termination::kResolved)] > 0;
     if (options.resolution == ResolutionMode::kEngine && (options.replan || !resolved_once)) {
@@ -210,6 +212,11 @@ absl::StatusOr<RunRecord> SimulateRun(const Encounter& scenario, const ClosedLoo
           for (double u : bounds)
             step_trace.max_pc_upper_bound = std::max(step_trace.max_pc_upper_bound, u);
         step_trace.conflict_step = pc.earliest_conflict_step_any;
+        const PlanSeparation flown = FlyPlan(
+            flight, k, own_truth, (candidate ? res->maneuver : res->current_plan).modes,
+            own.end_mode);
+        step_trace.plan_true_min_within = flown.within;
+        step_trace.plan_true_min_after = flown.after;
       }
       if (res->termination != Termination::kNoConflict) {
         ++record.alert_steps;

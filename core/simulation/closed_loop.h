@@ -145,6 +145,11 @@ struct StepTrace {
   double max_pc = 0.0;
   double max_pc_upper_bound = 0.0;
   int conflict_step = 0;
+  // kEngine with a call: that plan flown unchanged from here (FlyPlan): the
+  // true min ||Lambda rho|| over its N steps — what the engine's PC was about
+  // — and after them; NaN otherwise.
+  double plan_true_min_within = 0.0;
+  double plan_true_min_after = 0.0;
   double true_min_separation = 0.0;  // min ||Lambda rho|| over (k, k+1] and intruders
   std::vector<int> intruder_modes;   // [b]: the true mode flown over (k, k+1]
 };

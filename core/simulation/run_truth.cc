@@ -1,5 +1,6 @@
 #include "core/simulation/run_truth.h"
 
+#include <algorithm>
 #include <limits>
 
 namespace cdr::simulation {
@@ -112,6 +113,23 @@ double TrueFlight::InitialSeparation(int* intruder) const {
     }
   }
   return best;
+}
+
+PlanSeparation FlyPlan(const TrueFlight& flight, int k0, const Vector5d& state,
+                       const std::vector<int>& plan, int end_mode) {
+  PlanSeparation out{std::numeric_limits<double>::infinity(),
+                     std::numeric_limits<double>::infinity()};
+  Vector5d own = state;
+  for (int k = k0; k < flight.max_steps(); ++k) {
+    const int i = k - k0;
+    const bool own_step = i < static_cast<int>(plan.size());
+    const TrueFlight::Step step = flight.Fly(k, own, own_step ? plan[i] : end_mode);
+    double& min = own_step ? out.within : out.after;
+    min = std::min(min, step.min_separation);
+    own = step.state;
+    if (step.over) break;
+  }
+  return out;
 }
 
 }  // namespace cdr::simulation

@@ -96,6 +96,18 @@ class TrueFlight {
   TruthDynamics own_;
 };
 
+// The true separation of a plan flown unchanged from step k0 in true state
+// `state`: its modes over steps k0+1..k0+plan.size(), then `end_mode` until
+// every separation opens or the run's max_steps, as the closed loop flies a
+// plan nobody changes. Minima of ||Lambda rho|| over the plan's own steps and
+// over the rest; +inf for a part not flown.
+struct PlanSeparation {
+  double within;
+  double after;
+};
+PlanSeparation FlyPlan(const TrueFlight& flight, int k0, const Vector5d& state,
+                       const std::vector<int>& plan, int end_mode);
+
 }  // namespace cdr::simulation
 
 #endif  // CDR_CORE_SIMULATION_RUN_TRUTH_H_
