@@ -4,7 +4,8 @@
 // allowed transitions, start and end modes, horizon N) whose true separation
 // holds over the run, flown as the closed loop flies any plan: its N modes,
 // then the end mode until every separation opens or max_steps. A loss of
-// separation it suffers too is unavoidable with these maneuvers.
+// separation it suffers too is unavoidable with one plan of this trellis (a
+// re-planning resolver can fly longer maneuvers, e.g. climb past step N).
 #ifndef CDR_CORE_SIMULATION_CLAIRVOYANT_H_
 #define CDR_CORE_SIMULATION_CLAIRVOYANT_H_
 
