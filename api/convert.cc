@@ -473,6 +473,8 @@ v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& enco
       for (double e : plan.pc.pc_error_bound[b]) in->add_pc_error_bound(e);
     if (b < plan.pc.pc_pruned_weight.size())
       for (double w : plan.pc.pc_pruned_weight[b]) in->add_pc_pruned_weight(w);
+    if (b < plan.pc.screened_bound.size() && plan.pc.screened_bound[b] > 0)
+      in->set_screened_pc_bound(plan.pc.screened_bound[b]);
     if (b < plan.pc.earliest_conflict_step.size())
       in->set_earliest_conflict_step(static_cast<uint32_t>(plan.pc.earliest_conflict_step[b]));
     if (b < plan.alerts.intruders.size()) {
@@ -517,6 +519,7 @@ v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& enco
   d->set_paths_rejected_without_pc(r.stats.paths_rejected_without_pc);
   d->set_pc_checks(r.stats.pc_checks);
   d->set_nodes(r.stats.nodes);
+  d->set_intruders_screened(static_cast<uint32_t>(r.intruders_screened));
   if (r.termination == Termination::kLimitReached)
     d->set_stop_reason(StopReasonToProto(r.stop_reason));
   TimingToProto(r.timing, d->mutable_timing());
@@ -541,6 +544,7 @@ v1::DetectResponse DetectionToProto(const DetectionResult& detection, const Enco
   *out.mutable_current_plan() = PlanToProto(detection.current_plan, encounter);
   v1::Diagnostics* d = out.mutable_diagnostics();
   EchoOptions(options, d);
+  d->set_intruders_screened(static_cast<uint32_t>(detection.intruders_screened));
   TimingToProto(detection.timing, d->mutable_timing());
   return out;
 }

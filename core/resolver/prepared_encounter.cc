@@ -7,7 +7,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
+#include "core/probability/binomial_bound.h"
 #include "core/random/standard_draws.h"
+#include "core/screening/screened_pc.h"
 
 namespace cdr {
 
@@ -23,7 +25,20 @@ absl::Status ValidateOptions(const ResolverOptions& o) {
     return absl::InvalidArgumentError("options.confidence_level: must be in (0, 1)");
   if (o.exact_max_components < 1)
     return absl::InvalidArgumentError("exact_max_components: must be >= 1");
+  if (!(o.screen.epsilon >= 0 && o.screen.epsilon < 1))
+    return absl::InvalidArgumentError("screen.epsilon: must be in [0, 1)");
   return absl::OkStatus();
+}
+
+double ScreenEpsilon(const ResolverOptions& o) {
+  if (!o.screen.enabled) return 0.0;
+  // The confidence bound with too few samples conflicts on zero hits: every
+  // intruder then conflicts, near or far, and screening would change that.
+  if (o.pc_method == PcMethod::kMonteCarloConfidence &&
+      ConfidenceThresholdHits(o.samples, o.pc_threshold, o.confidence_level) == 0)
+    return 0.0;
+  return std::min({o.screen.epsilon, 1e-3 * o.pc_threshold, 1e-3 * o.alerts.preventive.min_pc,
+                   1e-3 * o.alerts.corrective.min_pc, 1e-3 * o.alerts.warning.min_pc});
 }
 
 absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& encounter,
@@ -43,6 +58,10 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
       DiscretizeModes(own.modes, encounter.step_s, own.noise));
 
   p.pc_method_ = options.pc_method;
+  auto screen = std::make_shared<const RelevanceScreen>(
+      ScreenIntruders(encounter, *p.dynamics_, ScreenEpsilon(options)));
+  p.screen_ = screen;
+  const std::vector<int>& relevant = screen->relevant;
   auto clouds = std::make_shared<std::vector<SampleCloud>>();
   if (options.pc_method == PcMethod::kExact) {
     // Exact mixture expansion (eqs. 10-12), identical components merged, cut
@@ -52,8 +71,8 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
     prune.merge_identical = true;
     prune.max_components = std::max<std::size_t>(
         1, options.exact_max_components /
-               (static_cast<std::size_t>(n) * std::max<std::size_t>(1, encounter.intruders.size())));
-    for (size_t b = 0; b < encounter.intruders.size(); ++b) {
+               (static_cast<std::size_t>(n) * std::max<std::size_t>(1, relevant.size())));
+    for (int b : relevant) {
       auto mixture = PredictMixture(encounter.intruders[b], encounter.step_s, n, prune);
       if (!mixture.ok())
         return absl::InvalidArgumentError(
@@ -65,26 +84,32 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
     CDR_ASSIGN_OR_RETURN(auto estimator,
                          ExactPcEstimator::Create(mixtures, encounter.zone, n, exact));
     p.pc_ = std::move(estimator);
-    p.clouds_ = std::move(clouds);
-    return p;
+  } else {
+    // Draws keyed by the intruder's index in the request, screened or not.
+    std::vector<std::shared_ptr<const StandardDraws>> draws;
+    std::vector<SampleCloud> relevant_clouds;
+    clouds->resize(encounter.intruders.size());
+    for (int b : relevant) {
+      draws.push_back(GetStandardDraws(options.seed, b, options.samples, n));
+      auto cloud = SampleIntruder(encounter.intruders[b], encounter.step_s, n, *draws.back());
+      if (!cloud.ok())
+        return absl::InvalidArgumentError(
+            absl::StrCat("encounter.intruders[", b, "]: ", cloud.status().message()));
+      relevant_clouds.push_back(std::move(*cloud));
+    }
+    MonteCarloPcOptions mc;
+    mc.threshold = options.pc_threshold;
+    if (options.pc_method == PcMethod::kMonteCarloConfidence)
+      mc.confidence_level = options.confidence_level;
+    CDR_ASSIGN_OR_RETURN(auto estimator, MonteCarloPcEstimator::Create(relevant_clouds, draws,
+                                                                       encounter.zone, n, mc));
+    p.pc_ = std::move(estimator);
+    for (size_t k = 0; k < relevant.size(); ++k)
+      (*clouds)[relevant[k]] = std::move(relevant_clouds[k]);
   }
-  std::vector<std::shared_ptr<const StandardDraws>> draws;
-  for (size_t b = 0; b < encounter.intruders.size(); ++b) {
-    draws.push_back(GetStandardDraws(options.seed, static_cast<int>(b), options.samples, n));
-    auto cloud = SampleIntruder(encounter.intruders[b], encounter.step_s, n, *draws.back());
-    if (!cloud.ok())
-      return absl::InvalidArgumentError(
-          absl::StrCat("encounter.intruders[", b, "]: ", cloud.status().message()));
-    clouds->push_back(std::move(*cloud));
-  }
-  MonteCarloPcOptions mc;
-  mc.threshold = options.pc_threshold;
-  if (options.pc_method == PcMethod::kMonteCarloConfidence)
-    mc.confidence_level = options.confidence_level;
-  CDR_ASSIGN_OR_RETURN(auto estimator,
-                       MonteCarloPcEstimator::Create(*clouds, draws, encounter.zone, n, mc));
-  p.pc_ = std::move(estimator);
   p.clouds_ = std::move(clouds);
+  p.all_pc_ = screen->screened == 0 ? p.pc_
+                                    : std::make_shared<const ScreenedPcEstimator>(p.pc_, screen);
   return p;
 }
 
@@ -93,9 +118,10 @@ SearchProblem PreparedEncounter::problem() const {
 }
 
 absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int>& modes) const {
-  if (static_cast<int>(modes.size()) != pc_->num_steps())
+  const PcEstimator& pc = *all_pc_;
+  if (static_cast<int>(modes.size()) != pc.num_steps())
     return absl::InvalidArgumentError(absl::StrCat("plan: ", modes.size(), " modes, want ",
-                                                   pc_->num_steps()));
+                                                   pc.num_steps()));
   for (int m : modes)
     if (m < 0 || m >= static_cast<int>(dynamics_->size()))
       return absl::InvalidArgumentError(absl::StrCat("plan: mode ", m, " out of range"));
@@ -103,8 +129,11 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
   out.modes = modes;
   const Cost cost = trellis_->PathCost(modes);
   out.cost = cost >= kInfiniteCost ? std::numeric_limits<double>::infinity() : FromCost(cost);
-  const int b_count = pc_->num_intruders();
+  const int b_count = pc.num_intruders();
   PcTable& t = out.pc;
+  t.screened_bound.assign(b_count, 0.0);
+  for (int b = 0; b < b_count; ++b)
+    if (screen_->intruders[b].screened) t.screened_bound[b] = screen_->intruders[b].bound;
   t.pc.assign(b_count, std::vector<double>(modes.size(), 0.0));
   t.earliest_conflict_step.assign(b_count, 0);
   const bool bounds = pc_method_ != PcMethod::kMonteCarlo;
@@ -120,9 +149,9 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
     out.track.push_back(g);
     const OwnshipPosition own = OwnshipPositionOf(g);
     for (int b = 0; b < b_count; ++b) {
-      const PcResult r = pc_->Evaluate(b, static_cast<int>(n), own);
+      const PcResult r = pc.Evaluate(b, static_cast<int>(n), own);
       t.pc[b][n - 1] = r.pc;
-      if (bounds) t.pc_upper_bound[b][n - 1] = pc_->UpperBound(r);
+      if (bounds) t.pc_upper_bound[b][n - 1] = pc.UpperBound(r);
       if (!t.pc_error_bound.empty()) {
         t.pc_error_bound[b][n - 1] = r.error_bound;
         t.pc_pruned_weight[b][n - 1] = r.pruned_weight;

@@ -1,6 +1,7 @@
 // An encounter made ready for detection and search: validated, trellis built,
-// intruders predicted (Monte Carlo samples, or the pruned mixture for the
-// exact PC) and the PC estimator set up.
+// intruders screened for relevance (core/screening: those provably out of reach
+// are neither predicted nor checked), the others predicted (Monte Carlo
+// samples, or the pruned mixture for the exact PC) and the PC estimator set up.
 // Everything here is a pure function of (encounter, options): preparing the
 // same request twice gives identical state.
 #ifndef CDR_CORE_RESOLVER_PREPARED_ENCOUNTER_H_
@@ -17,6 +18,7 @@
 #include "core/resolver/alert_levels.h"
 #include "core/probability/exact_pc.h"
 #include "core/probability/monte_carlo_pc.h"
+#include "core/screening/relevance_screen.h"
 #include "core/search/search.h"
 #include "core/trellis/trellis.h"
 #include "core/validation/validate.h"
@@ -53,7 +55,8 @@ struct ResolverOptions {
   PcMethod pc_method = PcMethod::kMonteCarlo;  // the paper's test by default
   double confidence_level = 0.95;  // kMonteCarloConfidence: in (0, 1)
   // kExact: at most this many mixture components over all intruders and steps
-  // (each step keeps its heaviest exact_max_components / (N * B), at least 1;
+  // (each step keeps its heaviest exact_max_components / (N * B), at least 1,
+  // B the intruders the relevance screen keeps;
   // the weight cut goes to the upper bound in full and is reported as pruned
   // weight). Identical components are merged first, so the paper scenarios keep
   // every component (<= 7.8k per step at N = 10). Bounds the method's memory
@@ -69,7 +72,16 @@ struct ResolverOptions {
   // that no plan with some first mode is safe can take ~5^(N-1) checks.
   uint64_t maneuver_options_max_pc_checks = 20'000;
   AlertOptions alerts;          // alert-level thresholds (alert_levels.h defaults)
+  // The relevance screen (core/screening/relevance_screen.h). Its epsilon is
+  // further capped at 1e-3 of pc_threshold and of the lowest alert threshold,
+  // so a screened intruder can change no decision.
+  ScreenOptions screen;
 };
+
+// The epsilon the screen uses for `options` (see ResolverOptions::screen); 0
+// when the screen is off, or for kMonteCarloConfidence with too few samples
+// (zero hits conflict there: every intruder conflicts, however far).
+double ScreenEpsilon(const ResolverOptions& options);
 
 // Validates the options against their caps (kInvalidArgument naming the field).
 absl::Status ValidateOptions(const ResolverOptions& options);
@@ -85,6 +97,9 @@ struct PcTable {
   // kExact: the mixture weight the component budget cut, [intruder][step - 1]
   // (part of pc_error_bound and pc_upper_bound).
   std::vector<std::vector<double>> pc_pruned_weight;
+  // Per intruder: the relevance screen's bound (over all steps and plans) of an
+  // intruder it screened, whose pc row is then 0; 0 for the others.
+  std::vector<double> screened_bound;
   std::vector<int> earliest_conflict_step;    // per intruder; 0 = none
   int earliest_conflict_step_any = 0;         // over all intruders; 0 = none
   double max_pc = 0.0;                        // eq. 3 over intruders and steps
@@ -108,12 +123,17 @@ class PreparedEncounter {
   const Encounter& encounter() const { return *encounter_; }
   const Trellis& trellis() const { return *trellis_; }
   const std::vector<ModeDynamics>& ownship_dynamics() const { return *dynamics_; }
-  // The estimator the options chose (ResolverOptions::pc_method).
-  const PcEstimator& pc() const { return *pc_; }
+  // The PC of every intruder in the encounter's order, by the estimator the
+  // options chose (ResolverOptions::pc_method); screened intruders answer their
+  // screen bound (core/screening/screened_pc.h).
+  const PcEstimator& pc() const { return *all_pc_; }
   PcMethod pc_method() const { return pc_method_; }
   // Intruder b's predicted position samples (for pictures and tests); empty
-  // for kExact.
+  // for kExact and for a screened intruder.
   const std::vector<SampleCloud>& clouds() const { return *clouds_; }
+  // Which intruders the relevance screen removed, and its bounds.
+  const RelevanceScreen& screen() const { return *screen_; }
+  // The search's view: the trellis and the unscreened intruders only.
   SearchProblem problem() const;
 
   // Full PC table and track for a plan of N modes (eq. 14 with every check
@@ -127,7 +147,9 @@ class PreparedEncounter {
   std::shared_ptr<const Trellis> trellis_;
   std::shared_ptr<const std::vector<ModeDynamics>> dynamics_;
   std::shared_ptr<const std::vector<SampleCloud>> clouds_;
-  std::shared_ptr<const PcEstimator> pc_;
+  std::shared_ptr<const RelevanceScreen> screen_;
+  std::shared_ptr<const PcEstimator> pc_;      // the unscreened intruders
+  std::shared_ptr<const PcEstimator> all_pc_;  // every intruder
   PcMethod pc_method_ = PcMethod::kMonteCarlo;
 };
 

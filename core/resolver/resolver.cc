@@ -62,6 +62,7 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
   const absl::Time start = absl::Now();
   CDR_ASSIGN_OR_RETURN(PreparedEncounter prepared, PreparedEncounter::Create(encounter, options));
   DetectionResult out;
+  out.intruders_screened = prepared.screen().screened;
   out.timing.prediction_s = SecondsSince(start);
   const absl::Time detect_start = absl::Now();
   CDR_ASSIGN_OR_RETURN(out.current_plan,
@@ -86,6 +87,7 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
   const absl::Time start = absl::Now();
   Resolution out;
   out.algorithm = options.algorithm;
+  out.intruders_screened = prepared.screen().screened;
   CDR_ASSIGN_OR_RETURN(out.current_plan,
                        EvaluateWithAlerts(prepared, prepared.encounter().ownship.plan, options));
   out.timing.detection_s = SecondsSince(start);

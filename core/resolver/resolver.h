@@ -44,6 +44,7 @@ struct Guidance {
 
 struct DetectionResult {
   PlanEvaluation current_plan;
+  int intruders_screened = 0;  // by the relevance screen (PreparedEncounter::screen)
   Timing timing;
 };
 
@@ -59,6 +60,7 @@ struct Resolution {
   bool safe = false;
   PlanEvaluation current_plan;
   SearchStats stats;
+  int intruders_screened = 0;  // by the relevance screen (PreparedEncounter::screen)
   std::optional<Guidance> guidance;
   Timing timing;
   // Only with ResolverOptions::maneuver_options: one entry per first mode the

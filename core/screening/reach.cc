@@ -1,0 +1,150 @@
+#include "core/screening/reach.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace cdr {
+namespace {
+
+// Relative allowance for the rounding of these few double operations
+// (each is within a few ulp; 1e-12 is thousands of them).
+constexpr double kRound = 1e-12;
+
+// Spectral norm of a 2 x 2 block, rounded up: sqrt of the largest eigenvalue
+// of M M' (closed form).
+double Norm2x2(double a, double b, double c, double d) {
+  const double f = a * a + b * b + c * c + d * d;
+  const double det = a * d - b * c;
+  const double disc = std::max(0.0, f * f - 4.0 * det * det);
+  return std::sqrt(0.5 * (f + std::sqrt(disc))) * (1.0 + kRound);
+}
+
+// Spectral norm of the rows (r0, r1) of a noise gain (a 2 x 3 block), rounded
+// up: the largest eigenvalue of the 2 x 2 Gram matrix.
+double NormRows(const NoiseGain& g, int r0, int r1) {
+  const double g00 = g.row(r0).squaredNorm(), g11 = g.row(r1).squaredNorm();
+  const double g01 = g.row(r0).dot(g.row(r1));
+  const double tr = g00 + g11, det = g00 * g11 - g01 * g01;
+  const double disc = std::max(0.0, tr * tr - 4.0 * det);
+  return std::sqrt(0.5 * (tr + std::sqrt(disc))) * (1.0 + kRound);
+}
+
+double MaxEigenvalueUpper2(double a, double b, double d) {
+  return std::max(a + std::abs(b), d + std::abs(b));
+}
+
+// The structure ReachOf relies on: position block identity, no velocity from
+// position, z decoupled with z += input, no horizontal input.
+bool HasReachStructure(const ModeDynamics& d) {
+  const Matrix5d& f = d.transition;
+  for (int i = 0; i < kStateDim; ++i)
+    for (int j = 0; j < kStateDim; ++j) {
+      const bool pos_block = (i == kX || i == kY) && (j == kX || j == kY);
+      const bool vel_from_pos = (i == kVx || i == kVy) && (j == kX || j == kY);
+      const bool z_entry = i == kZ || j == kZ;
+      if (pos_block || z_entry) {
+        if (f(i, j) != (i == j ? 1.0 : 0.0)) return false;
+      } else if (vel_from_pos && f(i, j) != 0.0) {
+        return false;
+      } else if (!std::isfinite(f(i, j))) {
+        return false;
+      }
+    }
+  for (int i : {kX, kY, kVx, kVy})
+    if (d.input[i] != 0.0) return false;
+  return std::isfinite(d.input[kZ]) && d.noise_gain.allFinite();
+}
+
+// The horizontal rows of the noise gain leave the vertical component of w
+// alone and the z row the horizontal ones (DiscretizeMode's form): then the
+// two noise parts are independent.
+bool NoiseSplits(const NoiseGain& g) {
+  for (int i : {kX, kY, kVx, kVy})
+    if (g(i, 2) != 0.0) return false;
+  return g(kZ, 0) == 0.0 && g(kZ, 1) == 0.0;
+}
+
+}  // namespace
+
+double MaxEigenvalueUpper(const Matrix3d& m) {
+  double out = 0.0;
+  for (int i = 0; i < 3; ++i)
+    out = std::max(out, m(i, i) + std::abs(m(i, (i + 1) % 3)) + std::abs(m(i, (i + 2) % 3)));
+  return out * (1.0 + kRound);
+}
+
+StepReach PointReach(const Gaussian& component, const Vector3d& scale) {
+  StepReach r;
+  r.x = component.mean[kX];
+  r.y = component.mean[kY];
+  r.z_lo = r.z_hi = component.mean[kZ];
+  const Matrix3d s = scale.asDiagonal() * PositionCovarianceOf(component.covariance) *
+                     scale.asDiagonal();
+  r.variance = MaxEigenvalueUpper(s);
+  return r;
+}
+
+std::vector<StepReach> ReachOf(const Gaussian& start, const std::vector<ModeDynamics>& modes,
+                               int steps, const Vector3d& scale) {
+  if (modes.empty() || steps < 0 || !start.mean.allFinite() || !start.covariance.allFinite())
+    return {};
+  double rho = 0.0, r = 0.0, gp = 0.0, gv = 0.0, gz = 0.0;
+  double vz_lo = std::numeric_limits<double>::infinity(), vz_hi = -vz_lo;
+  bool split = true;
+  for (const ModeDynamics& d : modes) {
+    if (!HasReachStructure(d)) return {};
+    const Matrix5d& f = d.transition;
+    rho = std::max(rho, Norm2x2(f(kX, kVx), f(kX, kVy), f(kY, kVx), f(kY, kVy)));
+    r = std::max(r, Norm2x2(f(kVx, kVx), f(kVx, kVy), f(kVy, kVx), f(kVy, kVy)));
+    gp = std::max(gp, NormRows(d.noise_gain, kX, kY));
+    gv = std::max(gv, NormRows(d.noise_gain, kVx, kVy));
+    gz = std::max(gz, d.noise_gain.row(kZ).norm() * (1.0 + kRound));
+    vz_lo = std::min(vz_lo, d.input[kZ]);
+    vz_hi = std::max(vz_hi, d.input[kZ]);
+    split = split && NoiseSplits(d.noise_gain);
+  }
+  const double s_h = std::max(scale[0], scale[1]), s_z = scale[2];
+  const Matrix5d& p0 = start.covariance;
+  const Matrix3d pos0 =
+      scale.asDiagonal() * PositionCovarianceOf(p0) * scale.asDiagonal();
+  const double sd_pos0 = std::sqrt(std::max(0.0, MaxEigenvalueUpper(pos0)));
+  const double sd_vel0 = std::sqrt(std::max(
+      0.0, MaxEigenvalueUpper2(p0(kVx, kVx), p0(kVx, kVy), p0(kVy, kVy)) * (1.0 + kRound)));
+  const double speed = std::hypot(start.mean[kVx], start.mean[kVy]) * (1.0 + kRound);
+
+  // growth[i] = r^i; tail[j] = sum_{k=j+1..n} rho r^(k-1-j) is rebuilt per n
+  // (steps <= a few hundred: O(N^2) is nothing next to any PC check).
+  std::vector<StepReach> out(static_cast<std::size_t>(steps));
+  std::vector<double> growth(static_cast<std::size_t>(steps) + 1, 1.0);
+  for (int i = 1; i <= steps; ++i) growth[i] = growth[i - 1] * r * (1.0 + kRound);
+  double a = 0.0;  // a_n
+  for (int n = 1; n <= steps; ++n) {
+    a = (a + rho * growth[n - 1]) * (1.0 + kRound);
+    double noise_h = 0.0;  // sum_j ||C_j||^2
+    for (int j = 1; j <= n; ++j) {
+      double tail = 0.0;
+      for (int k = j + 1; k <= n; ++k) tail += rho * growth[k - 1 - j];
+      const double c = gp + gv * tail * (1.0 + kRound);
+      noise_h += c * c;
+    }
+    noise_h *= s_h * s_h;
+    const double noise_z = n * gz * gz * s_z * s_z;
+    const double sd_init = sd_pos0 + s_h * a * sd_vel0;
+    const double noise = split ? std::max(noise_h, noise_z) : noise_h + noise_z;
+    StepReach& step = out[n - 1];
+    step.x = start.mean[kX];
+    step.y = start.mean[kY];
+    step.radius = a * speed * (1.0 + kRound);
+    // z_0 + n v_lo and z_0 + n v_hi, widened by the rounding of n additions.
+    const double z_lo = start.mean[kZ] + n * vz_lo, z_hi = start.mean[kZ] + n * vz_hi;
+    const double z_slack = kRound * (std::abs(start.mean[kZ]) + n * std::max(std::abs(vz_lo),
+                                                                             std::abs(vz_hi)));
+    step.z_lo = z_lo - z_slack;
+    step.z_hi = z_hi + z_slack;
+    step.variance = (sd_init * sd_init + noise) * (1.0 + 1e-9);
+  }
+  return out;
+}
+
+}  // namespace cdr

@@ -1,0 +1,84 @@
+#include "core/screening/relevance_screen.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace cdr {
+namespace {
+
+// P(chi^2_6 >= x) = e^{-x/2} (1 + x/2 + x^2/8), rounded up, in
+// [smallest normal double, 1].
+double ChiSquare6Tail(double x) {
+  if (!(x > 0.0)) return 1.0;
+  const double h = 0.5 * x;
+  const double log_tail = -h + std::log1p(h + 0.5 * h * h);
+  constexpr double kTiny = std::numeric_limits<double>::min();
+  if (!(log_tail > std::log(kTiny))) return kTiny;
+  return std::clamp(std::exp(log_tail) * (1.0 + 1e-9), kTiny, 1.0);
+}
+
+}  // namespace
+
+double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale) {
+  const double centre = std::hypot(own.x - intruder.x, own.y - intruder.y);
+  const double gap_h = std::max(0.0, centre * (1.0 - 1e-12) - own.radius - intruder.radius);
+  const double gap_z = std::max({0.0, intruder.z_lo - own.z_hi, own.z_lo - intruder.z_hi});
+  const double gh = gap_h * std::min(scale[0], scale[1]), gz = gap_z * scale[2];
+  const double distance = std::sqrt(gh * gh + gz * gz) * (1.0 - 1e-12);
+  const double t = distance - 1.0 - kScreenMargin;
+  const double variance = own.variance + intruder.variance;
+  if (!(t > 0.0) || !std::isfinite(t)) return 1.0;
+  if (!(variance > 0.0)) return std::numeric_limits<double>::min();  // no spread: no reach
+  return ChiSquare6Tail(t * t / variance);
+}
+
+RelevanceScreen ScreenIntruders(const Encounter& encounter,
+                                const std::vector<ModeDynamics>& ownship_dynamics,
+                                double epsilon) {
+  const int steps = encounter.horizon_steps;
+  const Vector3d scale(1.0 / encounter.zone.horizontal_m, 1.0 / encounter.zone.horizontal_m,
+                       1.0 / encounter.zone.vertical_m);
+  const std::vector<StepReach> own =
+      ReachOf(encounter.ownship.state, ownship_dynamics, steps, scale);
+  RelevanceScreen out;
+  for (size_t b = 0; b < encounter.intruders.size(); ++b) {
+    const Intruder& intruder = encounter.intruders[b];
+    IntruderScreen s;
+    s.step_bound.assign(static_cast<std::size_t>(steps), 0.0);
+    bool bounded = static_cast<int>(own.size()) == steps;
+    // bound_n = the largest over the intruder's pieces at step n.
+    const auto take = [&](int n, const StepReach& piece) {
+      s.step_bound[n - 1] = std::max(s.step_bound[n - 1], StepBound(own[n - 1], piece, scale));
+    };
+    if (!bounded) {
+    } else if (!intruder.predicted.empty()) {
+      if (static_cast<int>(intruder.predicted.size()) < steps) bounded = false;
+      for (int n = 1; bounded && n <= steps; ++n)
+        for (const PredictedComponent& c : intruder.predicted[n - 1])
+          if (c.weight > 0.0) take(n, PointReach(c.state, scale));
+    } else {
+      const std::vector<ModeDynamics> dynamics =
+          DiscretizeModes(intruder.modes, encounter.step_s, intruder.noise);
+      for (const FilterComponent& c : intruder.filter) {
+        if (!(c.weight > 0.0)) continue;
+        const std::vector<StepReach> reach = ReachOf(c.state, dynamics, steps, scale);
+        if (static_cast<int>(reach.size()) != steps) {
+          bounded = false;
+          break;
+        }
+        for (int n = 1; n <= steps; ++n) take(n, reach[n - 1]);
+      }
+    }
+    if (!bounded) std::fill(s.step_bound.begin(), s.step_bound.end(), 1.0);
+    s.bound = s.step_bound.empty() ? 0.0
+                                   : *std::max_element(s.step_bound.begin(), s.step_bound.end());
+    s.screened = bounded && !s.step_bound.empty() && s.bound <= epsilon;
+    if (s.screened) ++out.screened;
+    else out.relevant.push_back(static_cast<int>(b));
+    out.intruders.push_back(std::move(s));
+  }
+  return out;
+}
+
+}  // namespace cdr
