@@ -45,6 +45,29 @@ struct MicroOptions {
 // on the full 5-mode, N = 10 trellis. Returns a process exit code.
 int RunMicro(const MicroOptions& options);
 
+struct ScalingOptions {
+  std::string scenario_dir;       // clients/scenarios (paper/h2-2.json, combined-3d.json)
+  std::string intruders = "1,2,4,8,16,32,64";
+  std::string horizons = "10,20,40";
+  std::string modes = "5,3d";     // 5: the paper's horizontal modes; 3d: COMBINED_3D
+  std::string methods = "mc,exact";
+  // spread: the table; far: the screen's check; cold: cold against warm draws.
+  std::string families = "spread,far,cold";
+  double intruder_noise = 1.0;    // m/s^2, every intruder's horizontal process noise
+  int repeats = 5;                // interleaved rounds
+  int min_repeats = 3;            // runs of a cell however slow
+  double max_seconds_per_cell = 20.0;
+  double timeout_s = 10.0;        // search deadline of each resolve
+  bool no_screen = false;         // the relevance screen off (to compare)
+  bool json = false;
+  std::string svg;                // also write the chart here
+  std::string svg_subtitle;
+};
+
+// Resolve time and PC checks against intruders, horizon and mode set; the
+// relevance screen's check; cold and warm draws. Returns a process exit code.
+int RunScaling(const ScalingOptions& options);
+
 }  // namespace cdr::bench
 
 #endif  // CDR_BENCH_BENCH_H_

@@ -1,5 +1,9 @@
 // cdr-bench: `cdr-bench table` (default) reproduces the paper's Table IV for
-// our scenario files and algorithms; `cdr-bench micro` times the hot paths.
+// our scenario files and algorithms; `cdr-bench micro` times the hot paths;
+// `cdr-bench pc-methods` compares the PC methods; `cdr-bench scaling` measures
+// how the work grows with intruders, horizon and modes.
+#include <algorithm>
+
 #include <CLI/CLI.hpp>
 
 #include "bench/bench.h"
@@ -30,6 +34,31 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   methods_cmd->add_option("--max-seconds", methods.max_seconds_per_cell,
                           "time budget per cell (at least 3 runs)");
+  cdr::bench::ScalingOptions scaling;
+  scaling.scenario_dir = CDR_DEFAULT_SCENARIO_DIR "/..";
+  CLI::App* scaling_cmd = app.add_subcommand(
+      "scaling", "resolve time and PC checks against intruders, horizon and modes");
+  scaling_cmd->add_option("--scenarios", scaling.scenario_dir,
+                          "folder with paper/h2-2.json and combined-3d.json");
+  scaling_cmd->add_option("--intruders", scaling.intruders, "intruder counts B, comma-separated");
+  scaling_cmd->add_option("--horizons", scaling.horizons, "horizons N, comma-separated");
+  scaling_cmd->add_option("--modes", scaling.modes, "mode sets: 5 (paper), 3d (COMBINED_3D)");
+  scaling_cmd->add_option("--methods", scaling.methods, "PC methods: mc, exact");
+  scaling_cmd->add_option("--families", scaling.families,
+                          "parts to run: spread (the table), far (out of reach), cold (draws)");
+  scaling_cmd->add_option("--intruder-noise", scaling.intruder_noise,
+                          "intruders' horizontal process noise, m/s^2");
+  scaling_cmd->add_option("--repeats", scaling.repeats, "interleaved rounds")
+      ->check(CLI::PositiveNumber);
+  scaling_cmd->add_option("--min-repeats", scaling.min_repeats, "runs of a cell however slow")
+      ->check(CLI::PositiveNumber);
+  scaling_cmd->add_option("--max-seconds", scaling.max_seconds_per_cell,
+                          "time budget per cell beyond --min-repeats runs");
+  scaling_cmd->add_option("--timeout", scaling.timeout_s, "search deadline of each resolve, s");
+  scaling_cmd->add_flag("--no-screen", scaling.no_screen, "turn the relevance screen off");
+  scaling_cmd->add_flag("--json", scaling.json, "JSON instead of markdown");
+  scaling_cmd->add_option("--svg", scaling.svg, "also write the chart (SVG) here");
+  scaling_cmd->add_option("--svg-subtitle", scaling.svg_subtitle, "the chart's subtitle");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -37,5 +66,9 @@ int main(int argc, char** argv) {
   }
   if (micro_cmd->parsed()) return cdr::bench::RunMicro(micro);
   if (methods_cmd->parsed()) return cdr::bench::RunPcMethods(methods);
+  if (scaling_cmd->parsed()) {
+    scaling.min_repeats = std::min(scaling.min_repeats, scaling.repeats);
+    return cdr::bench::RunScaling(scaling);
+  }
   return cdr::bench::RunTable(table);
 }

@@ -10,10 +10,12 @@ namespace {
 // P(chi^2_6 >= x) = e^{-x/2} (1 + x/2 + x^2/8), rounded up, in
 // [smallest normal double, 1].
 double ChiSquare6Tail(double x) {
+  constexpr double kTiny = std::numeric_limits<double>::min();
   if (!(x > 0.0)) return 1.0;
+  // e^{-x/2} (1 + x/2 + x^2/8) < e^{-x/4} for x >= 40, and e^{-500} < kTiny.
+  if (x > 2000.0) return kTiny;
   const double h = 0.5 * x;
   const double log_tail = -h + std::log1p(h + 0.5 * h * h);
-  constexpr double kTiny = std::numeric_limits<double>::min();
   if (!(log_tail > std::log(kTiny))) return kTiny;
   return std::clamp(std::exp(log_tail) * (1.0 + 1e-9), kTiny, 1.0);
 }
@@ -60,8 +62,16 @@ RelevanceScreen ScreenIntruders(const Encounter& encounter,
     } else {
       const std::vector<ModeDynamics> dynamics =
           DiscretizeModes(intruder.modes, encounter.step_s, intruder.noise);
+      // The reach ignores the component's mode: components with the same
+      // Gaussian (an intruder given as one state) share one.
+      std::vector<const Gaussian*> done;
       for (const FilterComponent& c : intruder.filter) {
         if (!(c.weight > 0.0)) continue;
+        if (std::any_of(done.begin(), done.end(), [&](const Gaussian* g) {
+              return g->mean == c.state.mean && g->covariance == c.state.covariance;
+            }))
+          continue;
+        done.push_back(&c.state);
         const std::vector<StepReach> reach = ReachOf(c.state, dynamics, steps, scale);
         if (static_cast<int>(reach.size()) != steps) {
           bounded = false;

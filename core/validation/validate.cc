@@ -32,16 +32,20 @@ absl::Status CheckCap(double value, double cap, const char* unit, const std::str
 
 // Velocity means within kMaxSpeedMps; covariance entries within the product
 // of the standard-deviation caps of their row and column.
+// (The messages are built only for a value over its cap: this runs for every
+// Gaussian of every intruder.)
 absl::Status ValidateMagnitudes(const Gaussian& g, const std::string& path) {
   for (int i : {kVx, kVy})
-    CDR_RETURN_IF_ERROR(CheckCap(g.mean[i], kMaxSpeedMps, "m/s", path + ".mean",
-                                 absl::StrCat("entry ", i, " (", kEntryNames[i], "): ")));
+    if (!(std::abs(g.mean[i]) <= kMaxSpeedMps))
+      return CheckCap(g.mean[i], kMaxSpeedMps, "m/s", path + ".mean",
+                      absl::StrCat("entry ", i, " (", kEntryNames[i], "): "));
   static constexpr const char* kUnits[3] = {"m^2", "m^2/s", "m^2/s^2"};
   for (int i = 0; i < kStateDim; ++i)
     for (int j = 0; j < kStateDim; ++j)
-      CDR_RETURN_IF_ERROR(CheckCap(g.covariance(i, j), StdDevCap(i) * StdDevCap(j),
-                                   kUnits[IsVelocity(i) + IsVelocity(j)], path + ".covariance",
-                                   absl::StrCat("entry (", i, ",", j, "): ")));
+      if (!(std::abs(g.covariance(i, j)) <= StdDevCap(i) * StdDevCap(j)))
+        return CheckCap(g.covariance(i, j), StdDevCap(i) * StdDevCap(j),
+                        kUnits[IsVelocity(i) + IsVelocity(j)], path + ".covariance",
+                        absl::StrCat("entry (", i, ",", j, "): "));
   return absl::OkStatus();
 }
 
@@ -174,8 +178,15 @@ absl::Status ValidateIntruder(const Intruder& in, int index, int horizon,
   for (size_t k = 0; k < in.filter.size(); ++k) {
     const std::string cp = absl::StrCat(fp, "[", k, "]");
     CDR_RETURN_IF_ERROR(ValidateMode(in.filter[k].mode, m, cp + ".mode"));
-    CDR_RETURN_IF_ERROR(ValidateGaussian(in.filter[k].state, cp + ".state"));
-    CDR_RETURN_IF_ERROR(ValidatePosition(in.filter[k].state, cp + ".state", caps));
+    // An intruder given as one state has that Gaussian in every component:
+    // checked once.
+    const Gaussian& g = in.filter[k].state;
+    const bool repeat = k > 0 && g.mean == in.filter[k - 1].state.mean &&
+                        g.covariance == in.filter[k - 1].state.covariance;
+    if (!repeat) {
+      CDR_RETURN_IF_ERROR(ValidateGaussian(g, cp + ".state"));
+      CDR_RETURN_IF_ERROR(ValidatePosition(g, cp + ".state", caps));
+    }
     w.push_back(in.filter[k].weight);
   }
   return ValidateProbabilities(w, fp + "[].weight");
