@@ -36,6 +36,20 @@ absl::StatusOr<PlanEvaluation> EvaluateWithAlerts(const PreparedEncounter& prepa
   return plan;
 }
 
+// A stopped search still owes an answer: the least-risk candidate and the
+// maneuver's PC table. Against a deadline the search therefore stops early
+// enough to leave time for them — a quarter of the time left, at most ten full
+// tables (the current plan's table, `table`, measures one) — and the
+// candidate's evaluation stops one table before the deadline.
+SearchLimits AnswerInTime(const SearchLimits& limits, absl::Duration table) {
+  SearchLimits out = limits;
+  if (limits.deadline == absl::InfiniteFuture()) return out;
+  const absl::Duration left = std::max(absl::ZeroDuration(), limits.deadline - absl::Now());
+  out.deadline = limits.deadline - std::min(left / 4, 10 * table + absl::Milliseconds(1));
+  out.answer_deadline = std::min(limits.answer_deadline, limits.deadline - table);
+  return out;
+}
+
 absl::Status AddManeuverOptions(const PreparedEncounter& prepared, const ResolverOptions& options,
                                 Resolution* out) {
   SearchLimits limits = options.limits;
@@ -91,6 +105,8 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
   CDR_ASSIGN_OR_RETURN(out.current_plan,
                        EvaluateWithAlerts(prepared, prepared.encounter().ownship.plan, options));
   out.timing.detection_s = SecondsSince(start);
+  ResolverOptions in_time = options;
+  in_time.limits = AnswerInTime(options.limits, absl::Now() - start);
   if (!out.current_plan.pc.conflict) {
     out.termination = Termination::kNoConflict;
     out.maneuver = out.current_plan;
@@ -98,7 +114,7 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
   } else {
     const absl::Time search_start = absl::Now();
     CDR_ASSIGN_OR_RETURN(SearchResult search,
-                         Search(prepared.problem(), options.algorithm, options.limits));
+                         Search(prepared.problem(), options.algorithm, in_time.limits));
     out.timing.search_s = SecondsSince(search_start);
     out.termination = search.termination;
     out.stop_reason = search.stop_reason;
@@ -113,7 +129,7 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
   }
   if (options.maneuver_options) {
     const absl::Time options_start = absl::Now();
-    CDR_RETURN_IF_ERROR(AddManeuverOptions(prepared, options, &out));
+    CDR_RETURN_IF_ERROR(AddManeuverOptions(prepared, in_time, &out));
     out.timing.options_s = SecondsSince(options_start);
   }
   if (prepared.encounter().next_waypoint)

@@ -47,6 +47,11 @@ struct SearchLimits {
   uint64_t max_nodes = 50'000'000;
   // Stop when this time passes (absl::InfiniteFuture() = never).
   absl::Time deadline = absl::InfiniteFuture();
+  // A search without a safe plan still returns the least-risk candidate
+  // (SearchResult::path); its evaluation stops starting new plans at this time
+  // and keeps the best so far (the best-ranked conflicting path when none was
+  // evaluated). The resolver sets it to leave time for the answer's evidence.
+  absl::Time answer_deadline = absl::InfiniteFuture();
   // Stop when this becomes true (may be null).
   const std::atomic<bool>* cancelled = nullptr;
 };

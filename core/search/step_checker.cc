@@ -59,7 +59,10 @@ bool StepChecker::LimitReached(std::size_t nodes) {
   if (stop_reason_ != StopReason::kNone) return true;
   if (pc_checks_ >= limits_.max_pc_checks) stop_reason_ = StopReason::kPcChecks;
   else if (nodes > limits_.max_nodes) stop_reason_ = StopReason::kNodes;
-  else if ((++calls_ & 63) == 0) return ClockOrCancelStops();
+  else if ((++calls_ & 63) == 0 || pc_checks_ - checks_at_clock_ >= 16) {
+    checks_at_clock_ = pc_checks_;
+    return ClockOrCancelStops();
+  }
   return stop_reason_ != StopReason::kNone;
 }
 
@@ -87,7 +90,11 @@ std::vector<int> StepChecker::LeastRiskCandidate() const {
   const std::vector<int>* best = nullptr;
   double best_max = 2.0, best_sum = 0.0;
   Cost best_cost = 0;
+  const absl::Time answer_deadline = limits_.answer_deadline;
   for (const std::vector<int>& path : paths) {
+    if (best != nullptr && answer_deadline != absl::InfiniteFuture() &&
+        absl::Now() >= answer_deadline)
+      break;
     double max_pc = 0.0, sum_pc = 0.0;
     Gaussian g = *problem_.ownship;
     for (int n = 1; n <= horizon && max_pc <= best_max; ++n) {

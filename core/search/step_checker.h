@@ -38,7 +38,8 @@ class StepChecker {
   Gaussian Step(const Gaussian& g, int mode) const;
 
   // True when a limit has stopped the search; `reason` says which. Checks
-  // the clock every 64 calls.
+  // the clock every 64 calls, and after every 16 PC checks (one check of the
+  // exact PC can take milliseconds).
   bool LimitReached(std::size_t nodes);
   // Checks cancellation and the deadline now (LimitReached looks at the clock
   // only every 64th call); true when either stops the search.
@@ -68,7 +69,9 @@ class StepChecker {
   // mode) — the escapes that the first-conflict ranking alone misses. Lowest
   // max PC over all intruders and steps, then lowest sum of PC, then lowest
   // cost, then the first listed. Empty when no conflict was seen. The full PC
-  // evaluations made here are evidence, not counted as PC checks.
+  // evaluations made here are evidence, not counted as PC checks. Past
+  // SearchLimits::answer_deadline no further plan is evaluated: the best so
+  // far, or the first listed when none was.
   std::vector<int> LeastRiskCandidate() const;
 
   static constexpr std::size_t kCandidates = 8;
@@ -86,6 +89,7 @@ class StepChecker {
   ChunkedVector<CachedState> states_;  // growth never moves states
   uint64_t pc_checks_ = 0;
   uint64_t calls_ = 0;
+  uint64_t checks_at_clock_ = 0;  // pc_checks_ when the clock was last read
   StopReason stop_reason_ = StopReason::kNone;
   bool conflict_only_ = false;
   struct Candidate {
