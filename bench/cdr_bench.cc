@@ -1,7 +1,10 @@
 // cdr-bench: `cdr-bench table` (default) reproduces the paper's Table IV for
 // our scenario files and algorithms; `cdr-bench micro` times the hot paths;
-// `cdr-bench pc-methods` compares the PC methods; `cdr-bench scaling` measures
-// how the work grows with intruders, horizon and modes.
+// `cdr-bench pc-methods` compares the PC methods; `cdr-bench exact-worst` finds
+// EXACT's slowest encounters; `cdr-bench scaling` measures how the work grows
+// with intruders, horizon and modes.
+#include <malloc.h>
+
 #include <algorithm>
 
 #include <CLI/CLI.hpp>
@@ -9,6 +12,10 @@
 #include "bench/bench.h"
 
 int main(int argc, char** argv) {
+  // The server's allocator settings (server/main.cc): per-request arrays are
+  // reused instead of mapped afresh, as in service.
+  mallopt(M_MMAP_THRESHOLD, 64 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"cdr-bench: search and PC timings (medians of interleaved repeats)"};
   app.require_subcommand(0, 1);
   cdr::bench::TableOptions table;
@@ -34,6 +41,17 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   methods_cmd->add_option("--max-seconds", methods.max_seconds_per_cell,
                           "time budget per cell (at least 3 runs)");
+  methods_cmd->add_flag("--json", methods.json, "JSON instead of markdown");
+  cdr::bench::ExactWorstOptions worst;
+  worst.scenario_dir = CDR_DEFAULT_SCENARIO_DIR;
+  CLI::App* worst_cmd = app.add_subcommand(
+      "exact-worst", "EXACT resolve time over the test suite's encounters: median and slowest");
+  worst_cmd->add_option("--scenarios", worst.scenario_dir, "folder with the paper scenario files");
+  worst_cmd->add_option("--random", worst.random_encounters,
+                        "random test-suite encounters (tests/core/testing_encounters.h)");
+  worst_cmd->add_option("--repeats", worst.repeats, "timed runs per encounter (the median counts)")
+      ->check(CLI::PositiveNumber);
+  worst_cmd->add_flag("--json", worst.json, "JSON instead of markdown");
   cdr::bench::ScalingOptions scaling;
   scaling.scenario_dir = CDR_DEFAULT_SCENARIO_DIR "/..";
   CLI::App* scaling_cmd = app.add_subcommand(
@@ -70,5 +88,6 @@ int main(int argc, char** argv) {
     scaling.min_repeats = std::min(scaling.min_repeats, scaling.repeats);
     return cdr::bench::RunScaling(scaling);
   }
+  if (worst_cmd->parsed()) return cdr::bench::RunExactWorst(worst);
   return cdr::bench::RunTable(table);
 }
