@@ -518,6 +518,7 @@ v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& enco
   d->set_paths_enumerated(r.stats.paths_enumerated);
   d->set_paths_rejected_without_pc(r.stats.paths_rejected_without_pc);
   d->set_pc_checks(r.stats.pc_checks);
+  d->set_pc_checks_screened(r.stats.pc_checks_screened);
   d->set_nodes(r.stats.nodes);
   d->set_intruders_screened(static_cast<uint32_t>(r.intruders_screened));
   if (r.termination == Termination::kLimitReached)

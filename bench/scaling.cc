@@ -25,13 +25,6 @@
 namespace cdr::bench {
 namespace {
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return in ? ss.str() : std::string();
-}
-
 std::vector<int> ParseInts(const std::string& list) {
   std::vector<int> out;
   std::stringstream ss(list);
@@ -100,13 +93,13 @@ double Ms(const std::vector<double>& v) { return Median(v) * 1e3; }
 
 int RunScaling(const ScalingOptions& options) {
   const std::string dir = options.scenario_dir;
-  auto base = api::ParseResolveRequestJson(ReadText(dir + "/paper/h2-2.json"));
-  auto combined = api::ParseResolveRequestJson(ReadText(dir + "/combined-3d.json"));
-  if (!base.ok() || !combined.ok()) {
-    std::fprintf(stderr, "cdr-bench: cannot read %s/paper/h2-2.json or combined-3d.json\n",
-                 dir.c_str());
-    return 2;
-  }
+  auto base = api::LoadResolveRequestFile(dir + "/paper/h2-2.json");
+  auto combined = api::LoadResolveRequestFile(dir + "/combined-3d.json");
+  for (const auto* loaded : {&base, &combined})
+    if (!loaded->ok()) {
+      std::fprintf(stderr, "cdr-bench: %s\n", std::string(loaded->status().message()).c_str());
+      return 2;
+    }
   // The two relevant intruders: H2:2's, with a ground station's tracking noise
   // (1 m/s^2) so that every horizon up to 40 steps has a safe maneuver.
   v1::ResolveRequest relevant = *base;

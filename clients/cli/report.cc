@@ -210,6 +210,8 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
     kv.Add("paths enumerated", absl::StrCat(d.paths_enumerated()));
     kv.Add("paths rejected without PC", absl::StrCat(d.paths_rejected_without_pc()));
     kv.Add("PC checks", absl::StrCat(d.pc_checks()));
+    if (d.pc_checks_screened() > 0)
+      kv.Add("PC checks screened", absl::StrCat(d.pc_checks_screened()));
     kv.Add("nodes", absl::StrCat(d.nodes()));
     if (d.stop_reason() != v1::STOP_REASON_NONE)
       kv.Add("stop reason", StopReasonName(d.stop_reason()));
@@ -220,6 +222,8 @@ std::string DiagnosticsBlock(const v1::Diagnostics& d, bool searched) {
   std::string method = Unprefixed(v1::PcMethod_Name(d.pc_method()), "PC_METHOD_");
   if (d.pc_method() == v1::PC_METHOD_MONTE_CARLO_CONFIDENCE)
     absl::StrAppend(&method, " at level ", absl::StrFormat("%g", d.confidence_level()));
+  if (d.intruders_screened() > 0)
+    kv.Add("intruders screened", absl::StrCat(d.intruders_screened()));
   kv.Add("PC method", method);
   kv.Add("samples R", absl::StrCat(d.samples()));
   kv.Add("PC threshold", absl::StrFormat("%g", d.pc_threshold()));

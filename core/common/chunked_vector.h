@@ -47,6 +47,9 @@ class ChunkedVector {
     return size_++;
   }
 
+  // Drops the last element (its storage is kept for the next push_back).
+  void pop_back() { --size_; }
+
   T& operator[](std::size_t i) { return chunks_[i / kPerChunk][i % kPerChunk]; }
   const T& operator[](std::size_t i) const { return chunks_[i / kPerChunk][i % kPerChunk]; }
 

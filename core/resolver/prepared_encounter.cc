@@ -84,6 +84,14 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
     CDR_ASSIGN_OR_RETURN(auto estimator,
                          ExactPcEstimator::Create(mixtures, encounter.zone, n, exact));
     p.pc_ = std::move(estimator);
+    const double epsilon = ScreenEpsilon(options);
+    if (options.screen.per_step && epsilon > 0.0) {
+      std::vector<std::vector<StepReach>> reach;
+      for (int b : relevant) reach.push_back(screen->intruders[b].reach);
+      const Vector3d scale(1.0 / encounter.zone.horizontal_m, 1.0 / encounter.zone.horizontal_m,
+                           1.0 / encounter.zone.vertical_m);
+      p.step_screen_ = std::make_shared<const StepScreen>(std::move(reach), scale, epsilon);
+    }
   } else {
     // Draws keyed by the intruder's index in the request, screened or not.
     std::vector<std::shared_ptr<const StandardDraws>> draws;
@@ -114,7 +122,8 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
 }
 
 SearchProblem PreparedEncounter::problem() const {
-  return SearchProblem{trellis_.get(), &encounter_->ownship.state, dynamics_.get(), pc_.get()};
+  return SearchProblem{trellis_.get(), &encounter_->ownship.state, dynamics_.get(), pc_.get(),
+                       step_screen_.get()};
 }
 
 absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int>& modes) const {

@@ -19,6 +19,7 @@
 #include "core/probability/exact_pc.h"
 #include "core/probability/monte_carlo_pc.h"
 #include "core/screening/relevance_screen.h"
+#include "core/screening/step_screen.h"
 #include "core/search/search.h"
 #include "core/trellis/trellis.h"
 #include "core/validation/validate.h"
@@ -133,7 +134,8 @@ class PreparedEncounter {
   const std::vector<SampleCloud>& clouds() const { return *clouds_; }
   // Which intruders the relevance screen removed, and its bounds.
   const RelevanceScreen& screen() const { return *screen_; }
-  // The search's view: the trellis and the unscreened intruders only.
+  // The search's view: the trellis and the unscreened intruders only, with
+  // the step screen (ScreenOptions::per_step) for the exact PC.
   SearchProblem problem() const;
 
   // Full PC table and track for a plan of N modes (eq. 14 with every check
@@ -148,6 +150,7 @@ class PreparedEncounter {
   std::shared_ptr<const std::vector<ModeDynamics>> dynamics_;
   std::shared_ptr<const std::vector<SampleCloud>> clouds_;
   std::shared_ptr<const RelevanceScreen> screen_;
+  std::shared_ptr<const StepScreen> step_screen_;  // null when off
   std::shared_ptr<const PcEstimator> pc_;      // the unscreened intruders
   std::shared_ptr<const PcEstimator> all_pc_;  // every intruder
   PcMethod pc_method_ = PcMethod::kMonteCarlo;

@@ -78,9 +78,10 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
 // `options.pc_threshold` for every intruder and step (paper eqs. 15-16).
 // Same encounter and options => identical Resolution (timing aside).
 // With a deadline (options.limits.deadline) the answer is due by then: the
-// search stops early enough to leave time for the least-risk candidate and
-// the maneuver's evidence (a quarter of the time left at most), so a search
-// cut short still answers LIMIT_REACHED with its best plan in time.
+// search stops a margin early (ten PC tables and 50 ms, at most a quarter of
+// the time left) to leave time for the least-risk candidate, the maneuver's
+// evidence and the response, so a search cut short still answers
+// LIMIT_REACHED with the best plan it found, in time.
 // Errors: kInvalidArgument for a malformed encounter. "No conflict", "no
 // safe maneuver" and "limit reached" are outcomes in Resolution::termination,
 // not errors.

@@ -35,6 +35,27 @@ double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d
   return ChiSquare6Tail(t * t / variance);
 }
 
+StepReach Enclose(const StepReach& a, const StepReach& b) {
+  StepReach out;
+  const double dx = b.x - a.x, dy = b.y - a.y, d = std::hypot(dx, dy);
+  if (d + b.radius <= a.radius) {
+    out = a;
+  } else if (d + a.radius <= b.radius) {
+    out = b;
+  } else {  // the smallest disc holding both: centre on the line between them
+    out.radius = 0.5 * (d + a.radius + b.radius);
+    const double t = (out.radius - a.radius) / d;
+    out.x = a.x + t * dx;
+    out.y = a.y + t * dy;
+  }
+  // A few roundings of coordinates up to ~1e7 m: 1e-12 relative is thousands of ulp.
+  out.radius += 1e-12 * (out.radius + d + std::abs(out.x) + std::abs(out.y) + 1.0);
+  out.z_lo = std::min(a.z_lo, b.z_lo);
+  out.z_hi = std::max(a.z_hi, b.z_hi);
+  out.variance = std::max(a.variance, b.variance);
+  return out;
+}
+
 RelevanceScreen ScreenIntruders(const Encounter& encounter,
                                 const std::vector<ModeDynamics>& ownship_dynamics,
                                 double epsilon) {
@@ -49,9 +70,14 @@ RelevanceScreen ScreenIntruders(const Encounter& encounter,
     IntruderScreen s;
     s.step_bound.assign(static_cast<std::size_t>(steps), 0.0);
     bool bounded = static_cast<int>(own.size()) == steps;
-    // bound_n = the largest over the intruder's pieces at step n.
+    // bound_n = the largest over the intruder's pieces at step n; reach[n - 1]
+    // encloses them.
+    std::vector<bool> seen(static_cast<std::size_t>(steps), false);
+    s.reach.assign(static_cast<std::size_t>(steps), StepReach{});
     const auto take = [&](int n, const StepReach& piece) {
       s.step_bound[n - 1] = std::max(s.step_bound[n - 1], StepBound(own[n - 1], piece, scale));
+      s.reach[n - 1] = seen[n - 1] ? Enclose(s.reach[n - 1], piece) : piece;
+      seen[n - 1] = true;
     };
     if (!bounded) {
     } else if (!intruder.predicted.empty()) {
@@ -80,6 +106,7 @@ RelevanceScreen ScreenIntruders(const Encounter& encounter,
         for (int n = 1; n <= steps; ++n) take(n, reach[n - 1]);
       }
     }
+    if (!bounded || std::find(seen.begin(), seen.end(), false) != seen.end()) s.reach.clear();
     if (!bounded) std::fill(s.step_bound.begin(), s.step_bound.end(), 1.0);
     s.bound = s.step_bound.empty() ? 0.0
                                    : *std::max_element(s.step_bound.begin(), s.step_bound.end());

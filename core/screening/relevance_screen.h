@@ -42,6 +42,10 @@ struct ScreenOptions {
   // An intruder is screened when its bound is at most this at every step (the
   // resolver uses at most 1e-3 of delta and of the lowest alert threshold).
   double epsilon = 1e-12;
+  // Also screen inside the search, per (prefix, step, intruder) (step_screen.h),
+  // for the exact PC. Monte Carlo does not need it: its kernel's bounding-box
+  // test of the actual samples already answers such checks in O(1), exactly.
+  bool per_step = true;
 };
 
 // One intruder's verdict.
@@ -51,6 +55,9 @@ struct IntruderScreen {
   // nothing is proved.
   std::vector<double> step_bound;
   double bound = 1.0;  // the largest of step_bound
+  // One cylinder and variance per step ([n - 1]) enclosing every piece of the
+  // intruder (StepScreen's input); empty when nothing is proved.
+  std::vector<StepReach> reach;
 };
 
 struct RelevanceScreen {
@@ -65,6 +72,10 @@ inline constexpr double kScreenMargin = 1e-3;
 // The bound of one step from the two reaches (ownship and one intruder piece):
 // Q_6(t^2 / (var_a + var_b)), 1 when t <= 0.
 double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale);
+
+// A reach enclosing both `a` and `b`: a disc holding both discs, the union of
+// the altitude intervals, the larger variance (rounded outwards).
+StepReach Enclose(const StepReach& a, const StepReach& b);
 
 // Screens every intruder of a valid encounter (core/validation) against the
 // ownship flying any sequence of its modes (`ownship_dynamics`, the trellis

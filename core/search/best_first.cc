@@ -37,6 +37,7 @@ SearchResult SearchBestFirst(const SearchProblem& p, const SearchLimits& l) {
         checker.NoteConflict(out, depth, [&] {
           return t.CheapestCompletion(tree.ModesOf(popped->node));
         });
+        checker.Forget(tree, popped->node);
         continue;  // dropped with its whole subtree
       }
     }
@@ -48,7 +49,7 @@ SearchResult SearchBestFirst(const SearchProblem& p, const SearchLimits& l) {
     }
     tree.Expand(*popped);
   }
-  stats.pc_checks = checker.pc_checks();
+  checker.RecordChecks(&stats);
   stats.nodes = tree.num_nodes();
   return result;
 }

@@ -50,7 +50,7 @@ absl::StatusOr<SearchResult> SearchBruteForce(const SearchProblem& p, const Sear
     if (result.stats.paths_enumerated >= l.max_search_depth) {
       FinishUnsafe(t, checker, StopReason::kSearchDepth, &result);
       result.stats.search_depth = result.stats.paths_enumerated;
-      result.stats.pc_checks = checker.pc_checks();
+      checker.RecordChecks(&result.stats);
       return result;
     }
     if (checker.LimitReached(0)) break;
@@ -73,13 +73,13 @@ absl::StatusOr<SearchResult> SearchBruteForce(const SearchProblem& p, const Sear
     if (!conflict) {
       FinishResolved(t, modes, &result);
       result.stats.search_depth = result.stats.paths_enumerated;
-      result.stats.pc_checks = checker.pc_checks();
+      checker.RecordChecks(&result.stats);
       return result;
     }
   }
   FinishUnsafe(t, checker, checker.stop_reason(), &result);
   result.stats.search_depth = result.stats.paths_enumerated;
-  result.stats.pc_checks = checker.pc_checks();
+  checker.RecordChecks(&result.stats);
   return result;
 }
 

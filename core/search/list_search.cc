@@ -65,7 +65,7 @@ SearchResult ListSearch(const SearchProblem& p, const SearchLimits& l, bool cslv
     if (conflict_step == 0) {
       FinishResolved(t, tree.ModesOf(listed->leaf), &result);
       stats.search_depth = stats.paths_enumerated;
-      stats.pc_checks = checker.pc_checks();
+      checker.RecordChecks(&stats);
       stats.nodes = tree.num_nodes();
       return result;
     }
@@ -74,7 +74,7 @@ SearchResult ListSearch(const SearchProblem& p, const SearchLimits& l, bool cslv
   }
   FinishUnsafe(t, checker, stop, &result);
   stats.search_depth = stats.paths_enumerated;
-  stats.pc_checks = checker.pc_checks();
+  checker.RecordChecks(&stats);
   stats.nodes = tree.num_nodes();
   return result;
 }

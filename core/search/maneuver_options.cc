@@ -41,7 +41,10 @@ ManeuverOptionsResult SearchManeuverOptions(const SearchProblem& p, const Search
       node.flags = depth == 1 ? node.mode : tree.node(node.parent).flags;
       const int option = option_of[node.flags];
       if (settled[option]) continue;  // this first mode has its answer
-      if (checker.Check(depth, checker.PositionAt(tree, popped->node)).conflict) continue;
+      if (checker.Check(depth, checker.PositionAt(tree, popped->node)).conflict) {
+        checker.Forget(tree, popped->node);
+        continue;
+      }
       if (tree.IsComplete(popped->node)) {
         FirstModeOption& o = result.options[option];
         o.termination = Termination::kResolved;
@@ -63,7 +66,7 @@ ManeuverOptionsResult SearchManeuverOptions(const SearchProblem& p, const Search
     if (!exhausted) o.unsafe_below_cost = last_f;
   }
   if (!exhausted) result.stop_reason = checker.stop_reason();
-  result.stats.pc_checks = checker.pc_checks();
+  checker.RecordChecks(&result.stats);
   result.stats.nodes = tree.num_nodes();
   return result;
 }

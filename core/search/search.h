@@ -25,6 +25,7 @@
 #include "absl/time/time.h"
 #include "core/motion/mode_dynamics.h"
 #include "core/probability/pc_estimator.h"
+#include "core/screening/step_screen.h"
 #include "core/trellis/trellis.h"
 
 namespace cdr {
@@ -62,7 +63,10 @@ struct SearchStats {
   uint64_t search_depth = 0;
   uint64_t paths_enumerated = 0;           // complete paths listed (popped, for best-first)
   uint64_t paths_rejected_without_pc = 0;  // cslva: rejected by a known conflict
-  uint64_t pc_checks = 0;
+  uint64_t pc_checks = 0;                  // PC estimator calls
+  // Checks answered by the step screen (SearchProblem::step_screen) without
+  // the estimator: not in pc_checks.
+  uint64_t pc_checks_screened = 0;
   uint64_t nodes = 0;                      // prefix-tree nodes created
 };
 
@@ -84,12 +88,16 @@ struct SearchResult {
 };
 
 // What the search is given: the trellis, the ownship's initial Gaussian and
-// per-mode dynamics (mode i of the trellis = dynamics[i]), and the PC oracle.
+// per-mode dynamics (mode i of the trellis = dynamics[i]), the PC oracle, and
+// optionally a step screen over the same intruders: a check it proves
+// negligible (PC <= its epsilon, below the threshold) is not a conflict and
+// costs no estimator call.
 struct SearchProblem {
   const Trellis* trellis = nullptr;
   const Gaussian* ownship = nullptr;
   const std::vector<ModeDynamics>* ownship_dynamics = nullptr;
   const PcEstimator* pc = nullptr;
+  const StepScreen* step_screen = nullptr;
 };
 
 // Runs one algorithm. Same problem and limits => same result (unless the

@@ -1,10 +1,19 @@
 #include "core/search/step_checker.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/motion/mode_dynamics.h"
 
 namespace cdr {
+namespace {
+
+// Conflicts ranked by PC to ranking accuracy, and nothing more: a check that
+// does not conflict needs no value (the search reads the PC of conflicts
+// only), so an estimator can stop once it has decided (pc_estimator.h).
+const double kConflictRanking = std::nextafter(1.0, 0.0);
+
+}  // namespace
 
 StepChecker::StepChecker(const SearchProblem& problem, const SearchLimits& limits)
     : problem_(problem), limits_(limits) {}
@@ -12,13 +21,22 @@ StepChecker::StepChecker(const SearchProblem& problem, const SearchLimits& limit
 StepChecker::Outcome StepChecker::Check(int step, const OwnshipPosition& own) {
   Outcome out;
   const int intruders = problem_.pc->num_intruders();
+  const StepScreen* screen = problem_.step_screen;
+  double own_variance = -1.0;  // computed once, for the first intruder screened
   for (int b = 0; b < intruders; ++b) {
+    if (screen != nullptr) {
+      if (own_variance < 0.0) own_variance = screen->OwnVariance(own);
+      if (screen->Negligible(b, step, own, own_variance)) {
+        ++pc_checks_screened_;
+        continue;
+      }
+    }
     ++pc_checks_;
     // Once the candidate list is full, a conflict whose PC exceeds its worst
     // entry cannot enter it: the estimator may stop counting there.
     const double stop_above = conflict_only_                         ? 0.0
                               : candidates_.size() == kCandidates ? candidates_.back().pc
-                                                                  : kRankingValue;
+                                                                  : kConflictRanking;
     const PcResult r = problem_.pc->Evaluate(b, step, own, stop_above);
     if (r.conflict) {  // eq. 16 violated
       out.conflict = true;
@@ -37,22 +55,30 @@ Gaussian StepChecker::Step(const Gaussian& g, int mode) const {
 const OwnshipPosition& StepChecker::PositionAt(PrefixSearch& tree, NodeId id) {
   if (tree.node(id).slot < 0) {
     // Collect the uncached chain up to a cached ancestor (or the root).
-    std::vector<NodeId> chain;
+    chain_.clear();
     NodeId n = id;
     while (n >= 0 && tree.node(n).slot < 0) {
-      chain.push_back(n);
+      chain_.push_back(n);
       n = tree.node(n).parent;
     }
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) {
+    for (auto it = chain_.rbegin(); it != chain_.rend(); ++it) {
       const PrefixNode& node = tree.node(*it);
-      CachedState s;
+      const std::size_t slot = states_.push_back(CachedState{});
+      CachedState& s = states_[slot];
       s.state = node.parent < 0 ? *problem_.ownship
                                 : Step(states_[tree.node(node.parent).slot].state, node.mode);
       s.position = OwnshipPositionOf(s.state);
-      tree.mutable_node(*it).slot = static_cast<int32_t>(states_.push_back(s));
+      tree.mutable_node(*it).slot = static_cast<int32_t>(slot);
     }
   }
   return states_[tree.node(id).slot].position;
+}
+
+void StepChecker::Forget(PrefixSearch& tree, NodeId id) {
+  const int32_t slot = tree.node(id).slot;
+  if (slot < 0 || static_cast<std::size_t>(slot) + 1 != states_.size()) return;
+  states_.pop_back();
+  tree.mutable_node(id).slot = -1;
 }
 
 bool StepChecker::LimitReached(std::size_t nodes) {
@@ -90,14 +116,22 @@ std::vector<int> StepChecker::LeastRiskCandidate() const {
   const std::vector<int>* best = nullptr;
   double best_max = 2.0, best_sum = 0.0;
   Cost best_cost = 0;
+  // Past the answer deadline, with one plan evaluated, nothing more starts.
   const absl::Time answer_deadline = limits_.answer_deadline;
+  const auto late = [&] {
+    return best != nullptr && answer_deadline != absl::InfiniteFuture() &&
+           absl::Now() >= answer_deadline;
+  };
   for (const std::vector<int>& path : paths) {
-    if (best != nullptr && answer_deadline != absl::InfiniteFuture() &&
-        absl::Now() >= answer_deadline)
-      break;
+    if (late()) break;
     double max_pc = 0.0, sum_pc = 0.0;
     Gaussian g = *problem_.ownship;
+    bool cut = false;
     for (int n = 1; n <= horizon && max_pc <= best_max; ++n) {
+      if (n > 1 && late()) {
+        cut = true;
+        break;
+      }
       g = Step(g, path[n - 1]);
       const OwnshipPosition own = OwnshipPositionOf(g);
       for (int b = 0; b < problem_.pc->num_intruders(); ++b) {
@@ -106,6 +140,7 @@ std::vector<int> StepChecker::LeastRiskCandidate() const {
         sum_pc += pc;
       }
     }
+    if (cut) break;
     if (max_pc > best_max) continue;
     const Cost cost = trellis.PathCost(path);
     if (best == nullptr || max_pc < best_max ||

@@ -24,7 +24,8 @@ class StepChecker {
   StepChecker(const SearchProblem& problem, const SearchLimits& limits);
 
   // Checks step `step` (1..N) for every intruder in order, stopping at the
-  // first conflict; one PC check per intruder evaluated.
+  // first conflict; one PC check per intruder evaluated, unless the problem's
+  // step screen proves the intruder negligible there (a screened check).
   Outcome Check(int step, const OwnshipPosition& own);
   // For searches that keep no least-risk candidates (NoteConflict unused):
   // the estimator may stop counting as soon as a conflict is decided, so
@@ -34,6 +35,10 @@ class StepChecker {
   // Ownship position at a prefix-tree node, computed once per node (its
   // ancestors first). Uses PrefixNode::slot.
   const OwnshipPosition& PositionAt(PrefixSearch& tree, NodeId id);
+  // Frees the cached state of a node that gets no children (a dropped
+  // prefix) when it is the newest cached one, so a search that drops most of
+  // its prefixes keeps only the states of those it expands.
+  void Forget(PrefixSearch& tree, NodeId id);
   // Ownship Gaussian after one more step in `mode`.
   Gaussian Step(const Gaussian& g, int mode) const;
 
@@ -77,6 +82,11 @@ class StepChecker {
   static constexpr std::size_t kCandidates = 8;
 
   uint64_t pc_checks() const { return pc_checks_; }
+  // Writes pc_checks and pc_checks_screened into `stats`.
+  void RecordChecks(SearchStats* stats) const {
+    stats->pc_checks = pc_checks_;
+    stats->pc_checks_screened = pc_checks_screened_;
+  }
   const SearchProblem& problem() const { return problem_; }
 
  private:
@@ -87,7 +97,9 @@ class StepChecker {
   const SearchProblem& problem_;
   const SearchLimits& limits_;
   ChunkedVector<CachedState> states_;  // growth never moves states
+  std::vector<NodeId> chain_;          // PositionAt's scratch
   uint64_t pc_checks_ = 0;
+  uint64_t pc_checks_screened_ = 0;
   uint64_t calls_ = 0;
   uint64_t checks_at_clock_ = 0;  // pc_checks_ when the clock was last read
   StopReason stop_reason_ = StopReason::kNone;

@@ -2,8 +2,9 @@
 // intruders — some aimed at the ownship, some far, some just outside the
 // screen's margin — a screened resolution gives the same answer as the
 // unscreened one (ResolverOptions::screen off), for Monte Carlo and the exact
-// PC, with fewer PC checks; Monte Carlo draws stay keyed by the intruder's
-// index in the request.
+// PC, with fewer PC checks; the step screen inside the search (exact PC)
+// answers checks without the estimator and changes nothing else; Monte Carlo
+// draws stay keyed by the intruder's index in the request.
 #include <cmath>
 #include <functional>
 #include <numbers>
@@ -124,6 +125,7 @@ class ScreenNeverChangesTheAnswer : public ::testing::TestWithParam<PcMethod> {}
 TEST_P(ScreenNeverChangesTheAnswer, OnRandomEncountersWithManyIntruders) {
   std::mt19937_64 rng(GetParam() == PcMethod::kExact ? 11 : 12);
   int screened_total = 0;
+  uint64_t step_screened_total = 0;
   for (int trial = 0; trial < 24; ++trial) {
     SCOPED_TRACE(::testing::Message() << "trial " << trial);
     const Encounter e = ManyIntruders(rng, 9);
@@ -134,12 +136,25 @@ TEST_P(ScreenNeverChangesTheAnswer, OnRandomEncountersWithManyIntruders) {
     on.limits.max_pc_checks = 200'000;
     ResolverOptions off = on;
     off.screen.enabled = false;
+    ResolverOptions whole_only = on;
+    whole_only.screen.per_step = false;
     auto screened = Resolve(e, on);
     auto full = Resolve(e, off);
+    auto whole = Resolve(e, whole_only);
     ASSERT_TRUE(screened.ok()) << screened.status();
     ASSERT_TRUE(full.ok()) << full.status();
+    ASSERT_TRUE(whole.ok()) << whole.status();
     EXPECT_EQ(full->intruders_screened, 0);
+    EXPECT_EQ(full->stats.pc_checks_screened, 0u);
     ExpectSameAnswer(*screened, *full, GetParam());
+    ExpectSameAnswer(*whole, *full, GetParam());
+    // The step screen only replaces estimator calls: the search visits the
+    // same checks (exact PC); Monte Carlo has no step screen.
+    EXPECT_EQ(screened->stats.pc_checks + screened->stats.pc_checks_screened,
+              whole->stats.pc_checks);
+    EXPECT_EQ(whole->stats.pc_checks_screened, 0u);
+    if (GetParam() != PcMethod::kExact) EXPECT_EQ(screened->stats.pc_checks_screened, 0u);
+    step_screened_total += screened->stats.pc_checks_screened;
     screened_total += screened->intruders_screened;
     // Just outside the margin: screened; just inside: kept.
     for (size_t b = 0; b < e.intruders.size(); ++b) {
@@ -149,6 +164,7 @@ TEST_P(ScreenNeverChangesTheAnswer, OnRandomEncountersWithManyIntruders) {
     }
   }
   EXPECT_GE(screened_total, 24 * 6);  // the edge and far ones at least
+  if (GetParam() == PcMethod::kExact) EXPECT_GT(step_screened_total, 0u);
 }
 
 INSTANTIATE_TEST_SUITE_P(Methods, ScreenNeverChangesTheAnswer,

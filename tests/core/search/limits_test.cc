@@ -183,6 +183,50 @@ TEST(SearchLimits, PassedDeadlineStopsEveryAlgorithm) {
   }
 }
 
+// Counts the full-value evaluations (the least-risk candidate's; search
+// checks ask for less).
+class CountingPc final : public PcEstimator {
+ public:
+  explicit CountingPc(const PcEstimator& inner) : inner_(inner) {}
+  int num_intruders() const override { return inner_.num_intruders(); }
+  int num_steps() const override { return inner_.num_steps(); }
+  using PcEstimator::Evaluate;
+  PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
+                    double stop_above_pc) const override {
+    if (stop_above_pc >= kFullValue) ++full_values;
+    return inner_.Evaluate(intruder, step, own, stop_above_pc);
+  }
+  mutable int full_values = 0;
+
+ private:
+  const PcEstimator& inner_;
+};
+
+// Past SearchLimits::answer_deadline the least-risk candidate is the first
+// plan evaluated (one PC per intruder and step), not the best of every kept
+// conflict and hold plan: a stopped search answers in time.
+TEST(SearchLimits, PassedAnswerDeadlineEvaluatesOneCandidate) {
+  const LateConflictProblem p;
+  for (Algorithm a : kAllAlgorithms) {
+    SCOPED_TRACE(AlgorithmName(a));
+    for (bool passed : {false, true}) {
+      CountingPc counting(*p.pc);
+      SearchProblem problem = p.problem();
+      problem.pc = &counting;
+      SearchLimits limits;
+      limits.max_pc_checks = 200;
+      if (passed) limits.answer_deadline = absl::Now() - absl::Seconds(1);
+      auto r = Search(problem, a, limits);
+      ASSERT_THAT(r, IsOk());
+      EXPECT_EQ(r->termination, Termination::kLimitReached);
+      ExpectUnsafeCandidate(*p.trellis, *r);
+      const int one_plan = p.pc->num_intruders() * p.trellis->horizon();
+      if (passed) EXPECT_LE(counting.full_values, one_plan);
+      else EXPECT_GT(counting.full_values, 4 * one_plan);
+    }
+  }
+}
+
 TEST(SearchLimits, CancelledFlagStopsEveryAlgorithm) {
   const LateConflictProblem p;
   std::atomic<bool> cancelled{true};

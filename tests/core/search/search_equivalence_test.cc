@@ -100,11 +100,16 @@ TEST_P(SearchEquivalence, AllAlgorithmsReturnTheFirstConflictFreePathOnRandomEnc
       EXPECT_EQ(got[i].stats.search_depth, want.depth) << where << " " << name;
     }
     // PC checks: brute == slva (full checks), cslva == best-first (each
-    // prefix once), and the latter never more.
-    EXPECT_EQ(brute.stats.pc_checks, want.full_checks) << where;
-    EXPECT_EQ(slva.stats.pc_checks, want.full_checks) << where;
-    EXPECT_EQ(cslva.stats.pc_checks, want.distinct_checks) << where;
-    EXPECT_EQ(best.stats.pc_checks, want.distinct_checks) << where;
+    // prefix once), and the latter never more. The step screen (exact PC)
+    // answers some of them without the estimator.
+    const auto checks = [](const SearchResult& r) {
+      return r.stats.pc_checks + r.stats.pc_checks_screened;
+    };
+    EXPECT_EQ(checks(brute), want.full_checks) << where;
+    EXPECT_EQ(checks(slva), want.full_checks) << where;
+    EXPECT_EQ(checks(cslva), want.distinct_checks) << where;
+    EXPECT_EQ(checks(best), want.distinct_checks) << where;
+    EXPECT_EQ(cslva.stats.pc_checks, best.stats.pc_checks) << where;
     EXPECT_LE(cslva.stats.pc_checks, slva.stats.pc_checks) << where;
     EXPECT_EQ(cslva.stats.paths_rejected_without_pc, want.rejected_without_pc) << where;
     EXPECT_EQ(slva.stats.paths_rejected_without_pc, 0u) << where;
