@@ -63,8 +63,9 @@ struct ScalingOptions {
   std::string horizons = "10,20,40";
   std::string modes = "5,3d";     // 5: the paper's horizontal modes; 3d: COMBINED_3D
   std::string methods = "mc,exact";
-  // spread: the table; far: the screen's check; cold: cold against warm draws.
-  std::string families = "spread,far,cold";
+  // spread: the table; far: the screen's check; cold: cold against warm draws;
+  // worst: the search's worst case (no safe maneuver, late conflicts).
+  std::string families = "spread,far,cold,worst";
   double intruder_noise = 1.0;    // m/s^2, every intruder's horizontal process noise
   int repeats = 5;                // interleaved rounds
   int min_repeats = 3;            // runs of a cell however slow

@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   scaling_cmd->add_option("--modes", scaling.modes, "mode sets: 5 (paper), 3d (COMBINED_3D)");
   scaling_cmd->add_option("--methods", scaling.methods, "PC methods: mc, exact");
   scaling_cmd->add_option("--families", scaling.families,
-                          "parts to run: spread (the table), far (out of reach), cold (draws)");
+                          "parts to run: spread (the table), far (out of reach), cold (draws), worst (no safe maneuver)");
   scaling_cmd->add_option("--intruder-noise", scaling.intruder_noise,
                           "intruders' horizontal process noise, m/s^2");
   scaling_cmd->add_option("--repeats", scaling.repeats, "interleaved rounds")

@@ -2,9 +2,11 @@
 // intruders B (two relevant, the rest spread at 10-80 km), horizon N and the
 // ownship's mode set (the paper's 5 horizontal modes, the 15 COMBINED_3D ones),
 // for Monte Carlo and the exact PC; then two checks of the relevance screen
-// (B = 2 against 2 + 62 and 2 + 254 intruders out of reach, same answer) and
-// cold against warm Monte Carlo draws. Medians of runs interleaved across all
-// cells, so machine noise hits all alike.
+// (B = 2 against 2 + 62 and 2 + 254 intruders out of reach, same answer),
+// cold against warm Monte Carlo draws, and the search's worst case (no safe
+// maneuver, every plan safe until late: the head-on of unavoidable.json moved
+// away step by step), also under a short deadline. Medians of runs
+// interleaved across all cells, so machine noise hits all alike.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -63,7 +65,9 @@ v1::Intruder SpreadIntruder(const v1::Intruder& model, int k, double min_km, dou
 }
 
 struct Cell {
-  std::string family;  // "spread", "far", "cold", "warm"
+  std::string family;  // "spread", "far", "cold", "warm", "worst"
+  double distance_km = 0;  // worst: the head-on intruder's start
+  double timeout_s = 0;    // > 0: this cell's deadline instead of the bench's
   int horizon = 10;
   std::string modes;   // "5" or "3d"
   PcMethod method = PcMethod::kMonteCarlo;
@@ -95,7 +99,8 @@ int RunScaling(const ScalingOptions& options) {
   const std::string dir = options.scenario_dir;
   auto base = api::LoadResolveRequestFile(dir + "/paper/h2-2.json");
   auto combined = api::LoadResolveRequestFile(dir + "/combined-3d.json");
-  for (const auto* loaded : {&base, &combined})
+  auto unavoidable = api::LoadResolveRequestFile(dir + "/paper/unavoidable.json");
+  for (const auto* loaded : {&base, &combined, &unavoidable})
     if (!loaded->ok()) {
       std::fprintf(stderr, "cdr-bench: %s\n", std::string(loaded->status().message()).c_str());
       return 2;
@@ -142,6 +147,29 @@ int RunScaling(const ScalingOptions& options) {
     }
     cells.push_back(std::move(c));
   };
+  // The worst case: unavoidable.json's head-on intruder moved out to
+  // `km`; from 18 km on every prefix is safe for 6 and more steps.
+  const auto add_worst = [&](double km, PcMethod method, double timeout_s) {
+    Cell c;
+    c.family = "worst";
+    c.method = method;
+    c.intruders = 1;
+    c.distance_km = km;
+    c.timeout_s = timeout_s;
+    v1::ResolveRequest r = *unavoidable;
+    r.mutable_encounter()->mutable_intruders(0)->mutable_state()->mutable_mean()->set_x_m(km * 1e3);
+    auto encounter = api::EncounterFromProto(r.encounter(), engine.caps);
+    auto o = api::OptionsFromProto(r.options(), engine);
+    if (!encounter.ok() || !o.ok()) {
+      c.error = std::string(!encounter.ok() ? encounter.status().message() : o.status().message());
+    } else {
+      c.encounter = *std::move(encounter);
+      c.horizon = c.encounter.horizon_steps;
+      c.options = *std::move(o);
+      c.options.pc_method = method;
+    }
+    cells.push_back(std::move(c));
+  };
   const std::vector<std::string> families = ParseWords(options.families);
   const auto wanted = [&](const char* f) {
     return std::find(families.begin(), families.end(), f) != families.end();
@@ -165,6 +193,14 @@ int RunScaling(const ScalingOptions& options) {
     for (bool cold : {true, false})
       add(cold ? "cold" : "warm", 10, "5", PcMethod::kMonteCarlo, b, 10, 80, cold);
 
+  if (wanted("worst")) {
+    for (const std::string& method : ParseWords(options.methods)) {
+      const PcMethod m = method == "exact" ? PcMethod::kExact : PcMethod::kMonteCarlo;
+      for (double km : {12.0, 16.0, 20.0, 22.0, 24.0, 25.0, 26.0}) add_worst(km, m, 0.0);
+      add_worst(26.0, m, 1.0);  // cut short by a 1 s deadline
+    }
+  }
+
   uint64_t seed = 1'000'000;
   for (int round = 0; round < options.repeats; ++round) {
     for (Cell& c : cells) {
@@ -172,7 +208,8 @@ int RunScaling(const ScalingOptions& options) {
       if (round >= options.min_repeats && c.spent_s > options.max_seconds_per_cell) continue;
       ResolverOptions o = c.options;
       if (c.new_seed_each_run) o.seed = ++seed;
-      o.limits.deadline = absl::Now() + absl::Seconds(options.timeout_s);
+      o.limits.deadline =
+          absl::Now() + absl::Seconds(c.timeout_s > 0 ? c.timeout_s : options.timeout_s);
       const double start = NowSeconds();
       auto r = Resolve(c.encounter, o);
       c.spent_s += NowSeconds() - start;
@@ -204,43 +241,55 @@ int RunScaling(const ScalingOptions& options) {
         std::printf("\"error\": \"%s\"}", error.c_str());
         continue;
       }
+      if (c.family == "worst")
+        std::printf("\"distance_km\": %g, \"timeout_s\": %g, \"max_pc\": %g, ", c.distance_km,
+                    c.timeout_s > 0 ? c.timeout_s : options.timeout_s, r.maneuver.pc.max_pc);
       std::printf("\"screened\": %d, \"termination\": \"%s\", \"stop_reason\": \"%s\", "
-                  "\"cost\": %g, \"path\": \"%s\", \"pc_checks\": %lu, \"nodes\": %lu, "
+                  "\"cost\": %g, \"path\": \"%s\", \"pc_checks\": %lu, "
+                  "\"pc_checks_screened\": %lu, \"nodes\": %lu, "
                   "\"runs\": %zu, \"median_prediction_ms\": %.4f, \"median_search_ms\": %.4f, "
                   "\"median_total_ms\": %.4f}",
                   r.intruders_screened, TerminationName(r.termination),
                   StopReasonName(r.stop_reason), r.maneuver.cost,
                   PathString(r.maneuver.modes).c_str(),
                   static_cast<unsigned long>(r.stats.pc_checks),
+                  static_cast<unsigned long>(r.stats.pc_checks_screened),
                   static_cast<unsigned long>(r.stats.nodes), c.total_s.size(), Ms(c.prediction_s),
                   Ms(c.search_s), Ms(c.total_s));
     }
     std::printf("\n]}\n");
   } else {
-    std::printf("| N | modes | PC method | B | screened | relevant | termination | cost | "
-                "PC checks | runs | prediction ms | search ms | total ms |\n");
-    std::printf("|---:|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|\n");
+    const auto has = [&](const char* family) {
+      return std::any_of(cells.begin(), cells.end(),
+                         [&](const Cell& c) { return c.family == family; });
+    };
+    if (has("spread"))
+      std::printf("| N | modes | PC method | B | screened | relevant | termination | cost | "
+                  "PC checks | screened checks | runs | prediction ms | search ms | total ms |\n"
+                  "|---:|---|---|---:|---:|---:|---|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const Cell& c : cells) {
       if (c.family != "spread") continue;
       const Resolution& r = c.first;
       std::printf("| %d | %s | %s | %d | ", c.horizon, c.modes == "3d" ? "3-D (15)" : "5",
                   MethodName(c.method), c.intruders);
       if (!c.error.empty() || !c.ran) {
-        std::printf("– | – | %s | | | | | | |\n", c.error.empty() ? "not run" : c.error.c_str());
+        std::printf("– | – | %s | | | | | | | |\n", c.error.empty() ? "not run" : c.error.c_str());
         continue;
       }
       const char* stop = r.termination == Termination::kLimitReached
                              ? (r.stop_reason == StopReason::kDeadline ? " (deadline)" : " (limit)")
                              : "";
-      std::printf("%d | %d | %s%s | %g | %lu | %zu | %.1f | %.1f | %.1f |\n", r.intruders_screened,
-                  c.intruders - r.intruders_screened, TerminationName(r.termination), stop,
-                  r.maneuver.cost, static_cast<unsigned long>(r.stats.pc_checks),
-                  c.total_s.size(), Ms(c.prediction_s), Ms(c.search_s), Ms(c.total_s));
+      std::printf("%d | %d | %s%s | %g | %lu | %lu | %zu | %.1f | %.1f | %.1f |\n",
+                  r.intruders_screened, c.intruders - r.intruders_screened,
+                  TerminationName(r.termination), stop, r.maneuver.cost,
+                  static_cast<unsigned long>(r.stats.pc_checks),
+                  static_cast<unsigned long>(r.stats.pc_checks_screened), c.total_s.size(),
+                  Ms(c.prediction_s), Ms(c.search_s), Ms(c.total_s));
     }
-    std::printf("\nOut of reach (N = 10, 5 modes; the intruders beyond the two relevant ones "
-                "at 60-80 km):\n\n");
-    std::printf("| PC method | B | screened | termination | path | PC checks | total ms | "
-                "vs B = 2 | same answer |\n|---|---:|---:|---|---|---:|---:|---:|---|\n");
+    if (has("far"))
+      std::printf("\nOut of reach (N = 10, 5 modes; the intruders beyond the two relevant ones "
+                  "at 60-80 km):\n\n| PC method | B | screened | termination | path | PC checks "
+                  "| total ms | vs B = 2 | same answer |\n|---|---:|---:|---|---|---:|---:|---:|---|\n");
     for (const Cell& c : cells) {
       if (c.family != "far" || !c.ran) continue;
       const Cell* two = nullptr;
@@ -255,10 +304,11 @@ int RunScaling(const ScalingOptions& options) {
                   static_cast<unsigned long>(r.stats.pc_checks), Ms(c.total_s),
                   two ? Median(c.total_s) / Median(two->total_s) : 0.0, same ? "yes" : "NO");
     }
-    std::printf("\nMonte Carlo draws cold (a new seed every request) and warm (the same "
-                "seed; draws cached), N = 10, spread intruders:\n\n");
-    std::printf("| B | relevant | cold: prediction ms | warm: prediction ms | cold: total ms | "
-                "warm: total ms |\n|---:|---:|---:|---:|---:|---:|\n");
+    if (has("cold"))
+      std::printf("\nMonte Carlo draws cold (a new seed every request) and warm (the same "
+                  "seed; draws cached), N = 10, spread intruders:\n\n| B | relevant | cold: "
+                  "prediction ms | warm: prediction ms | cold: total ms | warm: total ms |\n"
+                  "|---:|---:|---:|---:|---:|---:|\n");
     for (const Cell& c : cells) {
       if (c.family != "cold" || !c.ran) continue;
       for (const Cell& w : cells)
@@ -266,6 +316,23 @@ int RunScaling(const ScalingOptions& options) {
           std::printf("| %d | %d | %.2f | %.2f | %.2f | %.2f |\n", c.intruders,
                       c.intruders - c.first.intruders_screened, Ms(c.prediction_s),
                       Ms(w.prediction_s), Ms(c.total_s), Ms(w.total_s));
+    }
+    if (has("worst"))
+      std::printf("\nThe worst case: unavoidable.json (N = 10, 5 modes, one head-on intruder) "
+                  "with the intruder moved out, so that every plan stays safe longer before it "
+                  "conflicts:\n\n| intruder at km | PC method | deadline s | termination | "
+                  "max PC of the answer | PC checks | screened checks | nodes | search ms | "
+                  "total ms |\n|---:|---|---:|---|---:|---:|---:|---:|---:|---:|\n");
+    for (const Cell& c : cells) {
+      if (c.family != "worst" || !c.ran) continue;
+      const Resolution& r = c.first;
+      std::printf("| %g | %s | %g | %s%s | %.3g | %lu | %lu | %lu | %.1f | %.1f |\n",
+                  c.distance_km, MethodName(c.method),
+                  c.timeout_s > 0 ? c.timeout_s : options.timeout_s, TerminationName(r.termination),
+                  r.stop_reason == StopReason::kDeadline ? " (deadline)" : "", r.maneuver.pc.max_pc,
+                  static_cast<unsigned long>(r.stats.pc_checks),
+                  static_cast<unsigned long>(r.stats.pc_checks_screened),
+                  static_cast<unsigned long>(r.stats.nodes), Ms(c.search_s), Ms(c.total_s));
     }
     std::printf("\nMedians of interleaved runs (at least %d, at most %d; fewer for cells over "
                 "%.0f s); each resolve's search deadline %.0f s. Intruder noise %.1f m/s^2. "

@@ -34,8 +34,10 @@ void Describe(const v1::DetectResponse& r, RequestRecord* rec) {
   rec->conflict = r.current_plan().conflict();
 }
 
-// A search stopped by the call's own deadline or cancellation is the call's
-// failure, not a LIMIT_REACHED answer.
+// A cancelled call, or one whose answer came too late, is the call's failure,
+// not a LIMIT_REACHED answer. (The engine stops a search a margin before the
+// deadline, so a search stopped by the deadline normally answers in time:
+// LIMIT_REACHED with the least-risk plan.)
 absl::Status StopStatus(const v1::ResolveResponse& r, absl::Time deadline) {
   if (r.termination() != v1::TERMINATION_LIMIT_REACHED) return absl::OkStatus();
   const bool late = absl::Now() >= deadline;

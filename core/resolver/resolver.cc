@@ -39,14 +39,16 @@ absl::StatusOr<PlanEvaluation> EvaluateWithAlerts(const PreparedEncounter& prepa
 // A stopped search still owes an answer: the least-risk candidate and the
 // maneuver's PC table, and the response still has to reach the caller. Against
 // a deadline the search therefore stops a margin early — ten full tables (the
-// current plan's table, `table`, measures one) and 50 ms, at most a quarter of
-// the time left — and the candidate's evaluation stops with half the margin
-// left, for the maneuver's table and the response.
+// current plan's table, `table`, measures one), 100 ms and a twentieth of the
+// time left (a loaded machine's scheduling), at most a quarter of it — and the
+// candidate's evaluation stops with half the margin left, for the maneuver's
+// table and the response.
 SearchLimits AnswerInTime(const SearchLimits& limits, absl::Duration table) {
   SearchLimits out = limits;
   if (limits.deadline == absl::InfiniteFuture()) return out;
   const absl::Duration left = std::max(absl::ZeroDuration(), limits.deadline - absl::Now());
-  const absl::Duration margin = std::min(left / 4, 10 * table + absl::Milliseconds(50));
+  const absl::Duration margin =
+      std::min(left / 4, 10 * table + absl::Milliseconds(100) + left / 20);
   out.deadline = limits.deadline - margin;
   out.answer_deadline = std::min(limits.answer_deadline, limits.deadline - margin / 2);
   return out;

@@ -78,8 +78,8 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
 // `options.pc_threshold` for every intruder and step (paper eqs. 15-16).
 // Same encounter and options => identical Resolution (timing aside).
 // With a deadline (options.limits.deadline) the answer is due by then: the
-// search stops a margin early (ten PC tables and 50 ms, at most a quarter of
-// the time left) to leave time for the least-risk candidate, the maneuver's
+// search stops a margin early (ten PC tables, 100 ms and a twentieth of the
+// time left, at most a quarter of it) to leave time for the least-risk candidate, the maneuver's
 // evidence and the response, so a search cut short still answers
 // LIMIT_REACHED with the best plan it found, in time.
 // Errors: kInvalidArgument for a malformed encounter. "No conflict", "no

@@ -104,18 +104,25 @@ TEST(ServerRest, ProbesAndErrors) {
   EXPECT_THAT(res->body, HasSubstr("timeout"));
 }
 
+// The timeout stops the search (LIMIT_REACHED by the deadline, with the
+// least-risk plan, in time); a timeout too short for any answer is a 504.
 TEST(ServerRest, TimeoutParameterAndHeaderBecomeTheDeadline) {
   ServerProcess server({"--workers=1"});
   ASSERT_TRUE(server.started()) << server.Log();
   auto http = server.Http();
-  const std::string hard = api::MessageToJson(VeryHardRequest(), false);
-  auto res = http->Post("/v1/resolve?timeout=100ms", hard, "application/json");
+  v1::ResolveRequest request = VeryHardRequest();
+  request.mutable_encounter()->set_horizon_steps(12);  // ~15 s of search
+  request.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // prepared in ms
+  const std::string hard = api::MessageToJson(request, false);
+  auto res = http->Post("/v1/resolve?timeout=4s", hard, "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 200) << res->body;
+  EXPECT_THAT(res->body, HasSubstr("TERMINATION_LIMIT_REACHED"));
+  EXPECT_THAT(res->body, HasSubstr("STOP_REASON_DEADLINE"));
+  res = http->Post("/v1/resolve", {{"Timeout", "0.001"}}, hard, "application/json");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 504) << res->body;
   EXPECT_THAT(res->body, HasSubstr("DEADLINE_EXCEEDED"));
-  res = http->Post("/v1/resolve", {{"Timeout", "0.1"}}, hard, "application/json");
-  ASSERT_TRUE(res);
-  EXPECT_EQ(res->status, 504) << res->body;
   // The worker is free at once: a cheap call is answered promptly.
   const auto t0 = std::chrono::steady_clock::now();
   res = http->Post("/v1/detect?timeout=5", ReadFile(ScenarioPath("h1-1")), "application/json");
