@@ -59,14 +59,25 @@ class CounterRng {
       has_spare_ = false;
       return spare_;
     }
-    // u1 in (0, 1] so log(u1) is finite.
-    const double u1 = static_cast<double>((NextBits() >> 11) + 1) * 0x1.0p-53;
-    const double u2 = Uniform();
+    double u1, u2, first;
+    PairUniforms(&u1, &u2);
+    BoxMuller(u1, u2, &first, &spare_);
+    has_spare_ = true;
+    return first;
+  }
+
+  // The two uniforms of a new Box-Muller pair (what Normal() draws when it
+  // has no spare): u1 in (0, 1], so log(u1) is finite, and u2 in [0, 1).
+  void PairUniforms(double* u1, double* u2) {
+    *u1 = static_cast<double>((NextBits() >> 11) + 1) * 0x1.0p-53;
+    *u2 = Uniform();
+  }
+  // The pair Normal() returns for those uniforms: `first`, then `second`.
+  static void BoxMuller(double u1, double u2, double* first, double* second) {
     const double radius = std::sqrt(-2.0 * std::log(u1));
     const double angle = 2.0 * std::numbers::pi * u2;
-    spare_ = radius * std::sin(angle);
-    has_spare_ = true;
-    return radius * std::cos(angle);
+    *second = radius * std::sin(angle);
+    *first = radius * std::cos(angle);
   }
 
  private:

@@ -3,11 +3,18 @@
 #include <list>
 #include <mutex>
 #include <tuple>
+#include <vector>
 
+#include "core/random/box_muller.h"
 #include "core/random/counter_rng.h"
 
 namespace cdr {
 
+// The draws CounterRng::Normal would give, in two passes: the integer part
+// (keys, bits, uniforms) key by key, then every Box-Muller pair at once
+// (box_muller.h: the same floats, transformed in bulk). Per key the normals
+// are the pairs' values in Normal()'s order: (first, second) of each pair, the
+// second of the last pair unused when the count is odd.
 std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
                                                     int samples, int steps) {
   auto d = std::make_unique<StandardDraws>();
@@ -19,19 +26,48 @@ std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
   d->step_uniform.resize(per_step);
   for (auto& v : d->step_normal) v.resize(per_step);
   for (auto& v : d->ownship_normal) v.resize(per_step);
+
+  // Pairs: 3 per initial key (5 normals), 2 per step key and 2 per ownship
+  // key (3 normals each).
+  const std::size_t initial_pairs = 3 * static_cast<std::size_t>(samples);
+  const std::size_t pairs = initial_pairs + 4 * per_step;
+  thread_local std::vector<double> u1, u2;
+  thread_local std::vector<float> first, second;
+  for (auto* v : {&u1, &u2}) v->resize(pairs);
+  for (auto* v : {&first, &second}) v->resize(pairs);
+  std::size_t p = 0;
   for (int r = 0; r < samples; ++r) {
     CounterRng rng(seed, RandomStream::kIntruderInitial, intruder, 0, r);
     d->initial_uniform[r] = rng.UniformFloat();
-    for (auto& v : d->initial_normal) v[r] = static_cast<float>(rng.Normal());
+    for (int k = 0; k < 3; ++k, ++p) rng.PairUniforms(&u1[p], &u2[p]);
   }
   for (int n = 1; n <= steps; ++n) {
     for (int r = 0; r < samples; ++r) {
-      const std::size_t i = d->Index(n, r);
       CounterRng step(seed, RandomStream::kIntruderStep, intruder, n, r);
-      d->step_uniform[i] = step.UniformFloat();
-      for (auto& v : d->step_normal) v[i] = static_cast<float>(step.Normal());
+      d->step_uniform[d->Index(n, r)] = step.UniformFloat();
+      for (int k = 0; k < 2; ++k, ++p) step.PairUniforms(&u1[p], &u2[p]);
       CounterRng own(seed, RandomStream::kOwnship, intruder, n, r);
-      for (auto& v : d->ownship_normal) v[i] = static_cast<float>(own.Normal());
+      for (int k = 0; k < 2; ++k, ++p) own.PairUniforms(&u1[p], &u2[p]);
+    }
+  }
+  BoxMullerFloats(u1.data(), u2.data(), pairs, first.data(), second.data());
+  p = 0;
+  for (int r = 0; r < samples; ++r, p += 3) {
+    d->initial_normal[0][r] = first[p];
+    d->initial_normal[1][r] = second[p];
+    d->initial_normal[2][r] = first[p + 1];
+    d->initial_normal[3][r] = second[p + 1];
+    d->initial_normal[4][r] = first[p + 2];
+  }
+  for (int n = 1; n <= steps; ++n) {
+    for (int r = 0; r < samples; ++r, p += 4) {
+      const std::size_t i = d->Index(n, r);
+      d->step_normal[0][i] = first[p];
+      d->step_normal[1][i] = second[p];
+      d->step_normal[2][i] = first[p + 1];
+      d->ownship_normal[0][i] = first[p + 2];
+      d->ownship_normal[1][i] = second[p + 2];
+      d->ownship_normal[2][i] = first[p + 3];
     }
   }
   return d;

@@ -4,10 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "core/random/box_muller.h"
 #include "core/random/counter_rng.h"
 
 namespace cdr {
@@ -122,6 +125,59 @@ TEST(StandardDraws, UniformsStayBelowOneAfterRoundingToFloat) {
     top = std::max(top, u);
   }
   EXPECT_GT(top, 0.9999f);
+}
+
+// The draws are CounterRng's normals, key by key in Normal()'s order, bit for
+// bit — whichever way the pairs are transformed (box_muller.h).
+TEST(StandardDraws, AreCounterRngNormalsBitForBit) {
+  for (uint64_t seed = 0; seed < 48; ++seed) {
+    const int intruder = static_cast<int>(seed % 3), samples = 1000, steps = 10;
+    const auto d = ComputeStandardDraws(seed, intruder, samples, steps);
+    for (int r = 0; r < samples; ++r) {
+      CounterRng rng(seed, RandomStream::kIntruderInitial, intruder, 0, r);
+      ASSERT_EQ(d->initial_uniform[r], rng.UniformFloat());
+      for (int k = 0; k < 5; ++k)
+        ASSERT_EQ(d->initial_normal[k][r], static_cast<float>(rng.Normal())) << seed << "," << r;
+    }
+    for (int n = 1; n <= steps; ++n)
+      for (int r = 0; r < samples; ++r) {
+        const size_t i = d->Index(n, r);
+        CounterRng step(seed, RandomStream::kIntruderStep, intruder, n, r);
+        ASSERT_EQ(d->step_uniform[i], step.UniformFloat());
+        for (int k = 0; k < 3; ++k)
+          ASSERT_EQ(d->step_normal[k][i], static_cast<float>(step.Normal())) << seed << "," << n;
+        CounterRng own(seed, RandomStream::kOwnship, intruder, n, r);
+        for (int k = 0; k < 3; ++k)
+          ASSERT_EQ(d->ownship_normal[k][i], static_cast<float>(own.Normal())) << seed << "," << n;
+      }
+  }
+}
+
+// Bulk pairs equal the scalar transform at the edges too: radius 0 (u1 = 1),
+// the smallest u1, and angles at the zeros of sin and cos.
+TEST(BoxMuller, BulkFloatsEqualTheScalarTransform) {
+  std::vector<double> u1, u2;
+  for (double a : {1.0, 0x1.0p-53, 0.5, 1.0 - 0x1.0p-53})
+    for (double b : {0.0, 0.25, 0.5, 0.75, 1.0 - 0x1.0p-53, 0x1.0p-53, 0.125}) {
+      u1.push_back(a);
+      u2.push_back(b);
+    }
+  for (int r = 0; r < 400000; ++r) {
+    CounterRng rng(9, RandomStream::kOwnship, 1, 2, r);
+    double a, b;
+    rng.PairUniforms(&a, &b);
+    u1.push_back(a);
+    u2.push_back(b);
+  }
+  std::vector<float> first(u1.size()), second(u1.size());
+  BoxMullerFloats(u1.data(), u2.data(), u1.size(), first.data(), second.data());
+  for (size_t i = 0; i < u1.size(); ++i) {
+    double a, b;
+    CounterRng::BoxMuller(u1[i], u2[i], &a, &b);
+    ASSERT_EQ(first[i], static_cast<float>(a)) << i;
+    ASSERT_EQ(second[i], static_cast<float>(b)) << i;
+  }
+  std::printf("BoxMuller: %s transform\n", BoxMullerVectorised() ? "AVX2 (libmvec)" : "scalar");
 }
 
 TEST(StandardDraws, IntrudersAndSeedsGetIndependentDraws) {
