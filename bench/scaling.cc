@@ -176,11 +176,15 @@ int RunScaling(const ScalingOptions& options) {
   };
   if (wanted("spread"))
   for (int n : ParseInts(options.horizons))
-    for (const std::string& m : ParseWords(options.modes))
+    for (const std::string& m : ParseWords(options.modes)) {
+      // The search's 128-bit path order key holds 4 bits a step for 15 modes:
+      // the 3-D set is refused beyond 32 steps, nothing to time.
+      if (m == "3d" && 4 * n > 128) continue;
       for (const std::string& method : ParseWords(options.methods))
         for (int b : ParseInts(options.intruders))
           add("spread", n, m, method == "exact" ? PcMethod::kExact : PcMethod::kMonteCarlo, b, 10,
               80, false);
+    }
   // The screen's check: 2 relevant alone, and with 62 or 254 out of reach.
   if (wanted("far"))
     for (const std::string& method : ParseWords(options.methods))
@@ -196,8 +200,12 @@ int RunScaling(const ScalingOptions& options) {
   if (wanted("worst")) {
     for (const std::string& method : ParseWords(options.methods)) {
       const PcMethod m = method == "exact" ? PcMethod::kExact : PcMethod::kMonteCarlo;
-      for (double km : {12.0, 16.0, 20.0, 22.0, 24.0, 25.0, 26.0}) add_worst(km, m, 0.0);
-      add_worst(26.0, m, 1.0);  // cut short by a 1 s deadline
+      // Beyond 25.5 km the exact PC finds a safe plan (true PC 9.7e-4 < delta)
+      // where Monte Carlo still sees a hit.
+      for (double km : {12.0, 16.0, 20.0, 22.0, 24.0, 25.0, 25.5, 26.0}) add_worst(km, m, 0.0);
+      // The longest no-safe-maneuver case of each method, cut short by a
+      // 0.5 s deadline.
+      add_worst(m == PcMethod::kExact ? 25.5 : 26.0, m, 0.5);
     }
   }
 

@@ -62,7 +62,10 @@ inline constexpr double kMaxTransitionCost = 1e9;
 
 // Caps on request size; a value over a cap is an error naming field and cap.
 struct EncounterCaps {
-  int max_intruders = 64;
+  // A ground station sends every aircraft in range: intruders out of reach
+  // cost almost nothing (core/screening), so the cap is about message size
+  // and the relevant ones, whose cost the deadline bounds.
+  int max_intruders = 256;
   int max_horizon_steps = 40;
   int max_modes = 31;
   int max_filter_components = 64;     // per intruder

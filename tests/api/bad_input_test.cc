@@ -171,10 +171,10 @@ TEST(ApiBadInput, SamplesOverTheCapAreRejected) {
 
 TEST(ApiBadInput, IntruderCountOverTheCapIsRejected) {
   auto r = SmallHeadOnRequest();
-  for (int b = 1; b <= 64; ++b)
+  for (int b = 1; b <= 256; ++b)
     *r.mutable_encounter()->add_intruders() = r.encounter().intruders(0);
-  ASSERT_EQ(r.encounter().intruders_size(), 65);
-  ExpectRejected(r, "encounter.intruders", "cap of 64");
+  ASSERT_EQ(r.encounter().intruders_size(), 257);
+  ExpectRejected(r, "encounter.intruders", "cap of 256");
 }
 
 TEST(ApiBadInput, UnreachableEndModeIsRejected) {

@@ -145,12 +145,12 @@ inline std::vector<BadInput> BadInputCatalogue() {
        "encounter.horizon_steps", "cap"},
       {"cap: samples 100001 over 100000", [](auto& r) { r.mutable_options()->set_samples(100'001); },
        "options.samples", "cap"},
-      {"cap: 65 intruders over 64",
+      {"cap: 257 intruders over 256",
        [](auto& r) {
-         for (int b = 1; b <= 64; ++b)
+         for (int b = 1; b <= 256; ++b)
            *r.mutable_encounter()->add_intruders() = r.encounter().intruders(0);
        },
-       "encounter.intruders", "cap of 64"},
+       "encounter.intruders", "cap of 256"},
       {"cap: 32 ownship modes over 31",
        [](auto& r) {
          for (int m = 0; m < 32; ++m) Own(r)->add_modes();

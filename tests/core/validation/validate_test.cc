@@ -141,11 +141,11 @@ std::vector<BadCase> BadCases() {
        },
        "encounter.horizon_steps", "cap of 40"},
       {"horizon 0", [](Encounter& e) { e.horizon_steps = 0; }, "encounter.horizon_steps", "at least 1"},
-      {"65 intruders",
+      {"257 intruders",
        [](Encounter& e) {
-         while (e.intruders.size() < 65) e.intruders.push_back(e.intruders[0]);
+         while (e.intruders.size() < 257) e.intruders.push_back(e.intruders[0]);
        },
-       "encounter.intruders", "cap of 64"},
+       "encounter.intruders", "cap of 256"},
       {"32 ownship modes",
        [](Encounter& e) {
          e.ownship.modes.assign(32, FlightMode{"CV", 0, 0});
