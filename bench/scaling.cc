@@ -79,7 +79,7 @@ struct Cell {
   bool ran = false;
   std::string error;
   Resolution first;
-  std::vector<double> total_s, prediction_s, search_s;
+  std::vector<double> total_s, prediction_s, detection_s, search_s;
   double spent_s = 0;
 };
 
@@ -230,6 +230,7 @@ int RunScaling(const ScalingOptions& options) {
       c.total_s.push_back(r->timing.total_s);
       c.prediction_s.push_back(r->timing.prediction_s);
       c.search_s.push_back(r->timing.search_s);
+      c.detection_s.push_back(r->timing.detection_s);
     }
   }
 
@@ -255,7 +256,8 @@ int RunScaling(const ScalingOptions& options) {
       std::printf("\"screened\": %d, \"termination\": \"%s\", \"stop_reason\": \"%s\", "
                   "\"cost\": %g, \"path\": \"%s\", \"pc_checks\": %lu, "
                   "\"pc_checks_screened\": %lu, \"nodes\": %lu, "
-                  "\"runs\": %zu, \"median_prediction_ms\": %.4f, \"median_search_ms\": %.4f, "
+                  "\"runs\": %zu, \"median_prediction_ms\": %.4f, \"median_detection_ms\": %.4f, "
+                  "\"median_search_ms\": %.4f, "
                   "\"median_total_ms\": %.4f}",
                   r.intruders_screened, TerminationName(r.termination),
                   StopReasonName(r.stop_reason), r.maneuver.cost,
@@ -263,7 +265,7 @@ int RunScaling(const ScalingOptions& options) {
                   static_cast<unsigned long>(r.stats.pc_checks),
                   static_cast<unsigned long>(r.stats.pc_checks_screened),
                   static_cast<unsigned long>(r.stats.nodes), c.total_s.size(), Ms(c.prediction_s),
-                  Ms(c.search_s), Ms(c.total_s));
+                  Ms(c.detection_s), Ms(c.search_s), Ms(c.total_s));
     }
     std::printf("\n]}\n");
   } else {
@@ -281,7 +283,8 @@ int RunScaling(const ScalingOptions& options) {
       std::printf("| %d | %s | %s | %d | ", c.horizon, c.modes == "3d" ? "3-D (15)" : "5",
                   MethodName(c.method), c.intruders);
       if (!c.error.empty() || !c.ran) {
-        std::printf("– | – | %s | | | | | | | |\n", c.error.empty() ? "not run" : c.error.c_str());
+        std::printf("– | – | %s | | | | | | | |\n",
+                    c.error.empty() ? "not run" : c.error.c_str());
         continue;
       }
       const char* stop = r.termination == Termination::kLimitReached
@@ -297,7 +300,8 @@ int RunScaling(const ScalingOptions& options) {
     if (has("far"))
       std::printf("\nOut of reach (N = 10, 5 modes; the intruders beyond the two relevant ones "
                   "at 60-80 km):\n\n| PC method | B | screened | termination | path | PC checks "
-                  "| total ms | vs B = 2 | same answer |\n|---|---:|---:|---|---|---:|---:|---:|---|\n");
+                  "| total ms | vs B = 2 | same answer |\n"
+                  "|---|---:|---:|---|---|---:|---:|---:|---|\n");
     for (const Cell& c : cells) {
       if (c.family != "far" || !c.ran) continue;
       const Cell* two = nullptr;

@@ -126,7 +126,8 @@ SearchProblem PreparedEncounter::problem() const {
                        step_screen_.get()};
 }
 
-absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int>& modes) const {
+absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int>& modes,
+                                                           absl::Time full_values_until) const {
   const PcEstimator& pc = *all_pc_;
   if (static_cast<int>(modes.size()) != pc.num_steps())
     return absl::InvalidArgumentError(absl::StrCat("plan: ", modes.size(), " modes, want ",
@@ -157,8 +158,11 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
     g = Propagate(g, (*dynamics_)[modes[n - 1]]);
     out.track.push_back(g);
     const OwnshipPosition own = OwnshipPositionOf(g);
+    const bool decision_only = pc_method_ == PcMethod::kExact &&
+                               full_values_until != absl::InfiniteFuture() &&
+                               absl::Now() >= full_values_until;
     for (int b = 0; b < b_count; ++b) {
-      const PcResult r = pc.Evaluate(b, static_cast<int>(n), own);
+      const PcResult r = pc.Evaluate(b, static_cast<int>(n), own, decision_only ? 0.0 : kFullValue);
       t.pc[b][n - 1] = r.pc;
       if (bounds) t.pc_upper_bound[b][n - 1] = pc.UpperBound(r);
       if (!t.pc_error_bound.empty()) {

@@ -140,8 +140,13 @@ class PreparedEncounter {
 
   // Full PC table and track for a plan of N modes (eq. 14 with every check
   // made). The checks here are evidence, not counted as search PC checks.
+  // With the exact PC, entries computed after `full_values_until` are brackets
+  // refined only to the decision (pc the bracket's lower bound, pc_upper_bound
+  // and pc_error_bound still rigorous): an answer due at a deadline keeps its
+  // evidence honest and in time. Monte Carlo counts are always whole.
   // Errors: kInvalidArgument for a plan of the wrong length or a mode out of range.
-  absl::StatusOr<PlanEvaluation> Evaluate(const std::vector<int>& modes) const;
+  absl::StatusOr<PlanEvaluation> Evaluate(
+      const std::vector<int>& modes, absl::Time full_values_until = absl::InfiniteFuture()) const;
 
  private:
   PreparedEncounter() = default;

@@ -24,11 +24,12 @@ Guidance GuidanceTo(const Vector3d& waypoint, const Gaussian& final_state) {
   return g;
 }
 
-// A plan's evaluation with its alert levels.
-absl::StatusOr<PlanEvaluation> EvaluateWithAlerts(const PreparedEncounter& prepared,
-                                                  const std::vector<int>& modes,
-                                                  const ResolverOptions& options) {
-  CDR_ASSIGN_OR_RETURN(PlanEvaluation plan, prepared.Evaluate(modes));
+// A plan's evaluation with its alert levels; exact PCs past `full_values_until`
+// only to the decision (PreparedEncounter::Evaluate).
+absl::StatusOr<PlanEvaluation> EvaluateWithAlerts(
+    const PreparedEncounter& prepared, const std::vector<int>& modes,
+    const ResolverOptions& options, absl::Time full_values_until = absl::InfiniteFuture()) {
+  CDR_ASSIGN_OR_RETURN(PlanEvaluation plan, prepared.Evaluate(modes, full_values_until));
   // Alert levels read the quantity the conflict test reads: the upper bound
   // where the method has one (exact PC, confidence bound), else the estimate.
   const auto& alert_pc = plan.pc.pc_upper_bound.empty() ? plan.pc.pc : plan.pc.pc_upper_bound;
@@ -41,16 +42,18 @@ absl::StatusOr<PlanEvaluation> EvaluateWithAlerts(const PreparedEncounter& prepa
 // a deadline the search therefore stops a margin early — ten full tables (the
 // current plan's table, `table`, measures one), 100 ms and a twentieth of the
 // time left (a loaded machine's scheduling), at most a quarter of it — and the
-// candidate's evaluation stops with half the margin left, for the maneuver's
-// table and the response.
+// candidate's evaluation stops with half the margin, and at least two tables,
+// left for the maneuver's table and the response; past that point the table's
+// exact PCs are refined only to the decision (still rigorous brackets).
 SearchLimits AnswerInTime(const SearchLimits& limits, absl::Duration table) {
   SearchLimits out = limits;
   if (limits.deadline == absl::InfiniteFuture()) return out;
   const absl::Duration left = std::max(absl::ZeroDuration(), limits.deadline - absl::Now());
   const absl::Duration margin =
       std::min(left / 4, 10 * table + absl::Milliseconds(100) + left / 20);
+  const absl::Duration reserve = std::min(margin, std::max(margin / 2, 2 * table));
   out.deadline = limits.deadline - margin;
-  out.answer_deadline = std::min(limits.answer_deadline, limits.deadline - margin / 2);
+  out.answer_deadline = std::min(limits.answer_deadline, limits.deadline - reserve);
   return out;
 }
 
@@ -66,7 +69,8 @@ absl::Status AddManeuverOptions(const PreparedEncounter& prepared, const Resolve
     o.termination = f.termination;
     o.unsafe_below_cost = FromCost(f.unsafe_below_cost);
     if (f.termination == Termination::kResolved) {
-      CDR_ASSIGN_OR_RETURN(o.plan, EvaluateWithAlerts(prepared, f.path, options));
+      CDR_ASSIGN_OR_RETURN(o.plan, EvaluateWithAlerts(prepared, f.path, options,
+                                                      options.limits.answer_deadline));
     }
     out->maneuver_options.push_back(std::move(o));
   }
@@ -124,7 +128,8 @@ absl::StatusOr<Resolution> Resolve(const PreparedEncounter& prepared,
     out.stop_reason = search.stop_reason;
     out.stats = search.stats;
     out.safe = search.safe;
-    CDR_ASSIGN_OR_RETURN(out.maneuver, EvaluateWithAlerts(prepared, search.path, options));
+    CDR_ASSIGN_OR_RETURN(out.maneuver, EvaluateWithAlerts(prepared, search.path, options,
+                                                          in_time.limits.answer_deadline));
     // No safe plan: the plan in force, when it is a trellis path with a lower
     // max PC, is the less risky one to fly.
     if (!out.safe && std::isfinite(out.current_plan.cost) &&

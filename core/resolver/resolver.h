@@ -79,9 +79,9 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
 // Same encounter and options => identical Resolution (timing aside).
 // With a deadline (options.limits.deadline) the answer is due by then: the
 // search stops a margin early (ten PC tables, 100 ms and a twentieth of the
-// time left, at most a quarter of it) to leave time for the least-risk candidate, the maneuver's
-// evidence and the response, so a search cut short still answers
-// LIMIT_REACHED with the best plan it found, in time.
+// time left, at most a quarter of it) to leave time for the least-risk
+// candidate, the maneuver's evidence and the response, so a search cut short
+// still answers LIMIT_REACHED with the best plan it found, in time.
 // Errors: kInvalidArgument for a malformed encounter. "No conflict", "no
 // safe maneuver" and "limit reached" are outcomes in Resolution::termination,
 // not errors.

@@ -8,7 +8,8 @@ ScreenedPcEstimator::ScreenedPcEstimator(std::shared_ptr<const PcEstimator> rele
                                          std::shared_ptr<const RelevanceScreen> screen)
     : relevant_(std::move(relevant)), screen_(std::move(screen)) {
   index_.assign(screen_->intruders.size(), -1);
-  for (size_t k = 0; k < screen_->relevant.size(); ++k) index_[screen_->relevant[k]] = static_cast<int>(k);
+  for (size_t k = 0; k < screen_->relevant.size(); ++k)
+    index_[screen_->relevant[k]] = static_cast<int>(k);
 }
 
 PcResult ScreenedPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,

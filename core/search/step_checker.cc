@@ -116,19 +116,22 @@ std::vector<int> StepChecker::LeastRiskCandidate() const {
   const std::vector<int>* best = nullptr;
   double best_max = 2.0, best_sum = 0.0;
   Cost best_cost = 0;
-  // Past the answer deadline, with one plan evaluated, nothing more starts.
+  // Past the answer deadline nothing more is evaluated: the best plan so far,
+  // or the first listed (the maneuver's own table evaluates it anyway).
   const absl::Time answer_deadline = limits_.answer_deadline;
   const auto late = [&] {
-    return best != nullptr && answer_deadline != absl::InfiniteFuture() &&
-           absl::Now() >= answer_deadline;
+    return answer_deadline != absl::InfiniteFuture() && absl::Now() >= answer_deadline;
   };
   for (const std::vector<int>& path : paths) {
-    if (late()) break;
+    if (late()) {
+      if (best == nullptr) best = &paths.front();
+      break;
+    }
     double max_pc = 0.0, sum_pc = 0.0;
     Gaussian g = *problem_.ownship;
     bool cut = false;
     for (int n = 1; n <= horizon && max_pc <= best_max; ++n) {
-      if (n > 1 && late()) {
+      if (late()) {
         cut = true;
         break;
       }
@@ -140,7 +143,10 @@ std::vector<int> StepChecker::LeastRiskCandidate() const {
         sum_pc += pc;
       }
     }
-    if (cut) break;
+    if (cut) {
+      if (best == nullptr) best = &paths.front();
+      break;
+    }
     if (max_pc > best_max) continue;
     const Cost cost = trellis.PathCost(path);
     if (best == nullptr || max_pc < best_max ||

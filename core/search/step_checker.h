@@ -75,7 +75,7 @@ class StepChecker {
   // max PC over all intruders and steps, then lowest sum of PC, then lowest
   // cost, then the first listed. Empty when no conflict was seen. The full PC
   // evaluations made here are evidence, not counted as PC checks. Past
-  // SearchLimits::answer_deadline no further plan is evaluated: the best so
+  // SearchLimits::answer_deadline nothing more is evaluated: the best plan so
   // far, or the first listed when none was.
   std::vector<int> LeastRiskCandidate() const;
 

@@ -203,8 +203,8 @@ class CountingPc final : public PcEstimator {
 };
 
 // Past SearchLimits::answer_deadline the least-risk candidate is the first
-// plan evaluated (one PC per intruder and step), not the best of every kept
-// conflict and hold plan: a stopped search answers in time.
+// listed, unevaluated, not the best of every kept conflict and hold plan: a
+// stopped search answers in time.
 TEST(SearchLimits, PassedAnswerDeadlineEvaluatesOneCandidate) {
   const LateConflictProblem p;
   for (Algorithm a : kAllAlgorithms) {
@@ -221,7 +221,7 @@ TEST(SearchLimits, PassedAnswerDeadlineEvaluatesOneCandidate) {
       EXPECT_EQ(r->termination, Termination::kLimitReached);
       ExpectUnsafeCandidate(*p.trellis, *r);
       const int one_plan = p.pc->num_intruders() * p.trellis->horizon();
-      if (passed) EXPECT_LE(counting.full_values, one_plan);
+      if (passed) EXPECT_EQ(counting.full_values, 0);
       else EXPECT_GT(counting.full_values, 4 * one_plan);
     }
   }
