@@ -72,6 +72,7 @@ struct ScalingOptions {
   double max_seconds_per_cell = 20.0;
   double timeout_s = 10.0;        // search deadline of each resolve
   bool no_screen = false;         // the relevance screen off (to compare)
+  bool no_step_screen = false;    // only its per-step part off (exact PC)
   bool json = false;
   std::string svg;                // also write the chart here
   std::string svg_subtitle;

@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
                           "time budget per cell beyond --min-repeats runs");
   scaling_cmd->add_option("--timeout", scaling.timeout_s, "search deadline of each resolve, s");
   scaling_cmd->add_flag("--no-screen", scaling.no_screen, "turn the relevance screen off");
+  scaling_cmd->add_flag("--no-step-screen", scaling.no_step_screen,
+                        "turn only the screen inside the search off (EXACT)");
   scaling_cmd->add_flag("--json", scaling.json, "JSON instead of markdown");
   scaling_cmd->add_option("--svg", scaling.svg, "also write the chart (SVG) here");
   scaling_cmd->add_option("--svg-subtitle", scaling.svg_subtitle, "the chart's subtitle");

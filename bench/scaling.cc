@@ -115,6 +115,7 @@ int RunScaling(const ScalingOptions& options) {
   ResolverOptions engine;  // the engine's defaults with the bench's caps
   engine.caps.max_intruders = 4096;
   engine.screen.enabled = !options.no_screen;
+  engine.screen.per_step = !options.no_step_screen;
 
   std::vector<Cell> cells;
   const auto add = [&](const std::string& family, int horizon, const std::string& modes,
