@@ -64,11 +64,6 @@ absl::Time EngineDeadline(absl::Time start, absl::Time deadline) {
   return deadline - DeadlineMargin(start, deadline);
 }
 
-absl::Time AnswerBy(absl::Time start, absl::Time deadline) {
-  if (deadline == absl::InfiniteFuture()) return deadline;
-  return deadline - DeadlineMargin(start, deadline) / 2;
-}
-
 LogSink StderrLogSink() {
   static std::mutex mu;
   return [](const std::string& line) {
@@ -252,7 +247,6 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
     if (absl::Status s = CheckCaps(request, limits_); !s.ok()) return refuse(s);
     ResolverOptions base = base_;
     base.limits.deadline = EngineDeadline(call->start, call->deadline);
-    base.limits.answer_by = AnswerBy(call->start, call->deadline);
     base.limits.cancelled = call->cancelled.get();
     absl::StatusOr<api::ConvertedRequest> converted = convert(request, base);
     if (!converted.ok()) return refuse(converted.status());

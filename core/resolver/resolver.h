@@ -44,6 +44,7 @@ struct Guidance {
 
 struct DetectionResult {
   PlanEvaluation current_plan;
+  int intruders_screened = 0;  // by the relevance screen (PreparedEncounter::screen)
   Timing timing;
 };
 
@@ -59,6 +60,7 @@ struct Resolution {
   bool safe = false;
   PlanEvaluation current_plan;
   SearchStats stats;
+  int intruders_screened = 0;  // by the relevance screen (PreparedEncounter::screen)
   std::optional<Guidance> guidance;
   Timing timing;
   // Only with ResolverOptions::maneuver_options: one entry per first mode the
@@ -76,6 +78,11 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
 // Finds the cheapest ownship mode sequence whose predicted PC stays below
 // `options.pc_threshold` for every intruder and step (paper eqs. 15-16).
 // Same encounter and options => identical Resolution (timing aside).
+// With a deadline (options.limits.deadline) the answer is due by then: the
+// search stops a margin early (ten PC tables, 100 ms and a twentieth of the
+// time left, at most a quarter of it) to leave time for the least-risk
+// candidate, the maneuver's evidence and the response, so a search cut short
+// still answers LIMIT_REACHED with the best plan it found, in time.
 // Errors: kInvalidArgument for a malformed encounter; kCancelled /
 // kDeadlineExceeded when options.limits stops the preparation (a search they
 // stop ends kLimitReached instead, with the least-risk candidate). "No conflict", "no

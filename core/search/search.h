@@ -25,6 +25,7 @@
 #include "absl/time/time.h"
 #include "core/motion/mode_dynamics.h"
 #include "core/probability/pc_estimator.h"
+#include "core/screening/step_screen.h"
 #include "core/trellis/trellis.h"
 
 namespace cdr {
@@ -55,12 +56,11 @@ struct SearchLimits {
   uint64_t max_memory_bytes = uint64_t{256} << 20;
   // Stop when this time passes (absl::InfiniteFuture() = never).
   absl::Time deadline = absl::InfiniteFuture();
-  // A search that stopped short of an answer compares paths for its
-  // least-risk candidate until this time at most (the first path at least),
-  // then answers the best one compared so far. A caller that needs its answer
-  // by a deadline sets this a little before it, and `deadline` earlier still.
-  // absl::InfiniteFuture() = every path is compared.
-  absl::Time answer_by = absl::InfiniteFuture();
+  // A search without a safe plan still returns the least-risk candidate
+  // (SearchResult::path); its evaluation stops starting new plans at this time
+  // and keeps the best so far (the best-ranked conflicting path when none was
+  // evaluated). The resolver sets it to leave time for the answer's evidence.
+  absl::Time answer_deadline = absl::InfiniteFuture();
   // Stop when this becomes true (may be null).
   const std::atomic<bool>* cancelled = nullptr;
 };
@@ -78,7 +78,10 @@ struct SearchStats {
   uint64_t search_depth = 0;
   uint64_t paths_enumerated = 0;           // complete paths listed (popped, for best-first)
   uint64_t paths_rejected_without_pc = 0;  // cslva: rejected by a known conflict
-  uint64_t pc_checks = 0;
+  uint64_t pc_checks = 0;                  // PC estimator calls
+  // Checks answered by the step screen (SearchProblem::step_screen) without
+  // the estimator: not in pc_checks.
+  uint64_t pc_checks_screened = 0;
   uint64_t nodes = 0;                      // prefix-tree nodes created
 };
 
@@ -100,12 +103,16 @@ struct SearchResult {
 };
 
 // What the search is given: the trellis, the ownship's initial Gaussian and
-// per-mode dynamics (mode i of the trellis = dynamics[i]), and the PC oracle.
+// per-mode dynamics (mode i of the trellis = dynamics[i]), the PC oracle, and
+// optionally a step screen over the same intruders: a check it proves
+// negligible (PC <= its epsilon, below the threshold) is not a conflict and
+// costs no estimator call.
 struct SearchProblem {
   const Trellis* trellis = nullptr;
   const Gaussian* ownship = nullptr;
   const std::vector<ModeDynamics>* ownship_dynamics = nullptr;
   const PcEstimator* pc = nullptr;
+  const StepScreen* step_screen = nullptr;
 };
 
 // Runs one algorithm. Same problem and limits => same result (unless the

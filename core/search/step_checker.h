@@ -24,7 +24,8 @@ class StepChecker {
   StepChecker(const SearchProblem& problem, const SearchLimits& limits);
 
   // Checks step `step` (1..N) for every intruder in order, stopping at the
-  // first conflict; one PC check per intruder evaluated.
+  // first conflict; one PC check per intruder evaluated, unless the problem's
+  // step screen proves the intruder negligible there (a screened check).
   Outcome Check(int step, const OwnshipPosition& own);
   // For searches that keep no least-risk candidates (NoteConflict unused):
   // the estimator may stop counting as soon as a conflict is decided, so
@@ -34,13 +35,18 @@ class StepChecker {
   // Ownship position at a prefix-tree node, computed once per node (its
   // ancestors first). Uses PrefixNode::slot.
   const OwnshipPosition& PositionAt(PrefixSearch& tree, NodeId id);
+  // Frees the cached state of a node that gets no children (a dropped
+  // prefix) when it is the newest cached one, so a search that drops most of
+  // its prefixes keeps only the states of those it expands.
+  void Forget(PrefixSearch& tree, NodeId id);
   // Ownship Gaussian after one more step in `mode`.
   Gaussian Step(const Gaussian& g, int mode) const;
 
   // True when a limit has stopped the search; `reason` says which. `nodes`
   // and `tree_bytes` are the prefix tree's size and MemoryBytes(); the
   // cached states are added to the latter. Checks the cancel flag on every
-  // call, the clock every 16.
+  // call, the clock every 16 calls and after every 16 PC checks (one check
+  // of the exact PC can take milliseconds).
   bool LimitReached(std::size_t nodes, std::size_t tree_bytes = 0);
   // Bytes of the cached ownship states.
   std::size_t CachedStateBytes() const { return states_.size() * sizeof(CachedState); }
@@ -65,9 +71,6 @@ class StepChecker {
     candidates_.insert(candidates_.begin() + i, Candidate{outcome.pc, step, std::move(modes)});
     if (candidates_.size() > kCandidates) candidates_.pop_back();
   }
-  // Polls the cancel flag and SearchLimits::answer_by, not the deadline (the
-  // deadline is what stopped the search): once either says stop, the best
-  // path compared so far is returned (the first path is always compared).
   // The least-risk candidate (docs/design.md#least-risk-candidate) among the kept
   // conflicting paths (best-ranked first) and the hold plans: for each mode m
   // (ascending) and j = 1..N, the cheapest completion of m repeated j times
@@ -75,12 +78,20 @@ class StepChecker {
   // mode) — the escapes that the first-conflict ranking alone misses. Lowest
   // max PC over all intruders and steps, then lowest sum of PC, then lowest
   // cost, then the first listed. Empty when no conflict was seen. The full PC
-  // evaluations made here are evidence, not counted as PC checks.
+  // evaluations made here are evidence, not counted as PC checks. Past
+  // SearchLimits::answer_deadline, or once the cancel flag is set, nothing
+  // more is evaluated: the best plan so far, or the first listed when none
+  // was (the deadline itself is what stopped the search; it is not polled).
   std::vector<int> LeastRiskCandidate() const;
 
   static constexpr std::size_t kCandidates = 8;
 
   uint64_t pc_checks() const { return pc_checks_; }
+  // Writes pc_checks and pc_checks_screened into `stats`.
+  void RecordChecks(SearchStats* stats) const {
+    stats->pc_checks = pc_checks_;
+    stats->pc_checks_screened = pc_checks_screened_;
+  }
   const SearchProblem& problem() const { return problem_; }
 
  private:
@@ -91,8 +102,11 @@ class StepChecker {
   const SearchProblem& problem_;
   const SearchLimits& limits_;
   ChunkedVector<CachedState> states_;  // growth never moves states
+  std::vector<NodeId> chain_;          // PositionAt's scratch
   uint64_t pc_checks_ = 0;
+  uint64_t pc_checks_screened_ = 0;
   uint64_t calls_ = 0;
+  uint64_t checks_at_clock_ = 0;  // pc_checks_ when the clock was last read
   StopReason stop_reason_ = StopReason::kNone;
   bool conflict_only_ = false;
   struct Candidate {

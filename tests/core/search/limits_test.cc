@@ -231,43 +231,52 @@ TEST(SearchLimits, PassedDeadlineStopsEveryAlgorithm) {
   }
 }
 
-// Counts every PC evaluation (the search's checks and the least-risk
-// candidate's comparisons alike).
+// Counts the full-value evaluations (the least-risk candidate's; search
+// checks ask for less).
 class CountingPc final : public PcEstimator {
  public:
-  explicit CountingPc(const PcEstimator* inner) : inner_(inner) {}
-  int num_intruders() const override { return inner_->num_intruders(); }
-  int num_steps() const override { return inner_->num_steps(); }
+  explicit CountingPc(const PcEstimator& inner) : inner_(inner) {}
+  int num_intruders() const override { return inner_.num_intruders(); }
+  int num_steps() const override { return inner_.num_steps(); }
+  using PcEstimator::Evaluate;
   PcResult Evaluate(int intruder, int step, const OwnshipPosition& own,
                     double stop_above_pc) const override {
-    ++evaluations;
-    return inner_->Evaluate(intruder, step, own, stop_above_pc);
+    if (stop_above_pc >= kFullValue) ++full_values;
+    return inner_.Evaluate(intruder, step, own, stop_above_pc);
   }
-  mutable uint64_t evaluations = 0;
+  mutable int full_values = 0;
 
  private:
-  const PcEstimator* inner_;
+  const PcEstimator& inner_;
 };
 
-TEST(SearchLimits, AnswerByEndsTheCandidateComparisonAfterTheFirstPath) {
+// Past SearchLimits::answer_deadline the least-risk candidate is the first
+// listed, unevaluated, not the best of every kept conflict and hold plan: a
+// stopped search answers in time.
+TEST(SearchLimits, PassedAnswerDeadlineEvaluatesOneCandidate) {
   const LateConflictProblem p;
   for (Algorithm a : kAllAlgorithms) {
-    uint64_t compared[2] = {0, 0};
-    for (const bool due : {false, true}) {
-      CountingPc pc(&*p.pc);
+    SCOPED_TRACE(AlgorithmName(a));
+    // 0: no answer deadline; 1: passed; 2: no deadline, the call cancelled
+    // (the search stops at once, the candidate is not compared either).
+    for (int stop : {0, 1, 2}) {
+      CountingPc counting(*p.pc);
+      SearchProblem problem = p.problem();
+      problem.pc = &counting;
       SearchLimits limits;
-      limits.deadline = absl::Now() - absl::Seconds(1);
-      if (due) limits.answer_by = absl::Now() - absl::Seconds(1);
-      auto r = Search({&*p.trellis, &p.own, &p.dyn, &pc}, a, limits);
+      limits.max_pc_checks = 200;
+      if (stop == 1) limits.answer_deadline = absl::Now() - absl::Seconds(1);
+      const std::atomic<bool> cancelled{stop == 2};
+      limits.cancelled = &cancelled;
+      auto r = Search(problem, a, limits);
       ASSERT_THAT(r, IsOk());
-      EXPECT_EQ(r->termination, Termination::kLimitReached) << AlgorithmName(a);
-      EXPECT_EQ(r->stop_reason, StopReason::kDeadline) << AlgorithmName(a);
+      EXPECT_EQ(r->termination, Termination::kLimitReached);
+      EXPECT_EQ(r->stop_reason, stop == 2 ? StopReason::kCancelled : StopReason::kPcChecks);
       ExpectUnsafeCandidate(*p.trellis, *r);
-      compared[due] = pc.evaluations - r->stats.pc_checks;
+      const int one_plan = p.pc->num_intruders() * p.trellis->horizon();
+      if (stop != 0) EXPECT_EQ(counting.full_values, 0);
+      else EXPECT_GT(counting.full_values, 4 * one_plan);
     }
-    // One path of 6 steps against 2 intruders, against many paths without it.
-    EXPECT_LE(compared[true], 2u * 6u) << AlgorithmName(a);
-    EXPECT_GT(compared[false], compared[true]) << AlgorithmName(a);
   }
 }
 
