@@ -40,6 +40,10 @@ Vector5d VectorFromKinematics(const v1::Kinematics& k) {
 }
 
 absl::StatusOr<Gaussian> GaussianFromProto(const v1::StateEstimate& s, const std::string& path) {
+  // No default position: an aircraft the request does not place is an error,
+  // never a stationary aircraft at the origin.
+  if (!s.has_mean())
+    return Invalid(path + ".mean", "required (the aircraft's position and velocity)");
   Gaussian g;
   g.mean = VectorFromKinematics(s.mean());
   switch (s.uncertainty_case()) {
@@ -124,6 +128,8 @@ absl::StatusOr<std::vector<double>> TransitionCostFromProto(const v1::Transition
 absl::StatusOr<Ownship> OwnshipFromProto(const v1::Ownship& p, int horizon) {
   const std::string path = "encounter.ownship";
   Ownship own;
+  if (!p.has_state())
+    return Invalid(path + ".state", "required: the request must say where the ownship is");
   CDR_ASSIGN_OR_RETURN(own.state, GaussianFromProto(p.state(), path + ".state"));
   CDR_ASSIGN_OR_RETURN(own.modes, ModesFromProto(p.modes(), p.mode_preset(),
                                                  v1::MODE_PRESET_PAPER_HORIZONTAL, path));

@@ -264,6 +264,14 @@ std::string Legend(const v1::PlanAssessment& plan, double threshold) {
                          threshold, threshold, errors ? "; error: |true PC - PC| <= error" : "");
 }
 
+// Said in so many words: a request without intruders is valid, and its
+// "no conflict" rests on nothing having been given to avoid.
+std::string NoIntrudersNote(const v1::PlanAssessment& plan) {
+  return plan.intruders().empty()
+             ? "Note: the request has no intruders; nothing was checked against traffic.\n\n"
+             : "";
+}
+
 }  // namespace
 
 std::string FormatPc(double pc, bool conflict) {
@@ -273,7 +281,8 @@ std::string FormatPc(double pc, bool conflict) {
 std::string ResolveReport(const v1::ResolveResponse& r) {
   const double threshold = r.diagnostics().pc_threshold();
   const bool searched = r.termination() != v1::TERMINATION_NO_CONFLICT;
-  std::string out = absl::StrCat("Termination: ", TerminationLine(r), "\n\n");
+  std::string out = absl::StrCat("Termination: ", TerminationLine(r), "\n\n",
+                                 NoIntrudersNote(r.current_plan()));
 
   const v1::PlanAssessment& m = r.maneuver();
   absl::StrAppend(&out, "Maneuver: ", searched ? ModeRuns(m) : "keep the current plan",
@@ -312,7 +321,7 @@ std::string DetectReport(const v1::DetectResponse& r) {
       "Detection: ",
       plan.conflict() ? absl::StrCat("CONFLICT from step ", plan.earliest_conflict_step())
                       : "no conflict on the current plan",
-      "\n\n");
+      "\n\n", NoIntrudersNote(plan));
   absl::StrAppend(&out, "Current plan: ", ModeRuns(plan), "\n  ", PlanSummary(plan), "\n",
                   Legend(plan, threshold), PlanTable(plan, threshold), "\n",
                   DiagnosticsBlock(r.diagnostics(), /*searched=*/false));

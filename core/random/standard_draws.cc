@@ -1,5 +1,6 @@
 #include "core/random/standard_draws.h"
 
+#include <algorithm>
 #include <list>
 #include <mutex>
 #include <tuple>
@@ -10,11 +11,31 @@
 
 namespace cdr {
 
-// The draws CounterRng::Normal would give, in two passes: the integer part
-// (keys, bits, uniforms) key by key, then every Box-Muller pair at once
-// (box_muller.h: the same floats, transformed in bulk). Per key the normals
-// are the pairs' values in Normal()'s order: (first, second) of each pair, the
-// second of the last pair unused when the count is odd.
+// The draws CounterRng::Normal would give, in blocks of kBlockSamples keys:
+// the integer part (keys, bits, uniforms) key by key, then the block's
+// Box-Muller pairs at once (box_muller.h: the same floats, transformed in
+// bulk). Per key the normals are the pairs' values in Normal()'s order:
+// (first, second) of each pair, the second of the last pair unused when the
+// count is odd. The scratch is a few hundred KiB whatever R and N.
+namespace {
+
+constexpr int kBlockSamples = 2048;
+constexpr std::size_t kMaxPairsPerKey = 4;  // a step: 2 intruder + 2 ownship pairs
+
+struct PairScratch {
+  std::vector<double> u1, u2;
+  std::vector<float> first, second;
+  PairScratch() {
+    for (auto* v : {&u1, &u2}) v->resize(kMaxPairsPerKey * kBlockSamples);
+    for (auto* v : {&first, &second}) v->resize(kMaxPairsPerKey * kBlockSamples);
+  }
+  void Transform(std::size_t pairs) {
+    BoxMullerFloats(u1.data(), u2.data(), pairs, first.data(), second.data());
+  }
+};
+
+}  // namespace
+
 std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
                                                     int samples, int steps,
                                                     const Interrupt& stop) {
@@ -28,48 +49,50 @@ std::unique_ptr<StandardDraws> ComputeStandardDraws(uint64_t seed, int intruder,
   for (auto& v : d->step_normal) v.resize(per_step);
   for (auto& v : d->ownship_normal) v.resize(per_step);
 
-  // Pairs: 3 per initial key (5 normals), 2 per step key and 2 per ownship
-  // key (3 normals each).
-  const std::size_t initial_pairs = 3 * static_cast<std::size_t>(samples);
-  const std::size_t pairs = initial_pairs + 4 * per_step;
-  thread_local std::vector<double> u1, u2;
-  thread_local std::vector<float> first, second;
-  for (auto* v : {&u1, &u2}) v->resize(pairs);
-  for (auto* v : {&first, &second}) v->resize(pairs);
-  std::size_t p = 0;
-  for (int r = 0; r < samples; ++r) {
-    CounterRng rng(seed, RandomStream::kIntruderInitial, intruder, 0, r);
-    d->initial_uniform[r] = rng.UniformFloat();
-    for (int k = 0; k < 3; ++k, ++p) rng.PairUniforms(&u1[p], &u2[p]);
-  }
-  for (int n = 1; n <= steps; ++n) {
-    if (stop.Stopped()) return nullptr;
-    for (int r = 0; r < samples; ++r) {
-      CounterRng step(seed, RandomStream::kIntruderStep, intruder, n, r);
-      d->step_uniform[d->Index(n, r)] = step.UniformFloat();
-      for (int k = 0; k < 2; ++k, ++p) step.PairUniforms(&u1[p], &u2[p]);
-      CounterRng own(seed, RandomStream::kOwnship, intruder, n, r);
-      for (int k = 0; k < 2; ++k, ++p) own.PairUniforms(&u1[p], &u2[p]);
+  PairScratch s;
+  // Initial keys: 3 pairs each (5 normals).
+  for (int r0 = 0; r0 < samples; r0 += kBlockSamples) {
+    const int r1 = std::min(samples, r0 + kBlockSamples);
+    std::size_t p = 0;
+    for (int r = r0; r < r1; ++r) {
+      CounterRng rng(seed, RandomStream::kIntruderInitial, intruder, 0, r);
+      d->initial_uniform[r] = rng.UniformFloat();
+      for (int k = 0; k < 3; ++k, ++p) rng.PairUniforms(&s.u1[p], &s.u2[p]);
+    }
+    s.Transform(p);
+    p = 0;
+    for (int r = r0; r < r1; ++r, p += 3) {
+      d->initial_normal[0][r] = s.first[p];
+      d->initial_normal[1][r] = s.second[p];
+      d->initial_normal[2][r] = s.first[p + 1];
+      d->initial_normal[3][r] = s.second[p + 1];
+      d->initial_normal[4][r] = s.first[p + 2];
     }
   }
-  BoxMullerFloats(u1.data(), u2.data(), pairs, first.data(), second.data());
-  p = 0;
-  for (int r = 0; r < samples; ++r, p += 3) {
-    d->initial_normal[0][r] = first[p];
-    d->initial_normal[1][r] = second[p];
-    d->initial_normal[2][r] = first[p + 1];
-    d->initial_normal[3][r] = second[p + 1];
-    d->initial_normal[4][r] = first[p + 2];
-  }
+  // Step keys: 2 intruder pairs and 2 ownship pairs (3 normals each).
   for (int n = 1; n <= steps; ++n) {
-    for (int r = 0; r < samples; ++r, p += 4) {
-      const std::size_t i = d->Index(n, r);
-      d->step_normal[0][i] = first[p];
-      d->step_normal[1][i] = second[p];
-      d->step_normal[2][i] = first[p + 1];
-      d->ownship_normal[0][i] = first[p + 2];
-      d->ownship_normal[1][i] = second[p + 2];
-      d->ownship_normal[2][i] = first[p + 3];
+    if (stop.Stopped()) return nullptr;
+    for (int r0 = 0; r0 < samples; r0 += kBlockSamples) {
+      const int r1 = std::min(samples, r0 + kBlockSamples);
+      std::size_t p = 0;
+      for (int r = r0; r < r1; ++r) {
+        CounterRng step(seed, RandomStream::kIntruderStep, intruder, n, r);
+        d->step_uniform[d->Index(n, r)] = step.UniformFloat();
+        for (int k = 0; k < 2; ++k, ++p) step.PairUniforms(&s.u1[p], &s.u2[p]);
+        CounterRng own(seed, RandomStream::kOwnship, intruder, n, r);
+        for (int k = 0; k < 2; ++k, ++p) own.PairUniforms(&s.u1[p], &s.u2[p]);
+      }
+      s.Transform(p);
+      p = 0;
+      for (int r = r0; r < r1; ++r, p += 4) {
+        const std::size_t i = d->Index(n, r);
+        d->step_normal[0][i] = s.first[p];
+        d->step_normal[1][i] = s.second[p];
+        d->step_normal[2][i] = s.first[p + 1];
+        d->ownship_normal[0][i] = s.first[p + 2];
+        d->ownship_normal[1][i] = s.second[p + 2];
+        d->ownship_normal[2][i] = s.first[p + 3];
+      }
     }
   }
   return d;

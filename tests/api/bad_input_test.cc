@@ -123,10 +123,12 @@ TEST(ApiBadInput, WeightsThatDoNotSumToOneAreRejected) {
   ExpectRejected(r, "encounter.intruders[0].initial_mode_probabilities", "must sum to 1");
 
   r = SmallHeadOnRequest();
+  const v1::StateEstimate state = Intruder0(r)->state();  // each component placed
   for (int n = 0; n < 6; ++n) {
     v1::PredictedComponent* c =
         Intruder0(r)->mutable_predicted()->add_steps()->add_components();
     c->set_weight(n == 4 ? 0.9 : 1.0);
+    *c->mutable_state() = state;
   }
   ExpectRejected(r, "encounter.intruders[0].predicted.steps[4].components", "must sum to 1");
 }

@@ -48,7 +48,7 @@ class CliEndToEnd : public ::testing::Test {
 TEST_F(CliEndToEnd, InvalidFieldExitsTwoAndStderrNamesTheField) {
   const std::string file = Write(
       "bad.json",
-      R"({"encounter": {"ownship": {"state": {"covariance": {"rowMajor": [1, 2, 3]}}}}})");
+      R"({"encounter": {"ownship": {"state": {"mean": {"xM": 0}, "covariance": {"rowMajor": [1, 2, 3]}}}}})");
   const CliRun r = Cli("resolve " + file);
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("encounter.ownship.state.covariance.row_major"));
@@ -74,6 +74,26 @@ TEST_F(CliEndToEnd, MalformedJsonUnknownFieldAndMissingFileExitTwo) {
   r = Cli("resolve " + dir_ + "/missing.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_THAT(r.err, HasSubstr("missing.json"));
+}
+
+// An empty encounter does not say where the ownship is: refused, never
+// "safe". Without intruders the request is valid and the report says so.
+TEST_F(CliEndToEnd, EmptyEncounterIsRefusedAndNoIntrudersIsSaidInWords) {
+  const CliRun empty = Cli("resolve " + Write("empty.json", R"({"encounter": {}})"));
+  EXPECT_EQ(empty.exit_code, 2);
+  EXPECT_THAT(empty.err, HasSubstr("encounter.ownship.state: required"));
+  EXPECT_THAT(empty.out, IsEmpty());
+
+  cdr::v1::ResolveRequest alone = cdr::testing::SmallHeadOnRequest();
+  alone.mutable_encounter()->clear_intruders();
+  const std::string file = Write("alone.json", cdr::api::MessageToJson(alone, true));
+  for (const char* command : {"resolve ", "detect "}) {
+    const CliRun r = Cli(command + file);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_THAT(r.out, HasSubstr("the request has no intruders")) << command;
+  }
+  const CliRun with = Cli("resolve " + GoodRequestFile());
+  EXPECT_THAT(with.out, Not(HasSubstr("no intruders")));
 }
 
 TEST_F(CliEndToEnd, ResolveJsonPrintsOnlyTheResponse) {

@@ -39,6 +39,7 @@ const std::map<std::string, std::string>& Expected() {
       {"infinite-std-dev.json", "encounter.intruders[0].state.std_dev.vx_mps: "},
       {"mode-index-out-of-range.json", "encounter.ownship.start_mode: "},
       {"no-intruders.json", ""},
+      {"no-ownship-state.json", "encounter.ownship.state: "},
       {"non-finite-mean.json", "encounter.ownship.state.mean: "},
       {"non-psd-covariance.json", "encounter.intruders[0].state.covariance: "},
       {"overflowing-magnitudes.json", "encounter.intruders[0].state.std_dev.x_m: "},

@@ -59,6 +59,7 @@ v1::ResolveStreamRequest StreamRequest(const v1::ResolveRequest& r) {
 // A cheap call: answered OK when a worker takes it.
 grpc::Status Cheap(const ServerProcess& s) {
   v1::ResolveRequest r = LoadResolve("h2-1");
+  r.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   r.mutable_options()->set_samples(200);
   v1::ResolveResponse out;
   return Resolve(s, r, &out, 20'000);
@@ -73,6 +74,7 @@ v1::ResolveRequest SampleBomb(int intruders, int samples, int steps) {
   e->clear_intruders();
   for (int b = 0; b < intruders; ++b) *e->add_intruders() = first;
   e->set_horizon_steps(steps);
+  r.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   r.mutable_options()->set_samples(samples);
   return r;
 }
@@ -96,6 +98,7 @@ v1::ResolveRequest ThirtyOneModes() {
 v1::DetectRequest HeavyPrediction() {
   v1::DetectRequest d = LoadDetect("h1-1");
   d.mutable_encounter()->set_horizon_steps(40);
+  d.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   d.mutable_options()->set_samples(::cdr::testing::kAddressSanitizer ? 20'000 : 100'000);
   return d;
 }
@@ -225,7 +228,11 @@ TEST(ServerDeadline, ACallThatRanIntoItsDeadlineIsLoggedAndCountedAsDeadlineExce
   ServerProcess server({"--workers=1", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   for (int i = 0; i < 3; ++i) {
-    const grpc::Status s = Detect(server, LongPrediction(), 300);
+    // A new seed each call: the draws of a seed seen before are cached, and
+    // the prediction would then fit the deadline.
+    v1::DetectRequest slow = LongPrediction();
+    slow.mutable_options()->set_seed(1000 + i);
+    const grpc::Status s = Detect(server, slow, 300);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   }
   ASSERT_TRUE(Cheap(server).ok());  // the line of every earlier call is written
@@ -260,6 +267,7 @@ TEST(ServerDeadline, ADeadlineWithTimeLeftGivesTheBestCandidateMarkedUnsafe) {
   ServerProcess server({"--workers=1", "--search-memory-mb=512", "--request-memory-mb=600"});
   ASSERT_TRUE(server.started()) << server.Log();
   v1::ResolveRequest slow = VeryHardRequest();
+  slow.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   slow.mutable_options()->set_samples(::cdr::testing::kAddressSanitizer ? 5'000 : 20'000);
   v1::ResolveResponse by_deadline, by_timeout;
   const grpc::Status s = Resolve(server, slow, &by_deadline, 2000);
@@ -268,6 +276,8 @@ TEST(ServerDeadline, ADeadlineWithTimeLeftGivesTheBestCandidateMarkedUnsafe) {
   EXPECT_EQ(by_deadline.diagnostics().stop_reason(), v1::STOP_REASON_DEADLINE);
   EXPECT_FALSE(by_deadline.safe());
   EXPECT_EQ(by_deadline.maneuver().mode_indices_size(), 11);
+  ASSERT_EQ(by_deadline.maneuver().intruders_size(), 1);  // with its evidence
+  EXPECT_EQ(by_deadline.maneuver().intruders(0).pc_size(), 11);
 
   v1::ResolveRequest timed = slow;
   timed.mutable_options()->set_timeout_s(0.9);
@@ -301,6 +311,7 @@ TEST(ServerShutdown, SigtermExitsWithinGracePlusOneSecondCancellingWhatIsLeft) {
   *predict.mutable_encounter()->add_intruders() = predict.encounter().intruders(0);
   predict.mutable_encounter()->mutable_intruders(1)->set_id("B2");
   v1::ResolveRequest search = VeryHardRequest();
+  search.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   search.mutable_options()->set_samples(20'000);
   auto predicting = std::async(std::launch::async, [&] { return Detect(server, predict, 60'000); });
   auto searching = std::async(std::launch::async, [&] {
@@ -354,6 +365,7 @@ TEST(ServerOverload, QueuedCallsHoldNoThreadEach) {
   grpc::ClientContext blocker_ctx;
   blocker_ctx.set_deadline(In(120'000));
   v1::ResolveRequest slow = VeryHardRequest();
+  slow.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   slow.mutable_options()->set_samples(20'000);
   auto blocker = std::async(std::launch::async, [&] {
     v1::ResolveResponse out;
@@ -370,6 +382,7 @@ TEST(ServerOverload, QueuedCallsHoldNoThreadEach) {
   grpc::CompletionQueue cq;
   std::vector<std::unique_ptr<Pending>> calls;
   v1::ResolveRequest cheap = LoadResolve("h2-1");
+  cheap.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   cheap.mutable_options()->set_samples(200);
   for (int i = 0; i < kCalls; ++i) {
     calls.push_back(std::make_unique<Pending>());
@@ -405,6 +418,7 @@ TEST(ServerSequential, OneWorkerQueueZeroNeverRefusesStrictlySequentialCalls) {
   ServerProcess server({"--workers=1", "--queue-capacity=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   v1::ResolveRequest r = LoadResolve("h2-1");
+  r.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is the cost
   r.mutable_options()->set_samples(200);
   auto stub = server.Stub();  // one connection: the next call follows at once
   int refused = 0;

@@ -108,8 +108,12 @@ inline std::vector<BadInput> BadInputCatalogue() {
        "encounter.intruders[0].initial_mode_probabilities", "must sum to 1"},
       {"weights: predicted step weights sum to 0.9",
        [](auto& r) {
-         for (int n = 0; n < 6; ++n)
-           In0(r)->mutable_predicted()->add_steps()->add_components()->set_weight(n == 4 ? 0.9 : 1.0);
+         const v1::StateEstimate state = In0(r)->state();  // each component placed
+         for (int n = 0; n < 6; ++n) {
+           auto* c = In0(r)->mutable_predicted()->add_steps()->add_components();
+           c->set_weight(n == 4 ? 0.9 : 1.0);
+           *c->mutable_state() = state;
+         }
        },
        "encounter.intruders[0].predicted.steps[4].components", "must sum to 1"},
       {"transition row sums to 1.1",
@@ -174,10 +178,15 @@ inline std::vector<BadInput> BadInputCatalogue() {
            *r.mutable_encounter()->add_intruders() = r.encounter().intruders(0);
          r.mutable_encounter()->set_horizon_steps(40);
          Own(r)->clear_plan();
+         r.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // R is what costs
          r.mutable_options()->set_samples(100'000);
        },
        "options.samples", "per-request memory budget"},
       {"empty: no encounter", [](auto& r) { r.clear_encounter(); }, "encounter", "required"},
+      {"empty: no ownship state", [](auto& r) { Own(r)->clear_state(); },
+       "encounter.ownship.state", "required"},
+      {"empty: intruder state without a mean", [](auto& r) { In0(r)->mutable_state()->clear_mean(); },
+       "encounter.intruders[0].state.mean", "required"},
       {"empty: intruder without an estimate", [](auto& r) { In0(r)->clear_state(); },
        "encounter.intruders[0]", "one of state, filter or predicted is required"},
       {"empty: filter without components",

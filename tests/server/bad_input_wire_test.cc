@@ -109,7 +109,7 @@ TEST(ServerBadInput, WrongJsonTypesAndTruncatedJsonAre400NamingTheField) {
       {R"({"encounter": {"horizonSteps": 1.5}})", "horizon"},
       {R"({"encounter": {"stepS": "fast"}})", "step"},
       {R"({"encounter": 5})", "encounter"},
-      {R"({"encounter": {"intruders": {"id": "A"}}})", "intruders"},
+      {R"({"encounter": {"intruders": 7}})", "intruders"},
       {R"({"encounter": {"intruders": [{"id": true}]}})", "id"},
       {R"({"options": {"algorithm": "FASTEST"}})", "algorithm"},
       {R"({"options": {"seed": [1]}})", "seed"},

@@ -107,14 +107,13 @@ TEST(ServerRest, ProbesAndErrors) {
 // The timeout stops the search (LIMIT_REACHED by the deadline, with the
 // least-risk plan, in time); a timeout too short for any answer is a 504.
 TEST(ServerRest, TimeoutParameterAndHeaderBecomeTheDeadline) {
-  ServerProcess server({"--workers=1"});
+  // The search fills 256 MiB after ~3 s (idle): twice that cap keeps it
+  // going past the 2 s deadline (ServerDeadline.ADeadlineWithTimeLeft...).
+  ServerProcess server({"--workers=1", "--search-memory-mb=512", "--request-memory-mb=600"});
   ASSERT_TRUE(server.started()) << server.Log();
   auto http = server.Http();
-  v1::ResolveRequest request = VeryHardRequest();
-  request.mutable_encounter()->set_horizon_steps(12);  // ~15 s of search
-  request.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);  // prepared in ms
-  const std::string hard = api::MessageToJson(request, false);
-  auto res = http->Post("/v1/resolve?timeout=4s", hard, "application/json");
+  const std::string hard = api::MessageToJson(VeryHardRequest(), false);
+  auto res = http->Post("/v1/resolve?timeout=2s", hard, "application/json");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 200) << res->body;
   EXPECT_THAT(res->body, HasSubstr("TERMINATION_LIMIT_REACHED"));

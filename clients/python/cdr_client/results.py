@@ -84,12 +84,16 @@ class IntruderPc:
     pc_upper_bound: tuple[float, ...]  # steps 1..N; the conflict test reads it; empty for MONTE_CARLO
     pc_error_bound: tuple[float, ...]  # EXACT: |true PC - pc| <= this
     pc_pruned_weight: tuple[float, ...]  # EXACT: mixture weight cut by the budget (in the bound)
+    # Set when the relevance screen proved the intruder out of reach (neither
+    # sampled nor checked): the bound on its PC at every step; None otherwise.
+    screened_pc_bound: float | None = None
 
     @classmethod
     def from_proto(cls, m: cdr_pb2.IntruderPc) -> IntruderPc:
         return cls(m.intruder_id, tuple(m.pc), m.earliest_conflict_step, m.max_pc,
                    AlertLevel(m.alert_level), m.alert_time_s, tuple(m.pc_upper_bound),
-                   tuple(m.pc_error_bound), tuple(m.pc_pruned_weight))
+                   tuple(m.pc_error_bound), tuple(m.pc_pruned_weight),
+                   m.screened_pc_bound if m.HasField("screened_pc_bound") else None)
 
 
 @dataclass(frozen=True)
@@ -184,6 +188,8 @@ class Diagnostics:
     pc_threshold: float
     confidence_level: float         # PC_METHOD_MONTE_CARLO_CONFIDENCE only
     seed: int
+    intruders_screened: int         # intruders the relevance screen proved out of reach
+    pc_checks_screened: int         # search checks answered by the step screen (not in pc_checks)
     timing: Timing = field(compare=False)  # wall times differ from run to run
 
     @classmethod
@@ -192,7 +198,8 @@ class Diagnostics:
                    m.paths_rejected_without_pc, m.pc_checks, m.nodes, StopReason(m.stop_reason),
                    m.options_pc_checks, m.options_nodes, PcMethod(m.pc_method),
                    SafetyGuarantee(m.safety_guarantee), m.samples,
-                   m.pc_threshold, m.confidence_level, m.seed, Timing.from_proto(m.timing))
+                   m.pc_threshold, m.confidence_level, m.seed, m.intruders_screened,
+                   m.pc_checks_screened, Timing.from_proto(m.timing))
 
 
 @dataclass(frozen=True)

@@ -169,7 +169,7 @@ TEST(RequestCost, BigRequestsScaleWithTheirSizesAndNameTheFields) {
 uint64_t KeptComponents(const Encounter& e, const ResolverOptions& o) {
   absl::StatusOr<PreparedEncounter> p = PreparedEncounter::Create(e, o);
   if (!p.ok()) return 0;
-  const auto& exact = dynamic_cast<const ExactPcEstimator&>(p->pc());
+  const auto& exact = dynamic_cast<const ExactPcEstimator&>(*p->problem().pc);
   uint64_t n = 0;
   for (int b = 0; b < exact.num_intruders(); ++b)
     for (int s = 1; s <= exact.num_steps(); ++s) n += exact.components(b, s);
@@ -183,6 +183,7 @@ TEST(RequestCost, ExactComponentEstimateBoundsTheComponentsKept) {
       ResolverOptions o;
       o.pc_method = PcMethod::kExact;
       o.exact_max_components = cap;
+      o.screen.enabled = false;  // every intruder predicted, as the estimate assumes
       const Encounter e = WithIntruders(BasicEncounter(horizon), 2);
       const uint64_t kept = KeptComponents(e, o);
       const uint64_t estimate = EstimateExactComponents(e, o);
