@@ -7,6 +7,7 @@
 #include "api/engine.h"
 #include "server/options.h"
 #include "tests/server/server_harness.h"
+#include "tests/testing/sanitizers.h"
 
 namespace cdr::server_test {
 namespace {
@@ -112,7 +113,12 @@ TEST(ServerRest, TimeoutParameterAndHeaderBecomeTheDeadline) {
   ServerProcess server({"--workers=1", "--search-memory-mb=512", "--request-memory-mb=600"});
   ASSERT_TRUE(server.started()) << server.Log();
   auto http = server.Http();
-  const std::string hard = api::MessageToJson(VeryHardRequest(), false);
+  // Monte Carlo at R = 20000 (a quarter under ASan): prepared in well under
+  // the deadline, each PC check slow enough that the search outlasts it.
+  v1::ResolveRequest request = VeryHardRequest();
+  request.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);
+  request.mutable_options()->set_samples(::cdr::testing::kAddressSanitizer ? 5'000 : 20'000);
+  const std::string hard = api::MessageToJson(request, false);
   auto res = http->Post("/v1/resolve?timeout=2s", hard, "application/json");
   ASSERT_TRUE(res);
   EXPECT_EQ(res->status, 200) << res->body;
