@@ -54,6 +54,8 @@ class PcEstimator {
   // The estimator may stop early, returning exact = false and a lower bound
   // of pc, once it knows both that there is a conflict and that pc exceeds
   // `stop_above_pc` — the search then needs no more (the default: never stop).
+  // With stop_above_pc <= 1 it may also stop a non-conflict once decided
+  // (exact = false, pc a lower bound): the caller reads no value of it.
   // `conflict` is always exact. Thread-compatible: const calls may run
   // concurrently.
   // With stop_above_pc in (0, 1] the caller ranks conflicts below it by pc: an
