@@ -6,10 +6,13 @@
 
 #include "core/random/counter_rng.h"
 
-// glibc's libmvec, x86_64 vector ABI, AVX2 variants ('d', 4 doubles).
-extern "C" __m256d _ZGVdN4v_log(__m256d);
-extern "C" __m256d _ZGVdN4v_sin(__m256d);
-extern "C" __m256d _ZGVdN4v_cos(__m256d);
+// glibc's libmvec, x86_64 vector ABI, AVX2 variants ('d', 4 doubles). Declared
+// with the target they need, so that clang accepts their __m256d arguments
+// (the ABI of a vector argument depends on AVX being enabled).
+#define CDR_AVX2 __attribute__((target("avx2")))
+extern "C" CDR_AVX2 __m256d _ZGVdN4v_log(__m256d);
+extern "C" CDR_AVX2 __m256d _ZGVdN4v_sin(__m256d);
+extern "C" CDR_AVX2 __m256d _ZGVdN4v_cos(__m256d);
 
 namespace cdr {
 namespace {
@@ -25,8 +28,8 @@ void ScalarPair(double u1, double u2, float* first, float* second) {
 // (libmvec is documented within 4 ulp, ~2^-50; this allows ~10^5 ulp).
 constexpr double kTolerance = 0x1.0p-36;
 
-__attribute__((target("avx2"))) void VectorPairs(const double* u1, const double* u2,
-                                                 std::size_t n, float* first, float* second) {
+CDR_AVX2 void VectorPairs(const double* u1, const double* u2, std::size_t n, float* first,
+                          float* second) {
   const __m256d minus_two = _mm256_set1_pd(-2.0);
   const __m256d two_pi = _mm256_set1_pd(2.0 * std::numbers::pi);
   const __m256d lo = _mm256_set1_pd(1.0 - kTolerance), hi = _mm256_set1_pd(1.0 + kTolerance);
