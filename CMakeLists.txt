@@ -17,6 +17,10 @@ string(REPLACE "-O2" "-O3" CMAKE_CXX_FLAGS_RELWITHDEBINFO "${CMAKE_CXX_FLAGS_REL
 option(CDR_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CDR_BUILD_BENCH "Build cdr-bench" ON)
 option(CDR_BUILD_LOAD "Build cdr-load and its capacity tests (tests/load)" ON)
+# ON (scripts/test.sh): a test whose tool or package is missing stops the
+# configuration instead of being left out with a warning, so a green suite
+# means every test ran.
+option(CDR_REQUIRE_ALL_TESTS "Fail when a test's tool or package is missing" OFF)
 # Extra compile options for the test binaries in tests/ only, after the build
 # type's flags (so -O1 wins over -O3); the libraries and programs under test
 # keep theirs. .ci/run passes -O1: the gcc build of tests/ takes ~18 % less

@@ -43,3 +43,15 @@ function(cdr_cc_test)
     PROPERTIES ${_labels}
                ENVIRONMENT "CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR}")
 endfunction()
+
+# A test (or what it needs) left out because something is missing (the
+# arguments, joined, say what): a warning, or a configuration error under
+# CDR_REQUIRE_ALL_TESTS.
+function(cdr_test_dependency_missing)
+  string(JOIN "" what ${ARGN})
+  if(CDR_REQUIRE_ALL_TESTS)
+    message(FATAL_ERROR "${what} (CDR_REQUIRE_ALL_TESTS: run scripts/bootstrap.sh to install it)")
+  else()
+    message(WARNING "${what}")
+  endif()
+endfunction()

@@ -25,6 +25,7 @@ packages=(cmake ninja-build g++ pkg-config
   libboost-dev  # Boost.Beast + Asio, header-only: the HTTP server (server/http_server)
   prometheus-cpp-dev
   libcurl4-openssl-dev  # the server tests' HTTP(S) client (tests/server/http_client)
+  curl  # the README's and docs/api.md's curl examples, run as written (tests/server)
   prometheus  # promtool: the server's metrics test and tests/deploy use it
   python3-yaml  # tests/deploy: YAML well-formedness of deploy/ (/usr/bin/python3)
   python3-grpcio python3-protobuf  # clients/python (/usr/bin/python3)

@@ -5,5 +5,5 @@
 # Usage: scripts/test.sh [CTEST_ARG...]   (e.g. -R Docs; they follow the defaults)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-scripts/bootstrap.sh all
+scripts/bootstrap.sh -DCDR_REQUIRE_ALL_TESTS=ON all
 ctest --test-dir build --output-on-failure -j2 --timeout 600 "$@"

@@ -7,7 +7,7 @@
 # works after a default build.
 find_program(CDR_GRPC_PYTHON_PLUGIN grpc_python_plugin)
 if(NOT CDR_GRPC_PYTHON_PLUGIN)
-  message(WARNING "grpc_python_plugin not found (Debian package protobuf-compiler-grpc): "
+  cdr_test_dependency_missing("grpc_python_plugin not found (Debian package protobuf-compiler-grpc): "
                   "the Python client's stubs are not generated")
   return()
 endif()

@@ -18,7 +18,7 @@ if(CDR_DEPLOY_PROMTOOL)
   set_tests_properties(Deploy.PromtoolCheckConfig Deploy.PromtoolCheckRules
     Deploy.PromtoolTestRules PROPERTIES TIMEOUT 30)
 else()
-  message(WARNING "promtool not found (Debian package prometheus): Deploy.Promtool* tests not added")
+  cdr_test_dependency_missing("promtool not found (Debian package prometheus): Deploy.Promtool* tests not added")
 endif()
 
 # Debian's python3 (python3-yaml); a python3 earlier on PATH may not see it.
@@ -50,10 +50,10 @@ if(CDR_DEPLOY_PYTHON)
               ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cdr-server> ${CDR_DEPLOY_PROMETHEUS})
     set_tests_properties(Deploy.PrometheusScrapesServerAndEvaluatesRules PROPERTIES TIMEOUT 180)
   else()
-    message(WARNING "prometheus not found (Debian package prometheus): Deploy.Prometheus* test not added")
+    cdr_test_dependency_missing("prometheus not found (Debian package prometheus): Deploy.Prometheus* test not added")
   endif()
 else()
-  message(WARNING "python3 not found: Deploy.Yaml/Dockerfile/Dashboard tests not added")
+  cdr_test_dependency_missing("python3 not found: Deploy.Yaml/Dockerfile/Dashboard tests not added")
 endif()
 
 # The manifests' memory limits against the server's worst case (options as

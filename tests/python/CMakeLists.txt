@@ -10,7 +10,7 @@ if(CDR_PYTHON_TEST_PYTHON)
                   RESULT_VARIABLE _cdr_python_grpc OUTPUT_QUIET ERROR_QUIET)
 endif()
 if(NOT CDR_PYTHON_TEST_PYTHON OR NOT _cdr_python_grpc EQUAL 0)
-  message(WARNING "/usr/bin/python3 with python3-grpcio and python3-protobuf not found: "
+  cdr_test_dependency_missing("/usr/bin/python3 with python3-grpcio and python3-protobuf not found: "
                   "Python client tests not added")
   return()
 endif()

@@ -55,4 +55,4 @@ add_test(NAME ServerDocs.ApiCurlExampleWorksAsWritten
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_curl_test.sh $<TARGET_FILE:cdr-server> ${PROJECT_SOURCE_DIR}
           docs/api.md)
 set_tests_properties(ServerReadme.CurlExampleWorksAsWritten ServerDocs.ApiCurlExampleWorksAsWritten
-  PROPERTIES TIMEOUT 60)
+  PROPERTIES TIMEOUT 60 SKIP_RETURN_CODE 77)

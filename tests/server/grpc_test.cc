@@ -205,35 +205,31 @@ TEST(ServerGrpc, OverACapIsInvalidArgumentNamingFieldAndCap) {
   horizon.mutable_encounter()->set_horizon_steps(10);
   grpc::Status s = call(horizon);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("horizon_steps"));
-  EXPECT_THAT(s.error_message(), HasSubstr("5"));
+  EXPECT_THAT(s.error_message(), HasSubstr("encounter.horizon_steps: 10 exceeds the cap of 5"));
 
   v1::ResolveRequest samples = ok;
   samples.mutable_options()->set_samples(1000);
   s = call(samples);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(s.error_message(), HasSubstr("options.samples"));
-  EXPECT_THAT(s.error_message(), HasSubstr("500"));
+  EXPECT_THAT(s.error_message(), HasSubstr("options.samples: 1000 is not in 1..500 (the cap)"));
 
   v1::ResolveRequest depth = ok;
   depth.mutable_options()->set_max_search_depth(5000);
   s = call(depth);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("options.max_search_depth"));
-  EXPECT_THAT(s.error_message(), HasSubstr("1000"));
+  EXPECT_THAT(s.error_message(), HasSubstr("options.max_search_depth: 5000 is over the cap 1000"));
 
   v1::ResolveRequest intruders = ok;
   *intruders.mutable_encounter()->add_intruders() = ok.encounter().intruders(0);
   s = call(intruders);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("intruders"));
-  EXPECT_THAT(s.error_message(), HasSubstr("1"));
+  EXPECT_THAT(s.error_message(), HasSubstr("encounter.intruders: 2 intruders exceed the cap of 1"));
 
   v1::ResolveRequest modes = ok;  // the paper's 5 ownship modes, over a cap of 3
   s = call(modes);
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(s.error_message(), HasSubstr("modes"));
-  EXPECT_THAT(s.error_message(), HasSubstr("3"));
+  EXPECT_THAT(s.error_message(), HasSubstr("5 modes exceed the cap of 3"));
 
   ServerProcess small({"--max-message-bytes=65536"});
   ASSERT_TRUE(small.started()) << small.Log();

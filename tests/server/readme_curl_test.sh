@@ -7,7 +7,7 @@ set -euo pipefail
 server=$1
 src=$2
 doc=${3:-README.md}
-command -v curl >/dev/null || { echo "curl not installed: skipped"; exit 0; }
+command -v curl >/dev/null || { echo "curl not installed: skipped"; exit 77; }  # ctest SKIP_RETURN_CODE
 dir=$(mktemp -d /tmp/cdr_readme_XXXXXX)
 "$server" --grpc-port=0 --rest-port=0 --metrics-port=-1 --workers=1 \
   --port-file="$dir/ports" >"$dir/log" 2>&1 &
