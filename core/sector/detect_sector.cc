@@ -40,20 +40,16 @@ PairView ViewOf(const PlanEvaluation& plan, int b, bool other_committed) {
 
 absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOptions& options,
                                             const std::vector<bool>& committed,
-                                            std::vector<std::vector<Gaussian>> tracks) {
+                                            const std::vector<std::vector<Gaussian>>& tracks) {
   const absl::Time start = absl::Now();
   const int count = static_cast<int>(sector.aircraft.size());
   const ResolverOptions resolver = EncounterOptions(options, count);
-  // plans[i]: aircraft i's Detect (intruders: SectorSources).
-  for (int i = 0; i < count; ++i)
-    if (tracks[i].empty()) {
-      CDR_ASSIGN_OR_RETURN(tracks[i], TrackAlongPlan(sector, i, resolver));
-    }
+  // plans[i]: aircraft i's Detect (intruders: SectorSources, one per other aircraft).
   std::vector<PlanEvaluation> plans(count);
   SectorDetection out;
   out.aircraft.resize(count);
   for (int i = 0; i < count; ++i) {
-    const std::vector<EncounterSource> sources = SectorSources(i, committed);
+    const std::vector<EncounterSource> sources = SectorSources(i, committed, /*plan_slots=*/false);
     auto detection = Detect(BuildEncounter(sector, i, sources, tracks), resolver);
     if (!detection.ok()) return InSectorTerms(detection.status(), i, sources);
     out.intruders_screened += detection->intruders_screened;

@@ -58,7 +58,7 @@ struct SectorDetection {
   int conflicting_pairs = 0;
   std::vector<SectorAircraftStatus> aircraft;  // in the sector's order
   // Intruders the relevance screen removed, over every aircraft's Detect
-  // (two per other aircraft: SectorSources in sector_encounters.h).
+  // (one intruder per other aircraft).
   int intruders_screened = 0;
   double wall_s = 0.0;
 };
@@ -70,12 +70,12 @@ struct SectorDetection {
 absl::StatusOr<SectorDetection> DetectSector(const Sector& sector, const SectorOptions& options);
 
 // DetectSector for an already validated sector with some aircraft committed
-// (`committed[i]`: seen along its plan). `tracks[i]` is aircraft i's
-// prediction along its plan (steps 0..N), or empty to have it computed.
-// Used by ResolveSector.
+// (`committed[i]`: seen along its plan, whose prediction is `tracks[i]`,
+// steps 0..N, as PlanEvaluation::track; other tracks may be empty). Used by
+// ResolveSector.
 absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOptions& options,
                                             const std::vector<bool>& committed,
-                                            std::vector<std::vector<Gaussian>> tracks);
+                                            const std::vector<std::vector<Gaussian>>& tracks);
 
 }  // namespace cdr
 

@@ -61,7 +61,7 @@ absl::StatusOr<SectorResolution> ResolveSector(const Sector& sector, const Secto
     bool changed = false;
     const absl::Time resolve_start = absl::Now();
     for (int k : order) {
-      const std::vector<EncounterSource> sources = SectorSources(k, committed);
+      const std::vector<EncounterSource> sources = SectorSources(k, committed, /*plan_slots=*/true);
       auto resolution = Resolve(BuildEncounter(work, k, sources, tracks), resolver);
       if (!resolution.ok()) return InSectorTerms(resolution.status(), k, sources);
       SectorAircraftResolution& r = out.aircraft[k];

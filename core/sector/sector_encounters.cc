@@ -4,7 +4,6 @@
 #include <cstdlib>
 
 #include "absl/strings/str_cat.h"
-#include "core/resolver/resolver.h"
 
 namespace cdr {
 
@@ -45,14 +44,16 @@ Intruder PlannedIntruder(const std::string& id, const std::vector<Gaussian>& tra
   return in;
 }
 
-std::vector<EncounterSource> SectorSources(int k, const std::vector<bool>& committed) {
+std::vector<EncounterSource> SectorSources(int k, const std::vector<bool>& committed,
+                                           bool plan_slots) {
   const int count = static_cast<int>(committed.size());
   std::vector<EncounterSource> sources;
   sources.reserve(2 * std::max(count - 1, 0));
   for (int j = 0; j < count; ++j)
     if (j != k) sources.push_back({j, committed[j] ? OtherView::kPlan : OtherView::kIntent});
-  for (int j = 0; j < count; ++j)
-    if (j != k) sources.push_back({j, OtherView::kPlan});
+  if (plan_slots)
+    for (int j = 0; j < count; ++j)
+      if (j != k) sources.push_back({j, OtherView::kPlan});
   return sources;
 }
 
@@ -70,13 +71,6 @@ Encounter BuildEncounter(const Sector& sector, int own, const std::vector<Encoun
                                                        : PlannedIntruder(other.id, tracks[s.aircraft]));
   }
   return e;
-}
-
-absl::StatusOr<std::vector<Gaussian>> TrackAlongPlan(const Sector& sector, int i,
-                                                     const ResolverOptions& options) {
-  auto detection = Detect(BuildEncounter(sector, i, {}, {}), options);
-  if (!detection.ok()) return InSectorTerms(detection.status(), i, {});
-  return std::move(detection->current_plan.track);
 }
 
 ResolverOptions EncounterOptions(const SectorOptions& options, int aircraft) {

@@ -9,7 +9,6 @@
 #include <vector>
 
 #include "absl/status/status.h"
-#include "absl/status/statusor.h"
 #include "core/model/encounter.h"
 #include "core/resolver/prepared_encounter.h"
 #include "core/sector/sector.h"
@@ -36,14 +35,15 @@ Intruder IntentIntruder(const SectorAircraft& a);
 // component `track[n]` (track: steps 0..N, as PlanEvaluation::track).
 Intruder PlannedIntruder(const std::string& id, const std::vector<Gaussian>& track);
 
-// The intruders of aircraft k's encounters, detection and resolution alike:
-// first one slot per other aircraft j in sector order (index j, or j - 1
-// past k) holding j as the pair PC sees it (its plan when committed[j], else
-// its intent), then one slot per other aircraft holding it along its plan.
-// With one layout for both, the Monte Carlo draws (keyed by intruder index)
-// of a view are the same in the Resolve that chose a plan and in the Detect
-// that checks it, so the two agree exactly.
-std::vector<EncounterSource> SectorSources(int k, const std::vector<bool>& committed);
+// The intruders of aircraft k's encounters: first one slot per other
+// aircraft j in sector order (index j, or j - 1 past k) holding j as the pair
+// PC sees it (its plan when committed[j], else its intent); then, with
+// `plan_slots` (resolution), one slot per other aircraft along its plan.
+// Detection and resolution share the first slots, so the Monte Carlo draws
+// (keyed by intruder index) of a view are the same in the Resolve that chose
+// a plan and in the Detect that checks it, and the two agree exactly.
+std::vector<EncounterSource> SectorSources(int k, const std::vector<bool>& committed,
+                                           bool plan_slots);
 // The slot of aircraft j's pair-PC view in aircraft k's encounter.
 inline int ViewSlot(int k, int j) { return j < k ? j : j - 1; }
 
@@ -51,11 +51,6 @@ inline int ViewSlot(int k, int j) { return j < k ? j : j - 1; }
 // `tracks[j]` (steps 0..N) must be given for every source seen kPlan.
 Encounter BuildEncounter(const Sector& sector, int own, const std::vector<EncounterSource>& sources,
                          const std::vector<std::vector<Gaussian>>& tracks);
-
-// Aircraft i's prediction along its plan, steps 0..N: the track of Detect
-// (PlanEvaluation::track) on an encounter without intruders.
-absl::StatusOr<std::vector<Gaussian>> TrackAlongPlan(const Sector& sector, int i,
-                                                     const ResolverOptions& options);
 
 // The resolver options of a sector encounter: options.resolver with
 // caps.max_intruders raised to two per other aircraft.

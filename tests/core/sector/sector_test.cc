@@ -235,8 +235,11 @@ TEST(ResolveSector, GeneratedSectorsGetConflictFreePlans) {
       // The returned plans do not fly into each other either.
       EXPECT_TRUE(PlanAgainstPlanConflicts(WithPlans(s, *r), o.resolver).empty()) << what;
     }
-    for (size_t i = 0; i < s.aircraft.size(); ++i)
-      if (r->aircraft[i].maneuvered) EXPECT_TRUE(r->aircraft[i].committed) << what;
+    for (size_t i = 0; i < s.aircraft.size(); ++i) {
+      if (r->aircraft[i].maneuvered) {
+        EXPECT_TRUE(r->aircraft[i].committed) << what;
+      }
+    }
   }
   EXPECT_EQ(resolved, 6);
 }
@@ -289,6 +292,24 @@ TEST(ResolveSector, HeadOnPairDoesNotTurnIntoEachOther) {
     EXPECT_TRUE(PlanAgainstPlanConflicts(WithPlans(s, *r), o.resolver).empty()) << what;
     EXPECT_FALSE(r->aircraft[2].maneuvered) << what;
   }
+}
+
+TEST(ResolveSector, ManeuverAvoidsTheOthersPlanNotOnlyItsIntent) {
+  // B is not maneuverable and plans a right turn (west, into A's left-turn
+  // escape) that its intent model, mostly straight, barely expects. A must
+  // keep clear of both: the pair PC sees B along its plan in B's view of A.
+  Sector s = HeadOn();
+  s.aircraft[1].maneuverable = false;
+  s.aircraft[1].plan.assign(s.horizon_steps, 2);  // R1
+  SectorOptions o;
+  auto r = ResolveSector(s, o);
+  ASSERT_THAT(r, IsOk());
+  EXPECT_GT(r->before.conflicting_pairs, 0);
+  EXPECT_TRUE(r->unresolved.empty());
+  EXPECT_TRUE(r->aircraft[0].maneuvered);
+  EXPECT_EQ(r->aircraft[1].plan, s.aircraft[1].plan);
+  ExpectConsistent(s, o, *r, "turning intruder");
+  EXPECT_TRUE(PlanAgainstPlanConflicts(WithPlans(s, *r), o.resolver).empty());
 }
 
 TEST(ResolveSector, PriorityDecidesWhoMovesFirst) {
