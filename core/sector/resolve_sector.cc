@@ -75,8 +75,10 @@ absl::StatusOr<SectorResolution> ResolveSector(const Sector& sector, const Secto
       committed[k] = true;
     }
     out.resolve_s += SecondsSince(resolve_start);
+    // Unchanged plans and commitments: `current` still holds, and the next
+    // round would make the same calls.
+    if (!changed) break;
     CDR_ASSIGN_OR_RETURN(current, DetectPairs(work, options, committed, tracks));
-    if (!changed) break;  // the next round would make the same calls
   }
   out.after = std::move(current);
 

@@ -244,6 +244,25 @@ TEST(ResolveSector, GeneratedSectorsGetConflictFreePlans) {
   EXPECT_EQ(resolved, 6);
 }
 
+TEST(ResolveSector, LaterRoundsSettleWhatTheFirstLeft) {
+  // Found by scanning seeds: one round leaves a pair in conflict, the second
+  // settles it.
+  const Sector s = GenerateSector(SmallSectorOptions(14, 4, 2));
+  SectorOptions one;
+  one.max_rounds = 1;
+  auto r1 = ResolveSector(s, one);
+  ASSERT_THAT(r1, IsOk());
+  EXPECT_EQ(r1->rounds, 1);
+  EXPECT_FALSE(r1->unresolved.empty());
+  ExpectConsistent(s, one, *r1, "one round");
+  SectorOptions more;
+  auto r = ResolveSector(s, more);
+  ASSERT_THAT(r, IsOk());
+  EXPECT_GE(r->rounds, 2);
+  EXPECT_TRUE(r->unresolved.empty());
+  ExpectConsistent(s, more, *r, "default rounds");
+}
+
 TEST(ResolveSector, ExactPcSectorGetsConflictFreePlans) {
   const Sector s = GenerateSector(SmallSectorOptions(3, 4, 2));
   SectorOptions o;
