@@ -21,9 +21,10 @@ struct IntentModel {
   // pi_ij, M x M row-major, rows sum to 1.
   std::vector<double> transition_probabilities;
   ProcessNoise noise;
-  // The filter density at the current time. When empty, it is built from the
-  // aircraft's `state`: one component per mode m with weight
-  // initial_mode_probabilities[m] (size M, sums to 1).
+  // The filter density at the current time, used as given (its states should
+  // agree with the aircraft's `state`). When empty, it is built from `state`:
+  // one component per mode m with weight initial_mode_probabilities[m]
+  // (size M, sums to 1).
   std::vector<FilterComponent> filter;
   std::vector<double> initial_mode_probabilities;
 };
