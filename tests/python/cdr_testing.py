@@ -103,7 +103,8 @@ def json_differences(value, wire, path="", skip=("timing",)) -> list:
 
 class ServerProcess:
     """cdr-server on 127.0.0.1, gRPC on an ephemeral port (read from --port-file), REST
-    and metrics off; `command` replaces the binary (a shell line, run from SOURCE_DIR,
+    and metrics off unless `flags` turn them on (e.g. "--rest-port=0"; `ports` has
+    every port the file lists); `command` replaces the binary (a shell line, run from SOURCE_DIR,
     e.g. the README's). Always killed on exit."""
 
     def __init__(self, *flags: str, command: str | None = None):
@@ -126,6 +127,7 @@ class ServerProcess:
                     ports = dict(line.split("=", 1) for line in f.read().split())
                 if int(ports.get("grpc", 0)) > 0:
                     self.grpc_port = int(ports["grpc"])
+                    self.ports = {k: int(v) for k, v in ports.items()}  # -1 = off
                     return
             time.sleep(0.01)
         self.close()
@@ -150,6 +152,29 @@ class ServerProcess:
 
     def __exit__(self, *exc):
         self.close()
+
+
+def make_pki(directory: str) -> dict:
+    """Throwaway certificates made with the openssl command line in `directory` (as
+    tests/server/test_pki.h): a CA, a server certificate for 127.0.0.1 and localhost,
+    a client certificate signed by the CA. {name: (cert path, key path)}."""
+    def openssl(*args):
+        subprocess.run(["openssl", *args], cwd=directory, check=True, capture_output=True,
+                       timeout=30)
+    ec = ["-newkey", "ec", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-nodes"]
+    openssl("req", "-x509", *ec, "-days", "2", "-keyout", "ca.key", "-out", "ca.pem",
+            "-subj", "/CN=cdr test CA", "-addext", "basicConstraints=critical,CA:TRUE",
+            "-addext", "keyUsage=critical,keyCertSign,cRLSign")
+    exts = {"server": "subjectAltName=IP:127.0.0.1,DNS:localhost\nextendedKeyUsage=serverAuth\n",
+            "client": "extendedKeyUsage=clientAuth\n"}
+    for name, ext in exts.items():
+        with open(os.path.join(directory, name + ".ext"), "w") as f:
+            f.write(ext)
+        openssl("req", *ec, "-keyout", name + ".key", "-out", name + ".csr", "-subj", "/CN=" + name)
+        openssl("x509", "-req", "-in", name + ".csr", "-CA", "ca.pem", "-CAkey", "ca.key",
+                "-CAcreateserial", "-days", "2", "-out", name + ".pem", "-extfile", name + ".ext")
+    return {n: (os.path.join(directory, n + ".pem"), os.path.join(directory, n + ".key"))
+            for n in ("ca", "server", "client")}
 
 
 def example_env() -> dict:

@@ -14,7 +14,7 @@ import cdr_client
 from cdr.v1 import cdr_pb2
 from cdr_client import CdrError, Client, Termination
 from cdr_testing import (PAPER_SCENARIOS, ServerProcess, cli_json, json_differences, load_json,
-                         scenario, very_hard_request)
+                         make_pki, scenario, very_hard_request)
 
 
 class SchemaTest(unittest.TestCase):
@@ -251,3 +251,101 @@ class ClientTest(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class StreamTest(unittest.TestCase):
+    """Client.stream() over ResolveStream: one answer per tick, in order, each equal to
+    the unary answer; a bad tick ends the stream with its status."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.server = ServerProcess()
+        cls.client = Client(cls.server.target, timeout=30)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.client.close()
+        cls.server.close()
+
+    def test_one_answer_per_request_in_order_equal_to_resolve(self):
+        names = ["h1-2", "v-1", "unavoidable", "h1-2", "h2-1"]
+
+        def ticks():  # a generator, as a tick loop produces its requests
+            for name in names:
+                yield scenario(name)
+
+        answers = list(self.client.stream(ticks()))
+        self.assertEqual(len(answers), len(names))
+        for name, r in zip(names, answers):
+            with self.subTest(scenario=name):
+                self.assertEqual(r, self.client.resolve(scenario(name)))
+
+    def test_options_apply_to_every_request(self):
+        answers = list(self.client.stream([scenario("h1-2")] * 2,
+                                          options={"algorithm": "ALGORITHM_CSLVA"}))
+        self.assertEqual([a.diagnostics.algorithm for a in answers],
+                         [cdr_client.Algorithm.ALGORITHM_CSLVA] * 2)
+
+    def test_a_bad_request_ends_the_stream_with_its_status(self):
+        bad = load_json(scenario("h1-2"))
+        bad["options"]["samples"] = 0
+        got = []
+        with self.assertRaises(CdrError) as e:
+            for r in self.client.stream([scenario("v-1"), bad, scenario("v-1")]):
+                got.append(r)
+        self.assertEqual(len(got), 1)
+        self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertEqual(e.exception.field, "options.samples")
+
+    def test_a_malformed_item_raises_its_error_after_the_answers_before_it(self):
+        got = []
+        with self.assertRaises(CdrError) as e:
+            for r in self.client.stream([scenario("v-1"), {"encounter": {"bogusField": 1}},
+                                         scenario("v-1")]):
+                got.append(r)
+        self.assertEqual(len(got), 1)
+        self.assertEqual(e.exception.code, grpc.StatusCode.INVALID_ARGUMENT)
+        self.assertIn("bogusField", e.exception.message)
+
+        def feed():  # the caller's own generator fails: its exception, not UNKNOWN
+            yield scenario("v-1")
+            raise RuntimeError("surveillance feed lost")
+        with self.assertRaisesRegex(RuntimeError, "surveillance feed lost"):
+            list(self.client.stream(feed()))
+
+
+class TlsTest(unittest.TestCase):
+    """tls_ca / tls_cert / tls_key against a mutual-TLS cdr-server on 127.0.0.1."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.dir = tempfile.TemporaryDirectory()
+        cls.pki = make_pki(cls.dir.name)
+        cert, key = cls.pki["server"]
+        cls.server = ServerProcess("--tls-cert=" + cert, "--tls-key=" + key,
+                                   "--tls-client-ca=" + cls.pki["ca"][0])
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.server.close()
+        cls.dir.cleanup()
+
+    def test_mutual_tls_resolves(self):
+        cert, key = self.pki["client"]
+        with Client(self.server.target, timeout=30, tls_ca=self.pki["ca"][0], tls_cert=cert,
+                    tls_key=key) as client:
+            r = client.resolve(scenario("h1-2"))
+            self.assertEqual(r.termination, Termination.TERMINATION_RESOLVED)
+            self.assertEqual(len(list(client.stream([scenario("v-1")] * 2))), 2)
+
+    def test_without_a_client_certificate_or_without_tls_the_call_fails(self):
+        for kwargs in ({"tls_ca": self.pki["ca"][0]}, {}):
+            with self.subTest(tls=bool(kwargs)):
+                with Client(self.server.target, timeout=5, **kwargs) as client:
+                    with self.assertRaises(CdrError) as e:
+                        client.detect(scenario("h1-2"))
+                    self.assertEqual(e.exception.code, grpc.StatusCode.UNAVAILABLE)
+
+    def test_a_certificate_needs_its_key(self):
+        with self.assertRaises(ValueError):
+            Client(self.server.target, tls_ca=self.pki["ca"][0], tls_cert=self.pki["client"][0])
