@@ -122,6 +122,15 @@ absl::StatusOr<Request> LoadRequest(const Flags& f) {
   Request request;
   if (absl::Status s = cdr::api::JsonToMessage(*text, &request); !s.ok()) return InFile(f.file, s);
   ApplyFlags(f, request.mutable_options());
+  // The level belongs to the confidence bound alone: elsewhere it would be ignored.
+  if (f.confidence_level &&
+      request.options().pc_method() != cdr::v1::PC_METHOD_MONTE_CARLO_CONFIDENCE)
+    return absl::InvalidArgumentError(
+        "--confidence-level needs --pc-method confidence (the request's PC method is " +
+        (request.options().pc_method() == cdr::v1::PC_METHOD_UNSPECIFIED
+             ? std::string("unset: exact, the default")
+             : cdr::v1::PcMethod_Name(request.options().pc_method())) +
+        ")");
   return request;
 }
 
@@ -165,10 +174,12 @@ void AddCommonFlags(CLI::App* cmd, Flags& f) {
   cmd->add_option("--pc-method", f.pc_method,
                   "PC estimator (overrides the file): exact (the default: deterministic, "
                   "safe certified by an upper bound), monte-carlo (the paper's hits / R), "
-                  "confidence (Clopper-Pearson upper bound of hits / R)")
+                  "confidence (Clopper-Pearson upper bound of hits / R; needs R >= 2995 at "
+                  "level 0.95: a smaller --samples is refused naming the smallest R)")
       ->check(CLI::IsMember(Keys(PcMethods())));
   cmd->add_option("--confidence-level", f.confidence_level,
-                  "with --pc-method confidence: the bound's level in (0, 1) (default 0.95)");
+                  "with --pc-method confidence (or a file that sets it): the bound's level in "
+                  "(0, 1) (default 0.95); an error with any other method");
   cmd->add_option("--server", f.server,
                   "HOST:PORT of a cdr-server: send the request over gRPC instead of running "
                   "the embedded engine (same output)");

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cdr {
 namespace {
@@ -81,6 +82,21 @@ int ConfidenceThresholdHits(int samples, double threshold, double level) {
     cdf += std::exp(log_pmf);
   }
   return k;
+}
+
+int ConfidenceMinSamples(double threshold, double level) {
+  if (threshold >= 1.0) return 1;
+  // Zero hits decide "no conflict" iff (1 - threshold)^R < 1 - level (the
+  // k = 0 term of ConfidenceThresholdHits): start from the real solution and
+  // settle the rounding with the same arithmetic.
+  const double alpha = 1.0 - level, log_q = std::log1p(-threshold);
+  const auto decides = [&](double r) { return std::exp(r * log_q) < alpha; };
+  constexpr double kMax = std::numeric_limits<int>::max();
+  double r = std::max(1.0, std::floor(std::log(alpha) / log_q));
+  if (r >= kMax - 1) return std::numeric_limits<int>::max();
+  while (r > 1 && decides(r - 1)) --r;
+  while (!decides(r) && r < kMax) ++r;
+  return static_cast<int>(r);
 }
 
 }  // namespace cdr

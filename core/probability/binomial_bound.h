@@ -26,6 +26,12 @@ double ClopperPearsonUpper(int hits, int samples, double level);
 // threshold 1e-3, level 0.95).
 int ConfidenceThresholdHits(int samples, double threshold, double level);
 
+// The smallest R with ConfidenceThresholdHits(R, threshold, level) > 0: below
+// it zero hits still bound PC at or above `threshold`, so the confidence test
+// can never decide "no conflict" (2995 at threshold 1e-3, level 0.95).
+// REQUIRES: 0 < threshold <= 1, 0 < level < 1.
+int ConfidenceMinSamples(double threshold, double level);
+
 }  // namespace cdr
 
 #endif  // CDR_CORE_PROBABILITY_BINOMIAL_BOUND_H_

@@ -29,9 +29,23 @@ absl::Status ValidateOptions(const ResolverOptions& o) {
   if (!std::isfinite(o.pc_threshold) || o.pc_threshold <= 0 || o.pc_threshold > 1)
     return absl::InvalidArgumentError("options.pc_threshold: must be in (0, 1]");
   CDR_RETURN_IF_ERROR(ValidateAlertOptions(o.alerts));
-  if (o.pc_method == PcMethod::kMonteCarloConfidence &&
-      !(o.confidence_level > 0 && o.confidence_level < 1))
-    return absl::InvalidArgumentError("options.confidence_level: must be in (0, 1)");
+  if (o.pc_method == PcMethod::kMonteCarloConfidence) {
+    if (!(o.confidence_level > 0 && o.confidence_level < 1))
+      return absl::InvalidArgumentError("options.confidence_level: must be in (0, 1)");
+    // Below this R zero hits still bound PC at or above delta: every check
+    // would conflict and every answer would be "no safe maneuver".
+    const int min_samples = ConfidenceMinSamples(o.pc_threshold, o.confidence_level);
+    if (o.samples < min_samples)
+      return absl::InvalidArgumentError(absl::StrCat(
+          "options.samples: ", o.samples, " is too few for pc_method confidence: even 0 hits of ",
+          o.samples, " bound PC at or above pc_threshold ", o.pc_threshold,
+          " at confidence_level ", o.confidence_level,
+          ", so no plan could ever be safe; the smallest R that can decide is ", min_samples,
+          min_samples > o.max_samples
+              ? absl::StrCat(", above the cap ", o.max_samples,
+                             ": raise pc_threshold or lower confidence_level")
+              : std::string()));
+  }
   if (o.exact_max_components < 1)
     return absl::InvalidArgumentError("exact_max_components: must be >= 1");
   if (!(o.screen.epsilon >= 0 && o.screen.epsilon < 1))
@@ -41,11 +55,6 @@ absl::Status ValidateOptions(const ResolverOptions& o) {
 
 double ScreenEpsilon(const ResolverOptions& o) {
   if (!o.screen.enabled) return 0.0;
-  // The confidence bound with too few samples conflicts on zero hits: every
-  // intruder then conflicts, near or far, and screening would change that.
-  if (o.pc_method == PcMethod::kMonteCarloConfidence &&
-      ConfidenceThresholdHits(o.samples, o.pc_threshold, o.confidence_level) == 0)
-    return 0.0;
   return std::min({o.screen.epsilon, 1e-3 * o.pc_threshold, 1e-3 * o.alerts.preventive.min_pc,
                    1e-3 * o.alerts.corrective.min_pc, 1e-3 * o.alerts.warning.min_pc});
 }

@@ -32,8 +32,9 @@ enum class PcMethod {
   kMonteCarlo,
   // Conflict when the one-sided Clopper–Pearson upper bound of hits / R at
   // `confidence_level` reaches delta. Needs R >= log(1 - level) / log(1 -
-  // delta) (2995 at 0.95, delta = 1e-3), else every check conflicts; the API
-  // default R for this method is kConfidenceDefaultSamples.
+  // delta) (2995 at 0.95, delta = 1e-3), else every check would conflict:
+  // ValidateOptions refuses smaller R; the API default R for this method is
+  // kConfidenceDefaultSamples.
   kMonteCarloConfidence,
   // Deterministic: exact mixture expansion (pruned) and Ruben's series per
   // component (core/probability/exact_pc.h); conflict when PC + error bound >= delta.
@@ -80,11 +81,12 @@ struct ResolverOptions {
 };
 
 // The epsilon the screen uses for `options` (see ResolverOptions::screen); 0
-// when the screen is off, or for kMonteCarloConfidence with too few samples
-// (zero hits conflict there: every intruder conflicts, however far).
+// when the screen is off.
 double ScreenEpsilon(const ResolverOptions& options);
 
-// Validates the options against their caps (kInvalidArgument naming the field).
+// Validates the options against their caps (kInvalidArgument naming the field);
+// kMonteCarloConfidence with fewer samples than ConfidenceMinSamples is refused
+// naming options.samples and that smallest R.
 absl::Status ValidateOptions(const ResolverOptions& options);
 
 // The PC of every intruder at every step along one plan.

@@ -2,6 +2,8 @@
 // bundled scenarios: each text report is checked cell by cell against the
 // --json output of the same run, and the --server path against the embedded
 // engine (a real cdr-server on 127.0.0.1).
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -144,6 +146,61 @@ TEST(CliPcMethod, MonteCarloHasNoBoundColumnsAndBadValuesExitTwo) {
   bad = RunCli("detect " + Scenario("h2-1") + " --pc-method fastest");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_THAT(bad.err, HasSubstr("--pc-method"));
+}
+
+// The bundled files set R = 1000, too few for the confidence bound ever to
+// decide "no conflict" (2995 at 95 %): refused with the field and the smallest
+// R, by the embedded engine, over gRPC and over REST alike; never a silent
+// NO_SAFE_MANEUVER.
+TEST(CliPcMethod, ConfidenceWithTooFewSamplesIsRefusedNamingTheSmallestR) {
+  server_test::ServerProcess server;
+  ASSERT_TRUE(server.started()) << server.Log();
+  const auto says =
+      ::testing::AllOf(HasSubstr("options.samples: 1000 is too few for pc_method confidence"),
+                       HasSubstr("the smallest R that can decide is 2995"));
+  for (const std::string command : {"resolve", "detect"}) {
+    for (const std::string at : {std::string(), " --server " + server.grpc_address()}) {
+      SCOPED_TRACE(command + at);
+      const CliRun r = RunCli(command + " " + Scenario("h2-1") + " --pc-method confidence" + at);
+      EXPECT_EQ(r.exit_code, 2);
+      EXPECT_THAT(r.err, says);
+      EXPECT_THAT(r.out, ::testing::IsEmpty());
+    }
+  }
+  // R = 2995 decides.
+  const CliRun enough =
+      RunCli("detect " + Scenario("h2-1") + " --pc-method confidence --samples 2995");
+  EXPECT_EQ(enough.exit_code, 0) << enough.err;
+  // The 95 % bound at 99 % needs more: the level reaches the check.
+  const CliRun level = RunCli("detect " + Scenario("h2-1") +
+                              " --pc-method confidence --samples 2995 --confidence-level 0.99");
+  EXPECT_EQ(level.exit_code, 2);
+  EXPECT_THAT(level.err, HasSubstr("smallest R that can decide is 4603"));
+
+  // REST: 400 with the same message.
+  std::ifstream in(ScenarioPath("h2-1"));
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::ResolveRequest request;
+  ASSERT_THAT(api::JsonToMessage(text.str(), &request), IsOk());
+  request.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO_CONFIDENCE);
+  auto res = server.Http()->Post("/v1/resolve", api::MessageToJson(request, false),
+                                 "application/json");
+  ASSERT_TRUE(res);
+  EXPECT_EQ(res->status, 400);
+  EXPECT_THAT(res->body, says);
+}
+
+TEST(CliPcMethod, ConfidenceLevelWithoutTheConfidenceMethodIsAnError) {
+  for (const std::string flags :
+       {"--confidence-level 0.9", "--pc-method exact --confidence-level 0.9",
+        "--pc-method monte-carlo --confidence-level 0.9"}) {
+    SCOPED_TRACE(flags);
+    const CliRun r = RunCli("resolve " + Scenario("h2-1") + " " + flags);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_THAT(r.err, HasSubstr("--confidence-level needs --pc-method confidence"));
+    EXPECT_THAT(r.out, ::testing::IsEmpty());
+  }
 }
 
 TEST(CliManeuverOptions, ListsEveryFirstManeuverAsTheResponseHasIt) {

@@ -2,6 +2,7 @@
 #include "core/probability/binomial_bound.h"
 
 #include <cmath>
+#include <limits>
 
 #include <gtest/gtest.h>
 
@@ -51,6 +52,22 @@ TEST(ConfidenceThresholdHits, IsTheFirstCountWhoseBoundReachesDelta) {
   const int k = ConfidenceThresholdHits(1000000, 1e-3, 0.95);
   EXPECT_LT(k, 1000);
   EXPECT_GT(k, 900);
+}
+
+// Against a linear scan of ConfidenceThresholdHits: the first R with a
+// nonzero threshold, and every smaller R has threshold zero.
+TEST(ConfidenceMinSamples, IsTheFirstSampleCountThatCanDecideNoConflict) {
+  for (double threshold : {1e-3, 1e-2, 0.05, 0.3}) {
+    for (double level : {0.5, 0.9, 0.95, 0.99}) {
+      const int r = ConfidenceMinSamples(threshold, level);
+      int scan = 1;
+      while (ConfidenceThresholdHits(scan, threshold, level) == 0) ++scan;
+      EXPECT_EQ(r, scan) << threshold << " " << level;
+    }
+  }
+  EXPECT_EQ(ConfidenceMinSamples(1e-3, 0.95), 2995);
+  EXPECT_EQ(ConfidenceMinSamples(1.0, 0.95), 1);
+  EXPECT_EQ(ConfidenceMinSamples(1e-300, 0.95), std::numeric_limits<int>::max());
 }
 
 }  // namespace

@@ -9,11 +9,13 @@
 #include <sstream>
 #include <string>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include "api/convert.h"
 #include "api/engine.h"
 #include "api/json.h"
+#include "core/probability/binomial_bound.h"
 #include "core/probability/exact_pc.h"
 #include "core/resolver/prepared_encounter.h"
 #include "core/resolver/resolver.h"
@@ -186,24 +188,27 @@ TEST(ExactResolver, NothingIsPrunedAndTheBoundIsTheStatedAccuracy) {
   }
 }
 
-// Defect 3: alert levels read the point PC while the conflict test of the
-// bounded methods reads the upper bound, so a conflicting plan could show
-// alert NONE. With the confidence bound at R = 1000 every check conflicts (0
-// hits still has a 95 % bound of 3e-3); a far intruder has PC 0 at each step.
+// Alert levels read the quantity the conflict test of the bounded methods
+// reads, the upper bound, not the point PC. At the smallest R that can decide
+// (2995), 0 hits has a 95 % bound just below delta = 1e-3 but above the
+// preventive level's 1e-4: a far intruder, PC 0 at each step, no conflict,
+// alert PREVENTIVE.
 TEST(ConfidenceResolver, AlertLevelsReadTheQuantityTheConflictTestReads) {
   Encounter e = testing::BasicEncounter(6);
   e.intruders[0].filter[0].state.mean[kX] = 60000.0;  // far: no sample ever hits
   for (auto& c : e.intruders[0].filter) c.state.mean[kX] = 60000.0;
   ResolverOptions options;
   options.pc_method = PcMethod::kMonteCarloConfidence;
-  options.samples = 1000;
+  options.samples = ConfidenceMinSamples(options.pc_threshold, options.confidence_level);
+  options.screen.enabled = false;  // the far intruder is evaluated, not screened out
   auto r = Detect(e, options);
   ASSERT_THAT(r, testing::IsOk());
   const PlanEvaluation& plan = r->current_plan;
-  EXPECT_TRUE(plan.pc.conflict);
+  EXPECT_FALSE(plan.pc.conflict);
   EXPECT_EQ(plan.pc.max_pc, 0.0);
-  EXPECT_GE(plan.pc.pc_upper_bound[0][0], options.pc_threshold);
-  EXPECT_EQ(plan.alerts.intruders[0].level, AlertLevel::kWarning);  // bound >= delta within 25 s
+  EXPECT_LT(plan.pc.pc_upper_bound[0][0], options.pc_threshold);
+  EXPECT_GE(plan.pc.pc_upper_bound[0][0], options.alerts.preventive.min_pc);
+  EXPECT_EQ(plan.alerts.intruders[0].level, AlertLevel::kPreventive);  // bound >= 1e-4
   EXPECT_EQ(plan.alerts.overall.step, 1);
 }
 
@@ -273,11 +278,17 @@ TEST(ConfidenceResolver, NeedsEnoughSamplesAndReportsItsBound) {
   Loaded s = Load("h2-1.json");
   s.options.pc_method = PcMethod::kMonteCarloConfidence;
   s.options.confidence_level = 0.95;
-  // R = 1000: even zero hits has an upper bound of 3e-3 >= delta: nothing is safe.
+  // R = 1000: even zero hits has an upper bound of 3e-3 >= delta: nothing could
+  // be safe, so the request is refused naming the field and the smallest R.
   s.options.samples = 1000;
   auto few = Resolve(s.encounter, s.options);
-  ASSERT_THAT(few, testing::IsOk());
-  EXPECT_EQ(few->termination, Termination::kNoSafeManeuver);
+  EXPECT_EQ(few.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(few.status().message()),
+              ::testing::AllOf(::testing::StartsWith("options.samples: 1000 "),
+                               ::testing::HasSubstr("smallest R that can decide is 2995")));
+  EXPECT_EQ(Detect(s.encounter, s.options).status().code(), absl::StatusCode::kInvalidArgument);
+  s.options.samples = 2995;
+  EXPECT_THAT(Detect(s.encounter, s.options), testing::IsOk());
   s.options.samples = kConfidenceDefaultSamples;
   auto r = Resolve(s.encounter, s.options);
   ASSERT_THAT(r, testing::IsOk());
@@ -315,11 +326,11 @@ TEST(PcMethodOptions, MapFromTheWireWithTheirDefaults) {
   EXPECT_EQ(conf->pc_method, PcMethod::kMonteCarloConfidence);
   EXPECT_EQ(conf->samples, kConfidenceDefaultSamples);  // R = 1000 could never pass
   EXPECT_DOUBLE_EQ(conf->confidence_level, 0.95);
-  wire.set_samples(4000);
+  wire.set_samples(5000);  // at 0.99 the smallest R that can decide is 4603
   wire.set_confidence_level(0.99);
   auto set = api::OptionsFromProto(wire, ResolverOptions{});
   ASSERT_THAT(set, testing::IsOk());
-  EXPECT_EQ(set->samples, 4000);
+  EXPECT_EQ(set->samples, 5000);
   EXPECT_DOUBLE_EQ(set->confidence_level, 0.99);
   wire.set_confidence_level(1.0);
   EXPECT_THAT(api::OptionsFromProto(wire, ResolverOptions{}),

@@ -171,21 +171,16 @@ INSTANTIATE_TEST_SUITE_P(Methods, ScreenNeverChangesTheAnswer,
                          ::testing::Values(PcMethod::kMonteCarlo, PcMethod::kExact,
                                            PcMethod::kMonteCarloConfidence));
 
-// The confidence bound with too few samples conflicts on zero hits, so every
-// intruder conflicts however far: the screen stands down rather than change that.
-TEST(Screen, StandsDownWhereZeroHitsConflict) {
+// The confidence method screens as the others do once R can decide at all
+// (fewer samples are refused by ValidateOptions).
+TEST(Screen, ScreensUnderTheConfidenceMethod) {
   Encounter e = testing::BasicEncounter(6);
   e.intruders[0] = Approaching(e, 400e3, 1.0, 150, "far");
   ResolverOptions o;
   o.pc_method = PcMethod::kMonteCarloConfidence;
-  o.samples = 1000;
-  EXPECT_EQ(ScreenEpsilon(o), 0.0);
-  auto r = Detect(e, o);
-  ASSERT_TRUE(r.ok());
-  EXPECT_EQ(r->intruders_screened, 0);
-  EXPECT_TRUE(r->current_plan.pc.conflict);
   o.samples = kConfidenceDefaultSamples;
-  r = Detect(e, o);
+  EXPECT_GT(ScreenEpsilon(o), 0.0);
+  auto r = Detect(e, o);
   ASSERT_TRUE(r.ok());
   EXPECT_EQ(r->intruders_screened, 1);
   EXPECT_FALSE(r->current_plan.pc.conflict);
