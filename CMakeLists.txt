@@ -39,6 +39,12 @@ find_package(Boost 1.74 CONFIG REQUIRED)  # headers only: Beast + Asio (server/h
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# The one version string of every program (--version, cdr_build_info): the
+# project's VERSION above, as the compile definition CDR_VERSION.
+add_library(cdr_version INTERFACE)
+target_compile_definitions(cdr_version INTERFACE CDR_VERSION="${PROJECT_VERSION}")
+add_library(cdr::version ALIAS cdr_version)
+
 add_subdirectory(core)
 add_subdirectory(proto)
 add_subdirectory(api)

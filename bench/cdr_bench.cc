@@ -17,6 +17,8 @@ int main(int argc, char** argv) {
   mallopt(M_MMAP_THRESHOLD, 64 << 20);
   mallopt(M_TRIM_THRESHOLD, 256 << 20);
   CLI::App app{"cdr-bench: search and PC timings (medians of interleaved repeats)"};
+  app.set_version_flag("--version", "cdr-bench " CDR_VERSION,
+                       "print \"cdr-bench VERSION\" and exit");
   app.require_subcommand(0, 1);
   cdr::bench::TableOptions table;
   table.scenario_dir = CDR_DEFAULT_SCENARIO_DIR;

@@ -89,7 +89,7 @@ def parse_cli11(text):
         if em:
             f[2] = em.group(1)
             f[4] = f[4].replace(em.group(0), "").strip()
-    return [tuple(f) for f in flags if f[0] != "--help"]
+    return [tuple(f) for f in flags if f[0] not in ("--help", "--version")]
 
 
 
@@ -99,7 +99,7 @@ def parse_server(text):
     lines = text.splitlines()
     for i, line in enumerate(lines):
         m = re.match(r"^  (--[\w-]+)(?: \((\w+)\))?$", line)
-        if not m or m.group(1) == "--help":
+        if not m or m.group(1) in ("--help", "--version"):
             continue
         desc = lines[i + 1].strip() if i + 1 < len(lines) else ""
         default = None

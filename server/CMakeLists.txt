@@ -44,8 +44,7 @@ cdr_cc_library(NAME server_rest
   DEPS cdr::server_http cdr::server_dispatcher cdr::server_tls cdr::api absl::strings)
 
 add_executable(cdr-server main.cc)
-target_compile_definitions(cdr-server PRIVATE CDR_VERSION="${PROJECT_VERSION}")
-target_link_libraries(cdr-server PRIVATE
+target_link_libraries(cdr-server PRIVATE cdr::version
   cdr::server_grpc cdr::server_rest cdr::server_tls cdr::server_metrics cdr::server_dispatcher
   gRPC::grpc++_reflection absl::synchronization
   # Whole archive: reflection must see every descriptor of the schema.

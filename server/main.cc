@@ -32,10 +32,6 @@
 #include "server/tls.h"
 #include "server/worker_pool.h"
 
-#ifndef CDR_VERSION
-#define CDR_VERSION "0.0.0"
-#endif
-
 namespace cdr::server {
 namespace {
 
@@ -81,6 +77,10 @@ int Run(int argc, char** argv) {
   }
   if (flags->help) {
     std::fputs(HelpText().c_str(), stdout);
+    return 0;
+  }
+  if (flags->version) {
+    std::fputs("cdr-server " CDR_VERSION "\n", stdout);
     return 0;
   }
   const ServerOptions& o = flags->options;

@@ -283,6 +283,10 @@ absl::StatusOr<ParsedFlags> ParseFlags(int argc, const char* const* argv) {
       parsed.help = true;
       return parsed;
     }
+    if (arg == "--version") {
+      parsed.version = true;
+      return parsed;
+    }
     if (arg.rfind("--", 0) != 0) return absl::InvalidArgumentError("unexpected argument " + arg);
     std::string name = arg.substr(2), value;
     const size_t eq = name.find('=');
@@ -342,6 +346,7 @@ std::string HelpText() {
       << (f.default_value.empty() ? "\"\"" : f.default_value) << "\n";
   }
   s << "  --help\n      print this text\n";
+  s << "  --version\n      print \"cdr-server VERSION\" and exit\n";
   return s.str();
 }
 

@@ -144,7 +144,8 @@ uint64_t WorstCaseMemoryBytes(const ServerOptions& options);
 
 struct ParsedFlags {
   ServerOptions options;
-  bool help = false;  // --help given: print HelpText() and exit 0
+  bool help = false;     // --help given: print HelpText() and exit 0
+  bool version = false;  // --version given: print the version and exit 0
 };
 
 // Parses argv (`--name=value` or `--name value`), falling back to the

@@ -12,5 +12,5 @@ cdr_cc_library(NAME cli_remote
   DEPS cdr::proto gRPC::grpc++ absl::statusor absl::time)
 
 add_executable(cdr-cli main.cc picture_output.cc picture_output.h)
-target_link_libraries(cdr-cli PRIVATE cdr::cli_report cdr::cli_remote cdr::api cdr::plot
+target_link_libraries(cdr-cli PRIVATE cdr::version cdr::cli_report cdr::cli_remote cdr::api cdr::plot
                       CLI11::CLI11)

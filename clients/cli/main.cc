@@ -194,6 +194,7 @@ void AddCommonFlags(CLI::App* cmd, Flags& f) {
 
 int Main(int argc, char** argv) {
   CLI::App app{"cdr-cli: probabilistic conflict detection and resolution"};
+  app.set_version_flag("--version", "cdr-cli " CDR_VERSION, "print \"cdr-cli VERSION\" and exit");
   app.require_subcommand(1);
   Flags f;
   CLI::App* detect = app.add_subcommand("detect", "conflict detection on the current plan");

@@ -429,6 +429,7 @@ int Main(int argc, char** argv) {
       "counts by gRPC status code, terminations and calls per target; exit 0 when the run\n"
       "finished, 1 when a target does not connect, 2 on bad usage or a bad scenario file.",
       "cdr-load"};
+  app.set_version_flag("--version", "cdr-load " CDR_VERSION, "print \"cdr-load VERSION\" and exit");
   app.add_option("--target", f.target,
                  "server address(es): HOST:PORT, or a comma-separated list with client-side\n"
                  "round-robin, optionally with a scheme: ipv4:127.0.0.1:50051,127.0.0.1:50052\n"

@@ -12,4 +12,4 @@ cdr_cc_library(NAME plot_bench_json
   DEPS cdr::plot protobuf::libprotobuf absl::statusor)
 
 add_executable(cdr-plot main.cc)
-target_link_libraries(cdr-plot PRIVATE cdr::plot cdr::plot_bench_json CLI11::CLI11)
+target_link_libraries(cdr-plot PRIVATE cdr::version cdr::plot cdr::plot_bench_json CLI11::CLI11)

@@ -145,6 +145,7 @@ int Fail(int code, const std::string& message) {
 int main(int argc, char** argv) {
   Flags f;
   CLI::App app{"cdr-sim: closed-loop validation of the conflict resolver"};
+  app.set_version_flag("--version", "cdr-sim " CDR_VERSION, "print \"cdr-sim VERSION\" and exit");
   app.add_option("--scenario", f.scenarios,
                  "request file (repeatable; default the six paper scenarios)");
   app.add_option("--runs", f.runs, "runs per scenario")->check(CLI::NonNegativeNumber);

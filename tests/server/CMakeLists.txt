@@ -44,8 +44,8 @@ target_compile_definitions(server_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
   CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>"
   CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}"
-  CDR_PROMTOOL="${CDR_PROMTOOL}"
-  CDR_VERSION="${PROJECT_VERSION}")
+  CDR_PROMTOOL="${CDR_PROMTOOL}")
+target_link_libraries(server_test PRIVATE cdr::version)
 add_dependencies(server_test cdr-server cdr-cli)
 
 # The curl examples of the README and of docs/api.md, run as written against a real server.
