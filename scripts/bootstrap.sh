@@ -28,6 +28,8 @@ packages=(cmake ninja-build g++ pkg-config
   prometheus  # promtool: the server's metrics test and tests/deploy use it
   python3-yaml  # tests/deploy: YAML well-formedness of deploy/ (/usr/bin/python3)
   python3-grpcio python3-protobuf  # clients/python (/usr/bin/python3)
+  python3-venv python3-setuptools python3-wheel  # the Python client's pip-install test
+  librsvg2-bin  # rsvg-convert: --png of cdr-cli / cdr-sim (and their tests)
   openssl)  # throwaway certificates for the TLS tests
 missing=()
 for p in "${packages[@]}"; do

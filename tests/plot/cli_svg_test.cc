@@ -145,16 +145,19 @@ TEST_F(PlotCli, SvgWithServerIsRefused) {
   EXPECT_TRUE(r.out.empty());
 }
 
-TEST_F(PlotCli, PngNeedsTheConverterOrIsAPng) {
+// rsvg-convert (librsvg2-bin) is a dependency scripts/bootstrap.sh installs:
+// --png writes a PNG; with the converter off PATH it says which package to get.
+TEST_F(PlotCli, PngIsAPngAndNamesThePackageWithoutTheConverter) {
   const std::string png = dir_ + "/a.png";
   const ProgramRun r = Exec(CDR_CLI_PATH, "resolve '" + Scenario("v-1") + "' --png '" + png + "'");
-  if (std::system("command -v rsvg-convert >/dev/null 2>&1") != 0) {
-    EXPECT_EQ(r.exit_code, 1);
-    EXPECT_THAT(r.err, HasSubstr("librsvg2-bin"));
-    return;
-  }
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_EQ(r.exit_code, 0) << r.err << " (rsvg-convert: apt-get install librsvg2-bin)";
   EXPECT_EQ(ReadAll(png).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
+
+  const ProgramRun none = Exec("/usr/bin/env", std::string("PATH=/nonexistent '") + CDR_CLI_PATH +
+                                                   "' resolve '" + Scenario("v-1") + "' --png '" +
+                                                   dir_ + "/b.png'");
+  EXPECT_EQ(none.exit_code, 1);
+  EXPECT_THAT(none.err, HasSubstr("librsvg2-bin"));
 }
 
 TEST_F(PlotCli, BenchChartDrawsEveryRowOfTheTable) {

@@ -156,11 +156,9 @@ TEST_P(SimSvg, DrawsTheFirstAlertAndThePathsFlown) {
   EXPECT_EQ(svg.Count("ellipse", "zone"), static_cast<int>(red_steps.size()));
   EXPECT_EQ(svg.Count("g", "legend"), 1);
 
+  // rsvg-convert (librsvg2-bin, installed by scripts/bootstrap.sh) is on PATH.
   const std::string png = ReadAll(dir_ + "/pics/" + stem + ".png");
-  if (std::system("command -v rsvg-convert >/dev/null 2>&1") == 0)
-    EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  else
-    EXPECT_TRUE(png.empty());
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
 }
 
 INSTANTIATE_TEST_SUITE_P(Paper, SimSvg,
