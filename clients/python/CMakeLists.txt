@@ -4,7 +4,9 @@
 # generated there (cdr/v1/cdr_pb2.py, cdr_pb2_grpc.py, cdr_pb2.pyi; never
 # committed) and cdr_client/ is a symlink to the sources, so
 #   PYTHONPATH=build/clients/python /usr/bin/python3 -c 'import cdr_client'
-# works after a default build.
+# works after a default build. `pip install ./clients/python` (pyproject.toml)
+# generates the same stubs in its own build (setup.py), for use without a
+# build tree.
 find_program(CDR_GRPC_PYTHON_PLUGIN grpc_python_plugin)
 if(NOT CDR_GRPC_PYTHON_PLUGIN)
   message(WARNING "grpc_python_plugin not found (Debian package protobuf-compiler-grpc): "

@@ -7,9 +7,12 @@ resolution, proto/cdr/v1/cdr.proto).
         print(r.termination.name, r.maneuver.mode_names, r.maneuver.cost, r.safe)
         # TERMINATION_RESOLVED ('CT+2', ...) 4.0 True
 
-The generated stubs (cdr.v1.cdr_pb2, cdr_pb2_grpc) come from the build: put the
-build tree's clients/python on PYTHONPATH; the result enums (Termination, ...) are
-IntEnums built from them. Errors raise CdrError (gRPC code + message).
+The generated stubs (cdr.v1.cdr_pb2, cdr_pb2_grpc) come from the build: either put
+the build tree's clients/python on PYTHONPATH, or `pip install ./clients/python`
+(its build generates them; docs/clients.md). The result enums (Termination, ...) are
+IntEnums built from them. Client(..., tls_ca=, tls_cert=, tls_key=) speaks TLS;
+Client.stream() is a ResolveStream tick loop. Errors raise CdrError (gRPC code +
+message).
 """
 from .client import Client
 from .errors import CdrError
