@@ -253,7 +253,9 @@ def soname_packages(sonames):
 BASE_IMAGE_PACKAGES = {"libc6", "libgcc-s1"}
 # Packages only the tests (or the Python client, which the image does not ship) need.
 TEST_ONLY = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "prometheus", "python3-yaml",
-             "python3-grpcio", "python3-protobuf", "openssl", "libcurl4-openssl-dev"}
+             "python3-grpcio", "python3-protobuf", "openssl", "libcurl4-openssl-dev",
+             # the Python client's pip-install test; rsvg-convert for --png (not in the image)
+             "python3-venv", "python3-setuptools", "python3-wheel", "librsvg2-bin"}
 
 
 def check_dockerfile(src, binaries):
