@@ -24,6 +24,9 @@ constexpr double kMaxBrutePaths = 4096;
 }
 
 void CheckError(const absl::Status& status) {
+  // The 50 ms deadline may stop the preparation (a slow sanitized build, an
+  // exact mixture): an outcome of the options, not of the input.
+  if (status.code() == absl::StatusCode::kDeadlineExceeded) return;
   if (status.code() != absl::StatusCode::kInvalidArgument)
     Fail("error is not INVALID_ARGUMENT", status.ToString());
   const std::string message(status.message());

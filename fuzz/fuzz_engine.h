@@ -19,7 +19,8 @@ ResolverOptions FuzzBaseOptions();
 
 // Runs `request` as a Detect and as a Resolve call under FuzzBaseOptions()
 // and aborts (a crash for libFuzzer) when a promise breaks: an error that is
-// not kInvalidArgument or whose message names no field ("<path>: <reason>"),
+// not kInvalidArgument or whose message names no field ("<path>: <reason>")
+// (kDeadlineExceeded, the deadline stopping the preparation, is allowed),
 // or an answer without a termination, whose `safe` flag disagrees with its
 // termination, whose maneuver and current plan differ in length, whose PC
 // lies outside [0, 1] or whose ownship track is not finite.

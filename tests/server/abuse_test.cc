@@ -521,6 +521,9 @@ TEST(ServerMetrics, NoSafeManeuverLeavesTheSearchDepthHistogramAlone) {
   ASSERT_TRUE(server.started()) << server.Log();
   v1::ResolveRequest r = LoadResolve("unavoidable");  // every maneuver conflicts
   r.mutable_encounter()->set_horizon_steps(40);
+  // Monte Carlo: EXACT over 40 steps takes minutes under ASan; the test is
+  // about the search depth reported.
+  r.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);
   v1::ResolveResponse out;
   ASSERT_TRUE(Resolve(server, r, &out, 60'000).ok());
   ASSERT_EQ(out.termination(), v1::TERMINATION_NO_SAFE_MANEUVER);

@@ -57,6 +57,9 @@ TEST(ServerGrpc, ResolveStreamAnswersTwentyMessagesInOrder) {
   ctx.set_deadline(In(30'000));
   auto stream = stub->ResolveStream(&ctx);
   v1::ResolveRequest base = LoadResolve("h1-1");
+  // Monte Carlo: twenty EXACT resolves outlast the deadline under ASan; the
+  // test is about the stream's order.
+  base.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);
   base.mutable_options()->set_samples(200);
   std::vector<v1::ResolveRequest> sent;
   for (int i = 0; i < 20; ++i) {
