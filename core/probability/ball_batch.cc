@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <cstring>
 
+#include "core/common/cpu_dispatch.h"
 #include "core/probability/internal/ball_common.h"
 
 namespace cdr {
@@ -29,7 +30,7 @@ struct Lanes {
 
 // Runs the series of every lane to its tolerance or to `max_terms`. All
 // kB lanes run (unused ones start done), so the lane loop vectorises.
-__attribute__((target_clones("avx512f", "avx2", "default")))
+CDR_TARGET_CLONES
 void RunSeries(Lanes& L, int max_terms) {
   const double* inv = Reciprocals();
   for (int k = 0; k < max_terms; ++k) {
@@ -117,7 +118,7 @@ inline double ExpBranchFree(double x) {
 // axes without trigonometry (l1,2 = h +- r, the eigenvector of l1 from the
 // larger of its two formulas), the series' constants and first values, and
 // whether each lane is in the batch's domain.
-__attribute__((target_clones("avx512f", "avx2", "default")))
+CDR_TARGET_CLONES
 void SetupLanes(const BallBatch2& batch, int max_terms, Lanes& L, double* in_domain,
                 double* p1_out, double* p2_out, double* l1_out, double* l2_out) {
   const double terms = max_terms;
@@ -227,7 +228,7 @@ struct Lanes3 {
   double lower[kB], upper[kB], rounding[kB], done[kB];
 };
 
-__attribute__((target_clones("avx512f", "avx2", "default")))
+CDR_TARGET_CLONES
 void RunSeries3(Lanes3& L, int max_terms) {
   const double* inv = Reciprocals();
   for (int k = 0; k < max_terms; ++k) {
@@ -278,7 +279,7 @@ void RunSeries3(Lanes3& L, int max_terms) {
 
 // Set-up of the three-axis lanes: the block's principal axes as in
 // SetupLanes, the independent axis as it is.
-__attribute__((target_clones("avx512f", "avx2", "default")))
+CDR_TARGET_CLONES
 void SetupLanes3(const BallBatch3& batch, int max_terms, Lanes3& L, double* in_domain,
                  double (*l_out)[kB], double (*p_out)[kB]) {
   const double terms = max_terms;

@@ -1,8 +1,10 @@
 #include "core/probability/pc_kernel.h"
 
+#include "core/common/cpu_dispatch.h"
+
 namespace cdr {
 
-__attribute__((target_clones("avx512f", "avx2", "default")))
+CDR_TARGET_CLONES
 int CountHits(const PcKernelInput& in, const PcKernelOwnship& o, int stop_at) {
   const float* __restrict bx = in.bx;
   const float* __restrict by = in.by;
