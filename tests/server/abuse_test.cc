@@ -12,6 +12,7 @@
 #include <atomic>
 #include <cstdio>
 #include <future>
+#include <limits>
 
 #include "tests/server/server_harness.h"
 #include "tests/testing/sanitizers.h"
@@ -227,20 +228,39 @@ TEST(ServerCancel, DeadlineAndCancelStopThePredictionAndFreeTheWorker) {
 TEST(ServerDeadline, ACallThatRanIntoItsDeadlineIsLoggedAndCountedAsDeadlineExceeded) {
   ServerProcess server({"--workers=1", "--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
+  // The deadline is a quarter of the prediction's own time, measured here and
+  // now (a fast idle machine predicts R = 50000 in ~150 ms, a loaded one in
+  // seconds): the quicker of two probes, the first paying one-time costs. A
+  // new seed each call: the draws of a seed seen before are cached, and the
+  // prediction would then fit the deadline.
+  int64_t fastest_ms = std::numeric_limits<int64_t>::max();
+  for (uint64_t seed : {998, 999}) {
+    v1::DetectRequest probe = LongPrediction();
+    probe.mutable_options()->set_seed(seed);
+    const auto t0 = Clock::now();
+    ASSERT_TRUE(Detect(server, probe, 120'000).ok());
+    fastest_ms = std::min<int64_t>(
+        fastest_ms,
+        std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - t0).count());
+  }
+  const int deadline_ms = static_cast<int>(std::max<int64_t>(20, fastest_ms / 4));
   for (int i = 0; i < 3; ++i) {
-    // A new seed each call: the draws of a seed seen before are cached, and
-    // the prediction would then fit the deadline.
     v1::DetectRequest slow = LongPrediction();
     slow.mutable_options()->set_seed(1000 + i);
-    const grpc::Status s = Detect(server, slow, 300);
+    const grpc::Status s = Detect(server, slow, deadline_ms);
     EXPECT_EQ(s.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED) << s.error_message();
   }
   ASSERT_TRUE(Cheap(server).ok());  // the line of every earlier call is written
   // A call whose deadline passed before the server took it never reaches the
   // server's code (a loaded machine): count the ones it saw.
+  // The probes' lines (OK) come first.
   const std::string log = server.Log();
+  const size_t first_probe = log.find("method=Detect code=OK");
+  ASSERT_NE(first_probe, std::string::npos) << log;
+  const size_t probe_line = log.find("method=Detect code=OK", first_probe + 1);
+  ASSERT_NE(probe_line, std::string::npos) << log;
   int seen = 0;
-  for (size_t at = log.find("method=Detect code="); at != std::string::npos;
+  for (size_t at = log.find("method=Detect code=", probe_line + 1); at != std::string::npos;
        at = log.find("method=Detect code=", at + 1)) {
     ++seen;
     EXPECT_EQ(log.compare(at, 36, "method=Detect code=DEADLINE_EXCEEDED"), 0)
