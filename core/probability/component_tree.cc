@@ -211,13 +211,19 @@ int ComponentTree::Build(int begin, int end, int leaf_size) {
   // lambda_max(C - C_j) <= lambda_max(C - C_child) + lambda_max(C_child - C_j)).
   const Vector3d c(sum[0] / w, sum[1] / w, sum[2] / w);
   Matrix3d cbar = Matrix3d::Zero();
-  double eta = 0.0, eta_plus = 0.0, mean_spread = 0.0;
+  double eta = 0.0, eta_plus = 0.0, mean_spread = 0.0, moment1 = 0.0, moment3 = 0.0;
+  Matrix3d scatter = Matrix3d::Zero();
   if (node.leaf()) {
     for (int i = begin; i < end; ++i) cbar += weight_[order_[i]] * cov_[order_[i]];
     cbar /= w;
     for (int i = begin; i < end; ++i) {
       const std::size_t j = order_[i];
-      mean_spread += weight_[j] * (Vector3d(mx_[j], my_[j], mz_[j]) - c).squaredNorm();
+      const Vector3d d = Vector3d(mx_[j], my_[j], mz_[j]) - c;
+      const double norm = d.norm();
+      mean_spread += weight_[j] * norm * norm;
+      moment1 += weight_[j] * norm;
+      moment3 += weight_[j] * norm * norm * norm;
+      scatter += weight_[j] * d * d.transpose();
       eta = std::max(eta, MaxEigenvalueBound(cbar - cov_[j]));
       eta_plus = std::max(eta_plus, MaxEigenvalueBound(cov_[j] - cbar));
     }
@@ -227,7 +233,14 @@ int ComponentTree::Build(int begin, int end, int leaf_size) {
     cbar /= w;
     for (const Node* ch : children) {
       const Vector3d cc(ch->center[0], ch->center[1], ch->center[2]);
-      mean_spread += ch->mean_spread + ch->weight * (cc - c).squaredNorm();
+      const Vector3d offset = cc - c;
+      const double b = offset.norm();
+      mean_spread += ch->mean_spread + ch->weight * b * b;
+      // ||mu_j - c|| <= ||mu_j - c_child|| + b.
+      moment1 += ch->abs_moment1 + b * ch->weight;
+      moment3 += ch->abs_moment3 + 3.0 * b * ch->mean_spread + 3.0 * b * b * ch->abs_moment1 +
+                 b * b * b * ch->weight;
+      scatter += ch->scatter + ch->weight * offset * offset.transpose();
       eta = std::max(eta, ch->eta + MaxEigenvalueBound(cbar - ch->mean_covariance));
       eta_plus =
           std::max(eta_plus, ch->eta_plus + MaxEigenvalueBound(ch->mean_covariance - cbar));
@@ -251,6 +264,10 @@ int ComponentTree::Build(int begin, int end, int leaf_size) {
   }
   node.radius = std::sqrt(far2) * (1.0 + 1e-12);
   node.mean_spread = mean_spread;
+  node.scatter = scatter;
+  // Also sum w ||d|| <= sqrt(W sum w ||d||^2) and sum w ||d||^3 <= radius sum w ||d||^2.
+  node.abs_moment1 = std::min(moment1, std::sqrt(w * mean_spread)) * (1.0 + 1e-12);
+  node.abs_moment3 = std::min(moment3, node.radius * mean_spread) * (1.0 + 1e-12);
   node.spread = (mean_spread * (1.0 + 1e-12) + node.weight * eta * active_dims) * (1.0 + 1e-12);
   for (int k = 0; k < 3; ++k) node.center[k] = c[k];
   node.mean_covariance = cbar;
@@ -286,6 +303,33 @@ double ComponentTree::TaylorRemainder(const Node& node, uint8_t support,
   if (!(lambda_min > 0.0)) return std::numeric_limits<double>::infinity();
   // phi(1) = 0.24197072451914337, rounded up.
   return 0.24197073 * node.spread / lambda_min * (1.0 + 1e-12);
+}
+
+double ComponentTree::MomentRemainder(const Node& node, uint8_t support,
+                                      double own_min_eigenvalue) {
+  if ((node.varying & ~support) != 0) return std::numeric_limits<double>::infinity();
+  const double cov_min = support == node.active ? node.cov_min_eigenvalue : 0.0;
+  const double lambda_min = own_min_eigenvalue + std::max(0.0, cov_min) - node.eta;
+  if (!(lambda_min > 0.0)) return std::numeric_limits<double>::infinity();
+  const double dims = std::popcount(node.active);
+  const double w = node.weight;
+  // sum_j w_j E||d_j + X_j||^3 with tr D_j <= tau: (a + e)^3 expanded, E||X|| <=
+  // sqrt(tau), E||X||^2 = tr D_j, E||X||^3 <= 3^{3/4} tau^{3/2}.
+  const double tau = dims * (node.eta + node.eta_plus);
+  constexpr double kGaussianThird = 2.2795070569547775;  // 3^{3/4}, rounded up
+  const double sqrt_tau = std::sqrt(tau);
+  const double components = node.abs_moment3 + 3.0 * node.mean_spread * sqrt_tau +
+                            3.0 * node.abs_moment1 * tau + kGaussianThird * w * tau * sqrt_tau;
+  const double trace_q = node.mean_spread / w + dims * node.eta;
+  const double matched = kGaussianThird * w * trace_q * std::sqrt(trace_q);
+  // E|He_3(Z)| / 12 = (2 phi(0) + 8 phi(sqrt 3)) / 12 = 0.125834..., rounded up.
+  constexpr double kThirdDerivative = 0.12583466;
+  return kThirdDerivative * (components + matched) / (lambda_min * std::sqrt(lambda_min)) *
+         (1.0 + 1e-10);
+}
+
+Matrix3d ComponentTree::MomentCovariance(const Node& node) {
+  return node.mean_covariance + node.scatter / node.weight;
 }
 
 Matrix3d ComponentTree::TaylorCovariance(const Node& node) {

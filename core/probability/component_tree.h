@@ -44,6 +44,11 @@ class ComponentTree {
     // radius >= max_j ||mu_j - c||.
     double eta_plus, radius;
     double mean_spread;  // sum_j w_j ||mu_j - c||^2 (building)
+    // The moment-matched bracket (MomentRemainder): the scatter matrix
+    // sum_j w_j (mu_j - c)(mu_j - c)' and upper bounds of sum_j w_j ||mu_j - c||
+    // and sum_j w_j ||mu_j - c||^3.
+    Matrix3d scatter;
+    double abs_moment1, abs_moment3;
     uint8_t active, varying;
     bool leaf() const { return left < 0; }
   };
@@ -92,6 +97,22 @@ class ComponentTree {
   // lambda_min(S_0) <= 0); TaylorCovariance is S_0 - P = C - eta I_active.
   static double TaylorRemainder(const Node& node, uint8_t support, double own_min_eigenvalue);
   static Matrix3d TaylorCovariance(const Node& node);
+
+  // The node's whole sum from the Gaussian with the same moments, a third-order
+  // bracket: the components are N(mu_j, S_0 + D_j) = N(mu_j + X_j, S_0) averaged
+  // over X_j ~ N(0, D_j), and the node's measure sum_j w_j Law(mu_j - c + X_j)
+  // has the mass, mean (0) and second moment of W Law(X_q), X_q ~ N(0, Q),
+  // Q = M / W + eta I_active (M the scatter matrix). Expanding g(m - x) to
+  // second order around m, the difference of the two integrals is the third-
+  // order remainder, and |d^3 g / du^3| <= E|He_3(Z)| / (2 lambda_min(S_0)^{3/2})
+  // (a zero-mass integrand against an indicator: half its L1 norm), so
+  //   sum_j w_j P_j in W g_Q(own_mean - c) +- E|He_3| / 12 lambda_min^{-3/2} T3,
+  // g_Q the ball probability under P + C + M / W, T3 bounding the third
+  // absolute moments of both measures (E||X||^3 <= 3^{3/4} tr(Cov)^{3/2} for a
+  // centred Gaussian X, and the triangle inequality for mu_j - c + X_j).
+  // Same conditions as TaylorRemainder (+inf where it does not apply).
+  static double MomentRemainder(const Node& node, uint8_t support, double own_min_eigenvalue);
+  static Matrix3d MomentCovariance(const Node& node);
 
  private:
   int Build(int begin, int end, int leaf_size);

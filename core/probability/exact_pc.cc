@@ -175,29 +175,35 @@ class BallSum {
   BallBracket out_[kBallBatch];
 };
 
-// Brackets of up to kBallBatch problems with one covariance s (entries as
-// BallSum) and means m[i]: one batch of BallSum's kind.
-void BracketEach(const double (*m)[3], int n, const double s[6], const BallBracketOptions& options,
-                 BallBracket* out) {
+// Brackets of up to kBallBatch problems with means m[i] and covariances s[i]
+// (entries as BallSum): one batch of BallSum's kind when all split off the
+// same axis, else one by one.
+void BracketEach(const double (*m)[3], const double (*s)[6], int n,
+                 const BallBracketOptions& options, BallBracket* out) {
   static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-  const int axis = SplitAxis(s);
-  if (axis < 0) {
-    Matrix3d cov;
-    cov << s[0], s[1], s[2], s[1], s[3], s[4], s[2], s[4], s[5];
-    for (int i = 0; i < n; ++i)
+  const int axis = SplitAxis(s[0]);
+  bool same = axis >= 0;
+  for (int i = 1; i < n && same; ++i)
+    same = SplitAxis(s[i]) == axis &&
+           (s[i][kEntry[axis][axis]] > 0.0) == (s[0][kEntry[axis][axis]] > 0.0);
+  if (!same) {
+    for (int i = 0; i < n; ++i) {
+      Matrix3d cov;
+      cov << s[i][0], s[i][1], s[i][2], s[i][1], s[i][3], s[i][4], s[i][2], s[i][4], s[i][5];
       out[i] = UnitBallBracket(Vector3d(m[i][0], m[i][1], m[i][2]), cov, 3, options);
+    }
     return;
   }
   const int i1 = axis == 0 ? 1 : 0, i2 = axis == 2 ? 1 : 2;
-  if (!(s[kEntry[axis][axis]] > 0.0)) {
+  if (!(s[0][kEntry[axis][axis]] > 0.0)) {
     BallBatch2 batch;
     batch.size = n;
     for (int i = 0; i < n; ++i) {
       batch.m1[i] = m[i][i1];
       batch.m2[i] = m[i][i2];
-      batch.s11[i] = s[kEntry[i1][i1]];
-      batch.s12[i] = s[kEntry[i1][i2]];
-      batch.s22[i] = s[kEntry[i2][i2]];
+      batch.s11[i] = s[i][kEntry[i1][i1]];
+      batch.s12[i] = s[i][kEntry[i1][i2]];
+      batch.s22[i] = s[i][kEntry[i2][i2]];
       batch.t[i] = 1.0 - m[i][axis] * m[i][axis];
     }
     BallBracketBatch2(batch, options, out);
@@ -209,10 +215,10 @@ void BracketEach(const double (*m)[3], int n, const double s[6], const BallBrack
     batch.m1[i] = m[i][i1];
     batch.m2[i] = m[i][i2];
     batch.m3[i] = m[i][axis];
-    batch.s11[i] = s[kEntry[i1][i1]];
-    batch.s12[i] = s[kEntry[i1][i2]];
-    batch.s22[i] = s[kEntry[i2][i2]];
-    batch.s33[i] = s[kEntry[axis][axis]];
+    batch.s11[i] = s[i][kEntry[i1][i1]];
+    batch.s12[i] = s[i][kEntry[i1][i2]];
+    batch.s22[i] = s[i][kEntry[i2][i2]];
+    batch.s33[i] = s[i][kEntry[axis][axis]];
   }
   BallBracketBatch3(batch, options, out);
 }
@@ -221,6 +227,35 @@ void BracketEach(const double (*m)[3], int n, const double s[6], const BallBrack
 double MaxEigenvalueBound(const double s[6]) {
   return std::max({s[0] + std::abs(s[1]) + std::abs(s[2]), s[3] + std::abs(s[1]) + std::abs(s[4]),
                    s[5] + std::abs(s[2]) + std::abs(s[4])});
+}
+
+// tr(S^{-1} (Q + eta I_active)) on the dims of `support`, S given by its
+// entries (as BallSum) and positive definite there with lambda_min(S) >=
+// `lambda_min`; the rounding of the solve is covered by a margin growing with
+// the condition number (+inf when that margin is not small).
+double InverseTrace(const double s[6], const Matrix3d& q, double eta, uint8_t active,
+                    uint8_t support, double lambda_min) {
+  static constexpr int kEntry[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
+  int dims[3], d = 0;
+  for (int k = 0; k < 3; ++k)
+    if (support & (1 << k)) dims[d++] = k;
+  Eigen::Matrix3d sub = Eigen::Matrix3d::Identity(), rhs = Eigen::Matrix3d::Zero();
+  double trace = 0.0;
+  for (int i = 0; i < d; ++i) {
+    for (int j = 0; j < d; ++j) {
+      sub(i, j) = s[kEntry[dims[i]][dims[j]]];
+      rhs(i, j) = q(dims[i], dims[j]);
+    }
+    if (active & (1 << dims[i])) rhs(i, i) += eta;
+    trace += sub(i, i);
+  }
+  const double condition = trace / lambda_min;
+  const double margin = 64.0 * 2.220446049250313e-16 * condition * condition;
+  if (!(margin < 1e-3)) return std::numeric_limits<double>::infinity();
+  const Eigen::Matrix3d solved = sub.llt().solve(rhs);
+  double t = 0.0;
+  for (int i = 0; i < d; ++i) t += solved(i, i);
+  return std::max(0.0, t) * (1.0 + margin) + 1e-300;
 }
 
 }  // namespace
@@ -272,17 +307,23 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
   // Brackets of the node's sum from one batch of integrations under the shared
   // covariance S_0 = P + C - eta I_active (docs/design.md#exact-pc), g_0(m) =
   // P(||m + e|| <= 1), e ~ N(0, S_0); each component is N(mu_j, S_0) blurred by
-  // N(0, D_j), D_j = C_j - C + eta I_active >= 0:
+  // N(0, D_j), D_j = C_j - C + eta I_active >= 0; X is the node's displacement
+  // mu_j - c + N(0, D_j) under the weights, with second moment Q = M / W +
+  // eta I_active (M the scatter matrix of the means):
   //  * Taylor (absolute): W g_0(a - c) +- phi(1) V / lambda_min(S_0)
   //    (ComponentTree::TaylorRemainder);
+  //  * moment-matched (absolute, third order): W g(a - c) under P + C + M / W
+  //    +- ComponentTree::MomentRemainder;
   //  * log-concave (relative, the tails): log g_0 is concave with Hessian >=
   //    -S_0^{-1} (Prekopa; the Hessian is S_0^{-1} (Cov - S_0) S_0^{-1} for the
   //    truncated Gaussian's Cov), so by Jensen
-  //      sum_j w_j P_j >= W g_0(a - c) exp(-V / (2 W lambda_min)),
+  //      sum_j w_j P_j >= W g_0(a - c) exp(-tr(S_0^{-1} Q) / 2),
   //    and with v = grad log g_0 at a - c (its components bracketed by the
-  //    chords of the concave log g_0 through a - c -+ h e_k) and Hoeffding's
-  //    lemma over the means (|v . (mu_j - c)| <= |v| radius),
-  //      sum_j w_j P_j <= W g_0(a - c) exp(|v|^2 (radius^2 + lambda_max(D)) / 2).
+  //    chords of the concave log g_0 through a - c -+ h e_k), g_0(m - x) <=
+  //    g_0(m) e^{-v.x}, and Bennett's inequality for the means (v.(mu_j - c)
+  //    has mean 0, variance <= v'Mv / W and |.| <= |v| radius = b):
+  //      sum_j w_j P_j <= W g_0(a - c) exp(v'Mv/W (e^b - 1 - b) / b^2
+  //                                        + |v|^2 lambda_max(D) / 2).
   // Taken when one of them can narrow the piece; returns false otherwise.
   const auto try_whole = [&](const Piece& piece) {
     const ComponentTree::Node& node = tree.nodes()[piece.node];
@@ -293,20 +334,31 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
         ComponentTree::TaylorRemainder(node, support, own_min_eigenvalue[support]);
     if (!std::isfinite(remainder) || !(node.spread > 0.0)) return false;
     const double lambda_min = 0.24197073 * node.spread / remainder;  // as TaylorRemainder's
-    const double loss = 0.5 * node.spread / (node.weight * lambda_min);
+    const double loss_weyl = 0.5 * node.spread / (node.weight * lambda_min);
     const bool taylor = 2.0 * remainder < 0.5 * piece.width;
-    const bool concave = loss < 0.1;
-    if (!taylor && !concave) return false;
+    const double moment_remainder =
+        ComponentTree::MomentRemainder(node, support, own_min_eigenvalue[support]);
+    const bool moment = 2.0 * moment_remainder < 0.5 * piece.width;
     const Matrix3d c0 = ComponentTree::TaylorCovariance(node);
     const double s0[6] = {p[0] + c0(0, 0), p[1] + c0(0, 1), p[2] + c0(0, 2),
                           p[3] + c0(1, 1), p[4] + c0(1, 2), p[5] + c0(2, 2)};
-    // Points: the center, then center -+ h e_k on the support's dims.
-    double m[kBallBatch][3];
+    // Jensen's loss exactly: E X' S_0^{-1} X = tr(S_0^{-1} (M / W + eta I_active))
+    // on the support (at most the Weyl bound V / (W lambda_min) above).
+    const double loss = std::min(
+        loss_weyl, 0.5 * InverseTrace(s0, node.scatter / node.weight, node.eta, node.active,
+                                      support, lambda_min));
+    const bool concave = loss < 0.1;
+    if (!taylor && !concave && !moment) return false;
+    // Points: the center, then center -+ h e_k on the support's dims (all
+    // under S_0), then the center under the matched covariance.
+    double m[kBallBatch][3], s[kBallBatch][6];
     const double center[3] = {a[0] - node.center[0], a[1] - node.center[1],
                               a[2] - node.center[2]};
     for (int k = 0; k < 3; ++k) m[0][k] = center[k];
     int n = 1, dims[3], nd = 0;
-    const double h = std::max(node.radius, 1e-3 * std::sqrt(lambda_min));
+    // Chords short against the curvature (the bracket of v_k narrows like h
+    // |d^2 log g|), long against the components' tolerance (1e-4 / h).
+    const double h = 0.05 * std::sqrt(lambda_min);
     if (concave) {
       for (int k = 0; k < 3; ++k) {
         if (!(support & (1 << k))) continue;
@@ -318,17 +370,30 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
         }
       }
     }
+    for (int i = 0; i < n; ++i) std::copy(s0, s0 + 6, s[i]);
+    const int matched = moment ? n++ : -1;
+    if (moment) {
+      const Matrix3d cq = ComponentTree::MomentCovariance(node);
+      for (int k = 0; k < 3; ++k) m[matched][k] = center[k];
+      const double sq[6] = {p[0] + cq(0, 0), p[1] + cq(0, 1), p[2] + cq(0, 2),
+                            p[3] + cq(1, 1), p[4] + cq(1, 2), p[5] + cq(2, 2)};
+      std::copy(sq, sq + 6, s[matched]);
+    }
     BallBracket g[kBallBatch];
-    BracketEach(m, n, s0, options_.component, g);
+    BracketEach(m, s, n, options_.component, g);
     double lower = piece.lower, upper = piece.upper;
     if (taylor) {
       lower = std::max(lower, node.weight * g[0].lower - remainder);
       upper = std::min(upper, node.weight * g[0].upper + remainder);
     }
+    if (moment) {
+      lower = std::max(lower, node.weight * g[matched].lower - moment_remainder);
+      upper = std::min(upper, node.weight * g[matched].upper + moment_remainder);
+    }
     if (concave && g[0].lower > 0.0) {
       lower = std::max(lower, node.weight * g[0].lower * std::exp(-loss) * (1.0 - 1e-12));
       // |v_k| from the chords: (log g(+h) - log g(0)) / h <= v_k <= (log g(0) - log g(-h)) / h.
-      double v2 = 0.0;
+      double v2 = 0.0, sigma = 0.0;
       bool bounded = true;
       for (int d = 0; d < nd; ++d) {
         const BallBracket& plus = g[1 + 2 * d];
@@ -339,17 +404,24 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
         }
         const double lo = (std::log(plus.lower) - std::log(g[0].upper)) / h;
         const double hi = (std::log(g[0].upper) - std::log(minus.lower)) / h;
-        v2 += std::max(lo * lo, hi * hi);
+        const double v = std::max(std::abs(lo), std::abs(hi));
+        v2 += v * v;
+        // (v' M v)^{1/2} <= sum_k |v_k| M_kk^{1/2} (Cauchy-Schwarz).
+        sigma += v * std::sqrt(std::max(0.0, node.scatter(dims[d], dims[d])) / node.weight);
       }
       if (bounded) {
-        const double spread2 = node.radius * node.radius + node.eta_plus + node.eta;
-        upper = std::min(upper, node.weight * g[0].upper * std::exp(0.5 * v2 * spread2) *
-                                    (1.0 + 1e-12));
+        // E_j exp(-v . (mu_j - c)) by Bennett: X = -v . (mu_j - c) has mean 0,
+        // E X^2 <= sigma^2 and X <= b = |v| radius, so E e^X <= exp(sigma^2
+        // (e^b - 1 - b) / b^2); the blur adds exp(v' D_j v / 2).
+        const double b = std::sqrt(v2) * node.radius;
+        const double bennett = b > 1e-4 ? (std::expm1(b) - b) / (b * b) : 0.5 + b / 6.0 + b * b / 12.0;
+        const double exponent = sigma * sigma * bennett + 0.5 * v2 * (node.eta_plus + node.eta);
+        upper = std::min(upper, node.weight * g[0].upper * std::exp(exponent) * (1.0 + 1e-12));
       }
     }
     upper = std::max(lower, upper);
-    push({upper - lower, lower, upper, std::clamp(node.weight * g[0].estimate, lower, upper),
-          piece.node, 0, true});
+    const double estimate = node.weight * g[matched >= 0 ? matched : 0].estimate;
+    push({upper - lower, lower, upper, std::clamp(estimate, lower, upper), piece.node, 0, true});
     return true;
   };
   // Integrates a leaf's components (tolerances divided by kTighten per level).
@@ -427,7 +499,7 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
   const auto accurate = [&] {
     const double lo = lower_sum(), hi = upper_sum();
     const double est = fixed_estimate + open_estimate;
-    return hi - lo <= std::max(rel * est, options_.value_abs_tolerance);
+    return hi - lo <= std::max(rel * est, options_.value_abs_tolerance * options_.threshold);
   };
   bool exact = accurate();
   if (stop_above_pc >= 1.0) {

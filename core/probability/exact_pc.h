@@ -38,11 +38,11 @@ namespace cdr {
 struct ExactPcOptions {
   double threshold = 1e-3;  // delta of eq. 14, tested as upper bound >= delta
   // A full value (stop_above_pc >= kFullValue) is refined until upper - lower
-  // <= max(value_rel_tolerance * pc, value_abs_tolerance): PCs to 1 %, and
-  // anything below 1e-10 only bounded (the series' rounding allowance is
-  // ~1e-13 a component).
+  // <= max(value_rel_tolerance * pc, value_abs_tolerance * threshold): PCs to
+  // 1 %, and PCs below a ten-thousandth of delta (1e-7 at the default delta;
+  // no alert level or decision reads them) to that absolute width.
   double value_rel_tolerance = 1e-2;
-  double value_abs_tolerance = 1e-10;
+  double value_abs_tolerance = 1e-4;  // a fraction of `threshold`
   // Values for ranking conflicts (kRankingValue, or below stop_above_pc):
   // upper - lower <= ranking_rel_tolerance * pc.
   double ranking_rel_tolerance = 1e-2;

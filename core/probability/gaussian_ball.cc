@@ -212,41 +212,49 @@ BallBracket ConditionedBracket(const double* l, const double* p, int r, double t
   };
   // Grid points (z ascending) with the inner bracket at each; the point where
   // y changes sign is a grid point, so |y| is monotone on every interval.
+  // Plain arrays, filled as used (no initialisation of the unused capacity),
+  // and each interval's contribution kept until a split replaces it.
   struct Point {
-    double z;
-    BallBracket at;
+    double z, lower, upper, estimate;
+  };
+  struct Interval {
+    double lower, upper, estimate;
   };
   constexpr int kMaxPoints = 1025;
   Point points[kMaxPoints];
+  Interval intervals[kMaxPoints];
   int n = 0;
+  const auto point = [&](double z) {
+    const BallBracket at = inner(z);
+    return Point{z, at.lower, at.upper, at.estimate};
+  };
   const double z_zero = -mu / s;
   // The initial grid is denser where the normal mass is.
   for (int i = 0; i < kInitialPoints; ++i) {
     const double z = kInitialGrid[i];
-    if (n > 0 && z_zero > points[n - 1].z && z_zero < z) points[n++] = {z_zero, inner(z_zero)};
-    points[n++] = {z, inner(z)};
+    if (n > 0 && z_zero > points[n - 1].z && z_zero < z) points[n++] = point(z_zero);
+    points[n++] = point(z);
   }
   const int max_points = std::min(kMaxPoints, options.max_intervals + 1);
-  const auto contribution = [&](int i, double* lo, double* hi, double* est) {
+  const auto contribution = [&](int i) {
     const Point& a = points[i];
     const Point& b = points[i + 1];
     const double ya = std::abs(s * a.z + mu), yb = std::abs(s * b.z + mu);
-    const BallBracket& near = ya <= yb ? a.at : b.at;
-    const BallBracket& far = ya <= yb ? b.at : a.at;
+    const Point& near = ya <= yb ? a : b;
+    const Point& far = ya <= yb ? b : a;
     const double mass = NormalMass(a.z, b.z);
-    *lo = mass * far.lower;
-    *hi = mass * near.upper;
-    *est = mass * 0.5 * (near.estimate + far.estimate);
+    intervals[i] = {mass * far.lower, mass * near.upper,
+                    mass * 0.5 * (near.estimate + far.estimate)};
   };
+  for (int i = 0; i + 1 < n; ++i) contribution(i);
   const double tail = std::erfc(kZmax / std::numbers::sqrt2);  // 2 Phi(-kZmax)
   while (true) {
     double lower = 0.0, upper = tail, estimate = 0.0, widest = -1.0;
     int widest_at = -1;
     for (int i = 0; i + 1 < n; ++i) {
-      double lo, hi, est;
-      contribution(i, &lo, &hi, &est);
-      lower += lo, upper += hi, estimate += est;
-      if (hi - lo > widest) widest = hi - lo, widest_at = i;
+      const Interval& c = intervals[i];
+      lower += c.lower, upper += c.upper, estimate += c.estimate;
+      if (c.upper - c.lower > widest) widest = c.upper - c.lower, widest_at = i;
     }
     BallBracket out = Make(lower, upper);
     out.estimate = std::clamp(estimate, out.lower, out.upper);
@@ -254,8 +262,11 @@ BallBracket ConditionedBracket(const double* l, const double* p, int r, double t
     if (Done(out, options) || n >= max_points || widest_at < 0) return out;
     const double z = 0.5 * (points[widest_at].z + points[widest_at + 1].z);
     std::copy_backward(points + widest_at + 1, points + n, points + n + 1);
-    points[widest_at + 1] = {z, inner(z)};
+    std::copy_backward(intervals + widest_at + 1, intervals + n - 1, intervals + n);
+    points[widest_at + 1] = point(z);
     ++n;
+    contribution(widest_at);
+    contribution(widest_at + 1);
   }
 }
 

@@ -2,6 +2,7 @@
 // mixture cases (2-D and 3-D, thin ellipsoids, far components), and the
 // bookkeeping of its error bound (pruned weight, skipped components, early stop).
 #include "core/probability/exact_pc.h"
+#include "core/probability/component_tree.h"
 #include "core/probability/binomial_bound.h"
 #include "core/probability/gaussian_ball.h"
 #include "core/prediction/mixture_prediction.h"
@@ -115,8 +116,8 @@ TEST(ExactPc, AgreesWithMonteCarloWithinTheCombinedErrorOnRandomCases) {
     ASSERT_THAT(est, testing::IsOk());
     const PcResult r = (*est)->Evaluate(0, 1, c.own);
     ASSERT_TRUE(r.exact);
-    // The stated accuracy of a full value: 1 % or 1e-10.
-    EXPECT_LE(r.error_bound, std::max(1e-2 * r.pc, 1e-10)) << seed;
+    // The stated accuracy of a full value: 1 % or a ten-thousandth of delta.
+    EXPECT_LE(r.error_bound, std::max(1e-2 * r.pc, 1e-4 * ExactPcOptions{}.threshold)) << seed;
     EXPECT_LE(r.upper_bound, r.pc + r.error_bound) << seed;
     const int64_t hits = MonteCarloHits(c, kSamples, seed);
     double lo, hi;
@@ -268,8 +269,9 @@ TEST(ExactPc, TreeBracketsMatchIntegratingEveryComponentOnPaperMixtures) {
       EXPECT_GE(full.pc + full.error_bound, lo * (1 - 1e-9) - 1e-15) << where;
       EXPECT_GE(full.upper_bound, lo * (1 - 1e-9) - 1e-15) << where;
       EXPECT_TRUE(full.exact) << where;
-      // The stated accuracy: 1 % or 1e-10.
-      EXPECT_LE(full.error_bound, std::max(1e-2 * full.pc, 1e-10) * 1.001) << where;
+      // The stated accuracy: 1 % or a ten-thousandth of delta.
+      EXPECT_LE(full.error_bound, std::max(1e-2 * full.pc, 1e-4 * ExactPcOptions{}.threshold) * 1.001)
+          << where;
       // The conflict decision is the same in every mode and matches the truth
       // wherever the truth is clear of the threshold.
       for (double stop : {0.0, 0.5e-3, 0.3, kRankingValue}) {
@@ -293,6 +295,131 @@ TEST(ExactPc, TreeBracketsMatchIntegratingEveryComponentOnPaperMixtures) {
   EXPECT_EQ(checks, 240);
   EXPECT_GE(conflicts, 40);
   EXPECT_LE(conflicts, 200);
+}
+
+// Clustered mixtures with anisotropic, unequal covariances (the paper's
+// scenarios are isotropic): clusters of 20-400 components around a few
+// centres, each covariance a random rotation and stretch of a base, so that
+// whole-node brackets (moment-matched, log-concave with the exact Jensen loss
+// and Bennett's bound) decide most of the value. The bracket of every full
+// value holds against integrating each component on its own, and meets the
+// stated accuracy.
+PredictedMixture ClusteredMixture(CounterRng& rng, bool three_d) {
+  PredictedMixture mix;
+  const int clusters = 1 + static_cast<int>(rng.Uniform() * 3);
+  const Matrix3d base = RandomCovariance(rng, three_d, 4.0);
+  double total = 0.0;
+  for (int k = 0; k < clusters; ++k) {
+    const Vector3d centre(4000.0 * rng.Normal(), 4000.0 * rng.Normal(),
+                          three_d ? 300.0 * rng.Normal() : 0.0);
+    const double spread = 30.0 + 400.0 * rng.Uniform();
+    const int count = 20 + static_cast<int>(rng.Uniform() * 380);
+    for (int j = 0; j < count; ++j) {
+      MixtureComponent comp;
+      comp.weight = 0.05 + rng.Uniform();
+      total += comp.weight;
+      const Vector3d pos = centre + Vector3d(spread * rng.Normal(), 0.3 * spread * rng.Normal(),
+                                             three_d ? 0.1 * spread * rng.Normal() : 0.0);
+      const Matrix3d perturbed =
+          base * (0.9 + 0.2 * rng.Uniform()) + RandomCovariance(rng, three_d, 4.0) * 0.01;
+      comp.state = PositionGaussian(pos, perturbed);
+      mix.components.push_back(comp);
+    }
+  }
+  for (MixtureComponent& c : mix.components) c.weight /= total;
+  return mix;
+}
+
+TEST(ExactPc, NodeBracketsHoldOnAnisotropicClusters) {
+  int checks = 0, valued = 0;
+  for (uint64_t seed = 0; seed < 24; ++seed) {
+    CounterRng rng(seed, RandomStream::kSimulation, 9, 9, 9);
+    const bool three_d = seed % 3 == 2;
+    const PredictedMixture mix = ClusteredMixture(rng, three_d);
+    auto est = ExactPcEstimator::Create({{mix}}, kZone, 1, {});
+    ASSERT_THAT(est, testing::IsOk());
+    for (int k = 0; k < 8; ++k) {
+      const MixtureComponent& near =
+          mix.components[static_cast<size_t>(rng.Uniform() * mix.components.size())];
+      OwnshipPosition own;
+      const double dist = 9000.0 * rng.Uniform(), a = 6.283185307179586 * rng.Uniform();
+      own.mean = PositionOf(near.state.mean) +
+                 Vector3d(dist * std::cos(a), dist * std::sin(a), three_d ? 300.0 * rng.Normal() : 0.0);
+      own.factor = LowerFactorPsd<3>(RandomCovariance(rng, three_d, 3.0) * 0.1);
+      double lo, hi;
+      BruteForce(mix, own, &lo, &hi);
+      const PcResult full = (*est)->Evaluate(0, 1, own);
+      const std::string where = "seed " + std::to_string(seed) + " check " + std::to_string(k) +
+                                " brute [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      EXPECT_LE(full.pc - full.error_bound, hi * (1 + 1e-9) + 1e-15) << where;
+      EXPECT_GE(full.upper_bound, lo * (1 - 1e-9) - 1e-15) << where;
+      EXPECT_TRUE(full.exact) << where;
+      EXPECT_LE(full.error_bound,
+                std::max(1e-2 * full.pc, 1e-4 * ExactPcOptions{}.threshold) * 1.001)
+          << where;
+      ++checks;
+      valued += lo > 1e-5;
+    }
+  }
+  EXPECT_EQ(checks, 192);
+  EXPECT_GE(valued, 40);  // not all in the far tail
+}
+
+// The moment-matched bracket of one tree node against integrating its
+// components: |sum_j w_j P_j - W g(own - c; P + C + M / W)| <= MomentRemainder,
+// on every node of random clustered trees; and on nodes of small spread (means
+// and covariances) it is the tighter of the two series-free remainders (third
+// order against second).
+TEST(ComponentTree, MomentMatchedBracketHoldsOnEveryNode) {
+  const Vector3d scale(1 / kZone.horizontal_m, 1 / kZone.horizontal_m, 1 / kZone.vertical_m);
+  BallBracketOptions tight;
+  tight.rel_tolerance = 1e-10;
+  tight.abs_tolerance = 1e-18;
+  int nodes = 0, tighter = 0, small_spread = 0;
+  for (uint64_t seed = 0; seed < 16; ++seed) {
+    CounterRng rng(seed, RandomStream::kSimulation, 7, 7, 7);
+    const bool three_d = seed % 2 == 1;
+    const PredictedMixture mix = ClusteredMixture(rng, three_d);
+    const ComponentTree tree(mix, scale, 16);
+    const Matrix3d own_cov_m = RandomCovariance(rng, three_d, 3.0) * 0.1;
+    const Matrix3d p = scale.asDiagonal() * own_cov_m * scale.asDiagonal();
+    uint8_t support = 0;
+    for (int d = 0; d < 3; ++d)
+      if (p(d, d) > 0.0) support |= 1 << d;
+    for (int k = 0; k < 3; ++k) {
+      const MixtureComponent& near =
+          mix.components[static_cast<size_t>(rng.Uniform() * mix.components.size())];
+      const Vector3d a = (PositionOf(near.state.mean) +
+                          Vector3d(3000.0 * rng.Normal(), 3000.0 * rng.Normal(), 0.0))
+                             .cwiseProduct(scale);
+      for (const ComponentTree::Node& node : tree.nodes()) {
+        const uint8_t sup = support | node.active;
+        const double r3 = ComponentTree::MomentRemainder(node, sup, MinEigenvalueOn(p, sup));
+        if (!std::isfinite(r3)) continue;
+        double lo = 0.0, hi = 0.0;
+        for (int i = node.begin; i < node.end; ++i) {
+          const BallBracket b = UnitBallBracket(a - tree.mean(i), p + tree.covariance(i), 3, tight);
+          lo += tree.weight(i) * b.lower;
+          hi += tree.weight(i) * b.upper;
+        }
+        const Vector3d c(node.center[0], node.center[1], node.center[2]);
+        const BallBracket g =
+            UnitBallBracket(a - c, p + ComponentTree::MomentCovariance(node), 3, tight);
+        EXPECT_LE(node.weight * g.lower - r3, hi * (1 + 1e-12) + 1e-16) << seed << " " << nodes;
+        EXPECT_GE(node.weight * g.upper + r3, lo * (1 - 1e-12) - 1e-16) << seed << " " << nodes;
+        const double r2 = ComponentTree::TaylorRemainder(node, sup, MinEigenvalueOn(p, sup));
+        const double lambda = 0.24197073 * node.spread / r2;
+        if (node.mean_spread / node.weight < 0.01 * lambda && node.eta < 0.01 * lambda) {
+          ++small_spread;
+          tighter += r3 < r2;
+        }
+        ++nodes;
+      }
+    }
+  }
+  EXPECT_GE(nodes, 300);
+  EXPECT_GE(small_spread, 5);
+  EXPECT_EQ(tighter, small_spread);
 }
 
 TEST(ExactPc, IdenticalComponentsAreMergedWithTheirWeightsAdded) {

@@ -64,8 +64,9 @@ TEST_P(ExactResolver, ResolvesThePaperScenarioDeterministicallyAndSafely) {
     for (size_t n = 0; n < t.pc[b].size(); ++n) {
       EXPECT_LT(t.pc_upper_bound[b][n], delta) << b << " " << n;
       EXPECT_LE(t.pc_upper_bound[b][n], (t.pc[b][n] + t.pc_error_bound[b][n]) * (1 + 1e-12));
-      // The stated accuracy: 1 % of the PC, or 1e-10; nothing pruned.
-      EXPECT_LE(t.pc_error_bound[b][n], std::max(1e-2 * t.pc[b][n], 1e-10)) << b << " " << n;
+      // The stated accuracy: 1 % of the PC, or a ten-thousandth of delta;
+      // nothing pruned.
+      EXPECT_LE(t.pc_error_bound[b][n], std::max(1e-2 * t.pc[b][n], 1e-4 * delta)) << b << " " << n;
       EXPECT_EQ(t.pc_pruned_weight[b][n], 0.0) << b << " " << n;
     }
   }
@@ -181,7 +182,7 @@ TEST(ExactResolver, NothingIsPrunedAndTheBoundIsTheStatedAccuracy) {
     for (size_t b = 0; b < t.pc.size(); ++b) {
       for (size_t n = 0; n < t.pc[b].size(); ++n) {
         EXPECT_EQ(t.pc_pruned_weight[b][n], 0.0) << file << " " << b << " " << n;
-        EXPECT_LE(t.pc_error_bound[b][n], std::max(1e-2 * t.pc[b][n], 1e-10))
+        EXPECT_LE(t.pc_error_bound[b][n], std::max(1e-2 * t.pc[b][n], 1e-4 * s.options.pc_threshold))
             << file << " " << b << " " << n;
       }
     }
