@@ -40,6 +40,10 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(Threads REQUIRED)
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(Boost 1.74 CONFIG REQUIRED)  # headers only: Beast + Asio (server/http_server)
+# GeographicLib 2.1 (Debian libgeographiclib-dev): its CMake module is not on
+# CMake's path, its pkg-config file is. The geodetic form (api/geodetic.h).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(GEOGRAPHICLIB REQUIRED IMPORTED_TARGET GLOBAL geographiclib)
 
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 

@@ -8,8 +8,11 @@
 #include <tuple>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
 #include "absl/time/clock.h"
 #include "api/defaults.h"
+#include "api/geodetic.h"
+#include "api/maneuver_words.h"
 #include "core/common/format.h"
 #include "core/common/status_macros.h"
 #include "core/search/search.h"
@@ -125,14 +128,55 @@ absl::StatusOr<std::vector<double>> TransitionCostFromProto(const v1::Transition
   return WeightedTransitionCost(modes, turn_weight, vertical_weight);
 }
 
-absl::StatusOr<Ownship> OwnshipFromProto(const v1::Ownship& p, int horizon) {
+// A geodetic state's vertical rate, when given, must be one that `modes`
+// (those of `allowed`) fly: the engine's vertical rate is a mode property.
+absl::Status CheckVerticalRate(const v1::GeodeticState& s, const std::vector<FlightMode>& modes,
+                               const std::vector<int>& allowed, const std::string& what,
+                               const std::string& path) {
+  if (!s.has_vertical_rate_fpm()) return absl::OkStatus();
+  std::vector<std::string> rates;
+  for (int i : allowed) {
+    if (i < 0 || i >= static_cast<int>(modes.size())) continue;
+    const double fpm = modes[i].vertical_rate_mps / kMpsPerFpm;
+    if (std::abs(fpm - s.vertical_rate_fpm()) <= kVerticalRateToleranceFpm)
+      return absl::OkStatus();
+    rates.push_back(absl::StrCat(modes[i].name, " ", ExactNumber(std::round(fpm))));
+  }
+  return Invalid(path + ".vertical_rate_fpm",
+                 absl::StrCat(ExactNumber(s.vertical_rate_fpm()), " ft/min, but ", what, " (",
+                              absl::StrJoin(rates, ", "), " ft/min) within ",
+                              ExactNumber(kVerticalRateToleranceFpm),
+                              " ft/min: the vertical rate is a mode property; give modes "
+                              "that fly it"));
+}
+
+absl::StatusOr<Ownship> OwnshipFromProto(const v1::Ownship& p, int horizon,
+                                         const std::optional<GeodeticFrame>& frame) {
   const std::string path = "encounter.ownship";
   Ownship own;
-  if (!p.has_state())
-    return Invalid(path + ".state", "required: the request must say where the ownship is");
-  CDR_ASSIGN_OR_RETURN(own.state, GaussianFromProto(p.state(), path + ".state"));
+  if (p.has_state() && p.has_geodetic_state())
+    return Invalid(path + ".geodetic_state", "set together with state; give one of the two");
+  if (p.has_geodetic_state()) {
+    // The ownship's own position is the frame's default origin: without a
+    // frame it has none.
+    if (!frame)
+      return Invalid(path + ".geodetic_state.position",
+                     "required (the aircraft's latitude, longitude, altitude)");
+    CDR_ASSIGN_OR_RETURN(own.state, GaussianFromGeodetic(p.geodetic_state(), *frame,
+                                                         path + ".geodetic_state"));
+  } else if (p.has_state()) {
+    CDR_ASSIGN_OR_RETURN(own.state, GaussianFromProto(p.state(), path + ".state"));
+  } else {
+    return Invalid(path + ".state",
+                   "required (or geodetic_state): the request must say where the ownship is");
+  }
   CDR_ASSIGN_OR_RETURN(own.modes, ModesFromProto(p.modes(), p.mode_preset(),
                                                  v1::MODE_PRESET_PAPER_HORIZONTAL, path));
+  if (p.has_geodetic_state())
+    CDR_RETURN_IF_ERROR(CheckVerticalRate(p.geodetic_state(), own.modes,
+                                          {ModeIndex(p.start_mode())},
+                                          "the start mode does not fly it",
+                                          path + ".geodetic_state"));
   own.noise = NoiseFromProto(p.process_noise());
   CDR_ASSIGN_OR_RETURN(own.transition_cost,
                        TransitionCostFromProto(p.transition_cost(), own.modes,
@@ -169,13 +213,20 @@ absl::Status IntruderModelFromProto(const v1::Intruder& p, const std::string& pa
 }
 
 absl::StatusOr<Intruder> IntruderFromProto(const v1::Intruder& p, int index,
-                                           const EncounterCaps& caps) {
+                                           const EncounterCaps& caps,
+                                           const std::optional<GeodeticFrame>& frame) {
   const std::string path = absl::StrCat("encounter.intruders[", index, "]");
   Intruder in;
   in.id = p.id();
   in.noise = NoiseFromProto(p.process_noise());
   switch (p.estimate_case()) {
-    case v1::Intruder::kState: {
+    case v1::Intruder::kState:
+    case v1::Intruder::kGeodeticState: {
+      const bool geodetic = p.estimate_case() == v1::Intruder::kGeodeticState;
+      const std::string state_path = path + (geodetic ? ".geodetic_state" : ".state");
+      if (geodetic && !frame)
+        return Invalid(state_path,
+                       "needs encounter.reference (or an ownship geodetic_state) for its frame");
       CDR_RETURN_IF_ERROR(IntruderModelFromProto(p, path, in));
       const int m = static_cast<int>(in.modes.size());
       const std::string mu_path = path + ".initial_mode_probabilities";
@@ -188,11 +239,20 @@ absl::StatusOr<Intruder> IntruderFromProto(const v1::Intruder& p, int index,
           return Invalid(mu_path, absl::StrCat(mu0.size(), " values, want one per mode (", m, ")"));
       }
       CDR_RETURN_IF_ERROR(ValidateProbabilities(mu0, mu_path));
-      CDR_ASSIGN_OR_RETURN(Gaussian g, GaussianFromProto(p.state(), path + ".state"));
-      CDR_RETURN_IF_ERROR(ValidateGaussian(g, path + ".state"));
+      Gaussian g;
+      if (geodetic) {
+        CDR_ASSIGN_OR_RETURN(g, GaussianFromGeodetic(p.geodetic_state(), *frame, state_path));
+        std::vector<int> all(m);
+        for (int i = 0; i < m; ++i) all[i] = i;
+        CDR_RETURN_IF_ERROR(CheckVerticalRate(p.geodetic_state(), in.modes, all,
+                                              "none of its modes flies it", state_path));
+      } else {
+        CDR_ASSIGN_OR_RETURN(g, GaussianFromProto(p.state(), state_path));
+      }
+      CDR_RETURN_IF_ERROR(ValidateGaussian(g, state_path));
       // Here, while the path is still the request's: expanded, it would be
       // reported as filter.components[i].state.
-      CDR_RETURN_IF_ERROR(ValidatePosition(g, path + ".state", caps));
+      CDR_RETURN_IF_ERROR(ValidatePosition(g, state_path, caps));
       for (int i = 0; i < m; ++i) in.filter.push_back(FilterComponent{i, mu0[i], g});
       break;
     }
@@ -236,7 +296,7 @@ absl::StatusOr<Intruder> IntruderFromProto(const v1::Intruder& p, int index,
       break;
     }
     case v1::Intruder::ESTIMATE_NOT_SET:
-      return Invalid(path, "one of state, filter or predicted is required");
+      return Invalid(path, "one of state, geodetic_state, filter or predicted is required");
   }
   return in;
 }
@@ -383,19 +443,30 @@ absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
   } else {
     e.horizon_steps = kDefaultHorizonSteps;
   }
-  CDR_ASSIGN_OR_RETURN(e.ownship, OwnshipFromProto(proto.ownship(), e.horizon_steps));
+  CDR_ASSIGN_OR_RETURN(const std::optional<GeodeticFrame> frame, GeodeticFrameFromProto(proto));
+  CDR_ASSIGN_OR_RETURN(e.ownship, OwnshipFromProto(proto.ownship(), e.horizon_steps, frame));
   if (proto.intruders_size() > caps.max_intruders)
     return Invalid("encounter.intruders", absl::StrCat(proto.intruders_size(),
                                                        " intruders exceed the cap of ",
                                                        caps.max_intruders));
   e.intruders.reserve(proto.intruders_size());
   for (int b = 0; b < proto.intruders_size(); ++b) {
-    CDR_ASSIGN_OR_RETURN(Intruder in, IntruderFromProto(proto.intruders(b), b, caps));
+    CDR_ASSIGN_OR_RETURN(Intruder in, IntruderFromProto(proto.intruders(b), b, caps, frame));
     e.intruders.push_back(std::move(in));
   }
+  if (proto.has_next_waypoint() && proto.has_next_waypoint_geodetic())
+    return Invalid("encounter.next_waypoint_geodetic",
+                   "set together with next_waypoint; give one of the two");
   if (proto.has_next_waypoint()) {
     const v1::Position& w = proto.next_waypoint();
     e.next_waypoint = Vector3d(w.x_m(), w.y_m(), w.z_m());
+  }
+  if (proto.has_next_waypoint_geodetic()) {
+    const std::string path = "encounter.next_waypoint_geodetic";
+    if (!frame)
+      return Invalid(path, "needs encounter.reference (or an ownship geodetic_state) for its frame");
+    CDR_ASSIGN_OR_RETURN(e.next_waypoint,
+                         PositionFromGeodetic(proto.next_waypoint_geodetic(), *frame, path));
   }
   return e;
 }
@@ -462,7 +533,8 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
   return o;
 }
 
-v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& encounter) {
+v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& encounter,
+                               const GeodeticFrame* frame) {
   v1::PlanAssessment out;
   for (int m : plan.modes) {
     out.add_mode_indices(static_cast<uint32_t>(m));
@@ -508,17 +580,24 @@ v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& enco
     KinematicsToProto(plan.track[n].mean, p->mutable_mean());
     KinematicsToProto(plan.track[n].covariance.diagonal().cwiseMax(0.0).cwiseSqrt(),
                       p->mutable_std_dev());
+    if (frame != nullptr) {
+      const Vector5d& x = plan.track[n].mean;
+      *p->mutable_position_geodetic() =
+          GeodeticPointFromPosition(Vector3d(x[kX], x[kY], x[kZ]), *frame);
+    }
   }
+  DescribeManeuver(plan, encounter, frame, &out);
   return out;
 }
 
 v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& encounter,
-                                      const ResolverOptions& options) {
+                                      const ResolverOptions& options,
+                                      const GeodeticFrame* frame) {
   v1::ResolveResponse out;
   out.set_termination(TerminationToProto(r.termination));
   out.set_safe(r.safe);
-  *out.mutable_maneuver() = PlanToProto(r.maneuver, encounter);
-  *out.mutable_current_plan() = PlanToProto(r.current_plan, encounter);
+  *out.mutable_maneuver() = PlanToProto(r.maneuver, encounter, frame);
+  *out.mutable_current_plan() = PlanToProto(r.current_plan, encounter, frame);
   if (r.guidance) {
     v1::Guidance* g = out.mutable_guidance();
     g->set_bearing_deg(r.guidance->bearing_deg);
@@ -547,16 +626,16 @@ v1::ResolveResponse ResolutionToProto(const Resolution& r, const Encounter& enco
     p->set_termination(TerminationToProto(o.termination));
     const bool safe = o.termination == Termination::kResolved;
     p->set_safe(safe);
-    if (safe) *p->mutable_plan() = PlanToProto(o.plan, encounter);
+    if (safe) *p->mutable_plan() = PlanToProto(o.plan, encounter, frame);
     if (o.termination == Termination::kLimitReached) p->set_unsafe_below_cost(o.unsafe_below_cost);
   }
   return out;
 }
 
 v1::DetectResponse DetectionToProto(const DetectionResult& detection, const Encounter& encounter,
-                                    const ResolverOptions& options) {
+                                    const ResolverOptions& options, const GeodeticFrame* frame) {
   v1::DetectResponse out;
-  *out.mutable_current_plan() = PlanToProto(detection.current_plan, encounter);
+  *out.mutable_current_plan() = PlanToProto(detection.current_plan, encounter, frame);
   v1::Diagnostics* d = out.mutable_diagnostics();
   EchoOptions(options, d);
   d->set_intruders_screened(static_cast<uint32_t>(detection.intruders_screened));

@@ -10,6 +10,7 @@
 #define CDR_API_CONVERT_H_
 
 #include "absl/status/statusor.h"
+#include "api/geodetic.h"
 #include "cdr/v1/cdr.pb.h"
 #include "core/model/encounter.h"
 #include "core/resolver/prepared_encounter.h"
@@ -24,6 +25,9 @@ namespace cdr::api {
 // component per mode weighted by mu_0; a zone `preset` expands to its radii
 // (api/defaults.h), and is an error together with explicit radii. `caps` bounds what the conversion
 // allocates (horizon, intruder count) before core validation sees the rest.
+// The geodetic form (a reference, geodetic_state of the ownship and of
+// intruders, next_waypoint_geodetic) is converted to the ENU frame at the
+// reference (GeodeticFrameFromProto, api/geodetic.h).
 // Errors: kInvalidArgument naming the field.
 absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
                                              const EncounterCaps& caps = {});
@@ -47,18 +51,25 @@ absl::StatusOr<ResolverOptions> OptionsFromProto(const v1::Options& proto,
 // step length, diagnostics echo: the algorithm, PC method, samples, threshold
 // and seed used, never an UNSPECIFIED enum). Wall times go only to
 // diagnostics.timing; everything else is a pure function of the inputs.
+// `frame`: the encounter's geodetic frame (GeodeticFrameFromProto), if any,
+// for geodetic positions, true headings and altitudes in the plans.
 v1::ResolveResponse ResolutionToProto(const Resolution& resolution, const Encounter& encounter,
-                                      const ResolverOptions& options);
+                                      const ResolverOptions& options,
+                                      const GeodeticFrame* frame = nullptr);
 
 // The wire response for a detection: the current plan's assessment and
 // diagnostics (the options echoed as for a resolution; no search runs, so the
 // search counters are 0 and stop_reason is STOP_REASON_NONE).
 v1::DetectResponse DetectionToProto(const DetectionResult& detection, const Encounter& encounter,
-                                    const ResolverOptions& options);
+                                    const ResolverOptions& options,
+                                    const GeodeticFrame* frame = nullptr);
 
 // The assessment of one plan: modes, cost (inf when not a trellis path),
-// conflict, PC per intruder and step, and the ownship track at steps 0..N.
-v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& encounter);
+// conflict, PC per intruder and step, the ownship track at steps 0..N (with
+// geodetic positions when `frame` is given), and the maneuver in words
+// (DescribeManeuver).
+v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& encounter,
+                               const GeodeticFrame* frame = nullptr);
 
 }  // namespace cdr::api
 

@@ -18,6 +18,7 @@ absl::StatusOr<ConvertedRequest> Convert(const Request& request, const ResolverO
   ConvertedRequest out;
   CDR_ASSIGN_OR_RETURN(out.options, OptionsFromProto(request.options(), base));
   CDR_ASSIGN_OR_RETURN(out.encounter, EncounterFromProto(request.encounter(), out.options.caps));
+  CDR_ASSIGN_OR_RETURN(out.frame, GeodeticFrameFromProto(request.encounter()));
   return out;
 }
 
@@ -35,12 +36,14 @@ absl::StatusOr<ConvertedRequest> ConvertDetectRequest(const v1::DetectRequest& r
 
 absl::StatusOr<v1::ResolveResponse> RunResolve(const ConvertedRequest& request) {
   CDR_ASSIGN_OR_RETURN(const Resolution resolution, Resolve(request.encounter, request.options));
-  return ResolutionToProto(resolution, request.encounter, request.options);
+  return ResolutionToProto(resolution, request.encounter, request.options,
+                           request.frame ? &*request.frame : nullptr);
 }
 
 absl::StatusOr<v1::DetectResponse> RunDetect(const ConvertedRequest& request) {
   CDR_ASSIGN_OR_RETURN(const DetectionResult detection, Detect(request.encounter, request.options));
-  return DetectionToProto(detection, request.encounter, request.options);
+  return DetectionToProto(detection, request.encounter, request.options,
+                          request.frame ? &*request.frame : nullptr);
 }
 
 absl::StatusOr<v1::ResolveResponse> ResolveRequestProto(const v1::ResolveRequest& request,

@@ -5,6 +5,9 @@
 #define CDR_API_ENGINE_H_
 
 #include "absl/status/statusor.h"
+#include <optional>
+
+#include "api/geodetic.h"
 #include "cdr/v1/cdr.pb.h"
 #include "core/resolver/prepared_encounter.h"
 
@@ -31,6 +34,7 @@ absl::StatusOr<v1::DetectResponse> DetectRequestProto(const v1::DetectRequest& r
 struct ConvertedRequest {
   Encounter encounter;
   ResolverOptions options;
+  std::optional<GeodeticFrame> frame;  // the geodetic form's ENU frame, if any
 };
 absl::StatusOr<ConvertedRequest> ConvertResolveRequest(const v1::ResolveRequest& request,
                                                        const ResolverOptions& base = {});

@@ -39,6 +39,8 @@ absl::StatusOr<v1::ResolveResponse> ResolveWithPicture(const v1::ResolveRequest&
                        api::OptionsFromProto(request.options(), ResolverOptions{}));
   CDR_ASSIGN_OR_RETURN(const Encounter encounter,
                        api::EncounterFromProto(request.encounter(), options.caps));
+  CDR_ASSIGN_OR_RETURN(const std::optional<api::GeodeticFrame> frame,
+                       api::GeodeticFrameFromProto(request.encounter()));
   // cdr::Resolve(encounter, options), split so that the picture can read the
   // prepared encounter's samples.
   const absl::Time start = absl::Now();
@@ -67,7 +69,7 @@ absl::StatusOr<v1::ResolveResponse> ResolveWithPicture(const v1::ResolveRequest&
     if (svg_path.empty()) std::remove(source.c_str());
     CDR_RETURN_IF_ERROR(converted);
   }
-  return api::ResolutionToProto(resolution, encounter, options);
+  return api::ResolutionToProto(resolution, encounter, options, frame ? &*frame : nullptr);
 }
 
 }  // namespace cdr::cli
