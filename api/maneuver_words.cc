@@ -24,12 +24,14 @@ struct Axes {
   bool vertical = false;  // some ownship mode climbs or descends
 };
 
-std::string SegmentWords(const FlightMode& mode, bool after_turn, Axes axes) {
+// `previous_turn`: the turn rate of the segment before (0 for none), whose
+// direction a turn the same way continues without saying "turn" again.
+std::string SegmentWords(const FlightMode& mode, double previous_turn, Axes axes) {
   const double w = mode.turn_rate_deg_s, v = mode.vertical_rate_mps;
   std::vector<std::string> parts;
   if (w != 0)
-    parts.push_back(absl::StrCat(after_turn ? "" : "turn ", w > 0 ? "left " : "right ", Rate(w),
-                                 "°/s"));
+    parts.push_back(absl::StrCat(w * previous_turn > 0 ? "" : "turn ", w > 0 ? "left " : "right ",
+                                 Rate(w), "°/s"));
   if (v != 0)
     parts.push_back(absl::StrCat(v > 0 ? "climb " : "descend ",
                                  absl::StrFormat("%.0f", std::abs(v) / kMpsPerFpm), " ft/min"));
@@ -50,7 +52,7 @@ void DescribeManeuver(const PlanEvaluation& plan, const Encounter& encounter,
   }
   const int n = static_cast<int>(plan.modes.size());
   std::vector<std::string> words;
-  bool after_turn = false;
+  double previous_turn = 0;
   for (int begin = 0; begin < n;) {
     int end = begin;
     while (end + 1 < n && plan.modes[end + 1] == plan.modes[begin]) ++end;
@@ -75,13 +77,13 @@ void DescribeManeuver(const PlanEvaluation& plan, const Encounter& encounter,
       s->set_end_altitude_m(altitude_m);
       s->set_end_altitude_ft(altitude_m / kMetresPerFoot);
     }
-    std::string said = SegmentWords(mode, after_turn, axes);
+    std::string said = SegmentWords(mode, previous_turn, axes);
     const bool neutral = mode.turn_rate_deg_s == 0 && mode.vertical_rate_mps == 0;
     if (!(neutral && end + 1 == n))
       absl::StrAppend(&said, " for ", absl::StrFormat("%g", s->duration_s()), " s");
     s->set_words(said);
     words.push_back(std::move(said));
-    after_turn = mode.turn_rate_deg_s != 0;
+    previous_turn = mode.turn_rate_deg_s;
     begin = end + 1;
   }
   out->set_instruction(absl::StrJoin(words, ", then "));

@@ -17,7 +17,7 @@ namespace cdr::api {
 
 // Fills out->segments and out->instruction for `plan` (its modes index
 // encounter.ownship.modes; its track gives each segment's end state). A
-// segment's words: "turn left 2°/s", "right 1°/s" (after another turn),
+// segment's words: "turn left 2°/s", "right 1°/s" (after a turn the same way),
 // "climb 1969 ft/min", "turn left 1°/s and descend 1969 ft/min", "straight"
 // (zero rates; "level" for a mode set without turns, "straight and level"
 // for one with both), then " for 30 s" except on a last segment of zero

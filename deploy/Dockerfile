@@ -15,7 +15,7 @@ RUN apt-get update \
       cmake ninja-build g++ pkg-config \
       libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler \
       libabsl-dev libeigen3-dev libcli11-dev \
-      libboost-dev prometheus-cpp-dev \
+      libboost-dev prometheus-cpp-dev libgeographiclib-dev \
  && rm -rf /var/lib/apt/lists/*
 WORKDIR /src
 COPY . .
@@ -26,8 +26,8 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
 
 FROM debian:bookworm-slim AS runtime
 # Runtime libraries only (package per NEEDED soname; the rest come in as
-# their dependencies): gRPC, protobuf, Abseil, prometheus-cpp core, OpenSSL,
-# c-ares, RE2, zlib (the HTTP server, Boost.Beast, is header-only). Without
+# their dependencies): gRPC, protobuf, Abseil, prometheus-cpp core,
+# GeographicLib, OpenSSL, c-ares, RE2, zlib (the HTTP server, Boost.Beast, is header-only). Without
 # their documentation, manual pages and translations (as bookworm-slim
 # itself), and without apt's package cache and lists: ~115 MB in all, of
 # which the base is ~77 MB.
@@ -38,7 +38,7 @@ RUN printf '%s\n' 'path-exclude /usr/share/doc/*' 'path-include /usr/share/doc/*
  && apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623 \
-      libprometheus-cpp-core1.0 \
+      libprometheus-cpp-core1.0 libgeographiclib23 \
       libc-ares2 libre2-9 libssl3 zlib1g libstdc++6 \
  && apt-get clean \
  && rm -rf /var/lib/apt/lists/* /var/cache/apt/*.bin /var/log/apt /var/log/dpkg.log \

@@ -24,6 +24,7 @@ packages=(cmake ninja-build g++ pkg-config
   libabsl-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
   libboost-dev  # Boost.Beast + Asio, header-only: the HTTP server (server/http_server)
   prometheus-cpp-dev
+  libgeographiclib-dev  # GeographicLib: the geodetic form of a request (api/geodetic)
   libcurl4-openssl-dev  # the server tests' HTTP(S) client (tests/server/http_client)
   curl  # the README's and docs/api.md's curl examples, run as written (tests/server)
   prometheus  # promtool: the server's metrics test and tests/deploy use it

@@ -83,6 +83,35 @@ std::string PlanSummary(const v1::PlanAssessment& plan) {
   return out;
 }
 
+// The plan in a controller's words (PlanAssessment.instruction) and its
+// segments, each with its steps, times and the predicted track angle and
+// altitude at its end:
+//   in words: turn left 2°/s for 30 s, then straight
+//   segment                  steps  from (s)  for (s)  end track  end altitude
+//   turn left 2°/s for 30 s  1-6           0       30  030°       30000 ft / 9144 m
+std::string WordsBlock(const v1::PlanAssessment& plan, const std::string& label) {
+  if (plan.segments().empty()) return "";
+  TextTable t;
+  t.AddColumn("segment", Align::kLeft);
+  t.AddColumn("steps", Align::kLeft);
+  t.AddColumn("from (s)", Align::kRight);
+  t.AddColumn("for (s)", Align::kRight);
+  t.AddColumn("end track", Align::kLeft);
+  t.AddColumn("end altitude", Align::kLeft);
+  for (const v1::ManeuverSegment& s : plan.segments()) {
+    t.AddRow({s.words(),
+              s.first_step() == s.last_step()
+                  ? absl::StrCat(s.first_step())
+                  : absl::StrCat(s.first_step(), "-", s.last_step()),
+              absl::StrFormat("%g", s.start_time_s()), absl::StrFormat("%g", s.duration_s()),
+              absl::StrFormat("%03.0f°", std::round(s.end_heading_deg()) == 360
+                                             ? 0.0
+                                             : std::round(s.end_heading_deg())),
+              absl::StrFormat("%.0f ft / %.0f m", s.end_altitude_ft(), s.end_altitude_m())});
+  }
+  return absl::StrCat(label, plan.instruction(), "\n", t.Render("  "));
+}
+
 // "maneuver options (cheapest safe plan per first maneuver)" table.
 std::string OptionsBlock(const v1::ResolveResponse& r) {
   TextTable t;
@@ -92,20 +121,21 @@ std::string OptionsBlock(const v1::ResolveResponse& r) {
   t.AddColumn("max PC", Align::kRight);
   t.AddColumn("alert", Align::kLeft);
   t.AddColumn("plan", Align::kLeft);
+  t.AddColumn("in words", Align::kLeft);
   for (const v1::ManeuverOption& o : r.maneuver_options()) {
     const std::string first = absl::StrCat(o.first_mode(), " ", o.first_mode_name());
     const std::string termination = TerminationName(o.termination());
     if (o.safe()) {
       t.AddRow({first, termination + ": safe", FormatCost(o.plan().cost()),
                 FormatPc(o.plan().max_pc(), false), AlertName(o.plan().alert_level()),
-                ModeRuns(o.plan())});
+                ModeRuns(o.plan()), o.plan().instruction()});
     } else {
       t.AddRow({first,
                 o.termination() == v1::TERMINATION_LIMIT_REACHED
                     ? absl::StrCat(termination, ": none safe below cost ",
                                    absl::StrFormat("%g", o.unsafe_below_cost()))
                     : termination + ": none safe",
-                "", "", "", ""});
+                "", "", "", "", ""});
     }
   }
   return absl::StrCat("Maneuver options (cheapest safe plan per first maneuver):\n",
@@ -287,7 +317,7 @@ std::string ResolveReport(const v1::ResolveResponse& r) {
   const v1::PlanAssessment& m = r.maneuver();
   absl::StrAppend(&out, "Maneuver: ", searched ? ModeRuns(m) : "keep the current plan",
                   "\n  cost ", FormatCost(m.cost()), ", max PC ", FormatMaxPc(m.max_pc()),
-                  ", ", r.safe() ? "safe" : "NOT SAFE", "\n\n");
+                  ", ", r.safe() ? "safe" : "NOT SAFE", "\n", WordsBlock(m, "  in words: "), "\n");
 
   absl::StrAppend(&out, "Current plan: ", ModeRuns(r.current_plan()), "\n  ",
                   PlanSummary(r.current_plan()), "\n", Legend(r.current_plan(), threshold),
@@ -323,8 +353,10 @@ std::string DetectReport(const v1::DetectResponse& r) {
                       : "no conflict on the current plan",
       "\n\n", NoIntrudersNote(plan));
   absl::StrAppend(&out, "Current plan: ", ModeRuns(plan), "\n  ", PlanSummary(plan), "\n",
-                  Legend(plan, threshold), PlanTable(plan, threshold), "\n",
-                  DiagnosticsBlock(r.diagnostics(), /*searched=*/false));
+                  Legend(plan, threshold), PlanTable(plan, threshold), "\n");
+  if (!plan.segments().empty())
+    absl::StrAppend(&out, WordsBlock(plan, "Current plan in words: "), "\n");
+  absl::StrAppend(&out, DiagnosticsBlock(r.diagnostics(), /*searched=*/false));
   return out;
 }
 

@@ -1,5 +1,6 @@
 // The human-readable report of a response, as cdr-cli prints it: outcome,
-// maneuver, per-step PC tables of the current and the new plan (with each
+// maneuver (with its words and segments: turn, climb, end track and altitude),
+// per-step PC tables of the current and the new plan (with each
 // intruder's PC upper and error bound where the PC method gives them), the
 // maneuver options, diagnostics and guidance. Pure formatting of the wire
 // messages; enum values are printed without their enum's prefix (RESOLVED for

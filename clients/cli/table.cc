@@ -3,6 +3,17 @@
 #include <algorithm>
 
 namespace cdr::cli {
+namespace {
+
+// Display width of UTF-8 text: its code points (continuation bytes
+// 10xxxxxx do not count), so "2°/s" is 4 wide.
+size_t Width(const std::string& text) {
+  return static_cast<size_t>(std::count_if(text.begin(), text.end(), [](char ch) {
+    return (static_cast<unsigned char>(ch) & 0xC0) != 0x80;
+  }));
+}
+
+}  // namespace
 
 void TextTable::AddColumn(std::string header, Align align) {
   headers_.push_back(std::move(header));
@@ -17,14 +28,14 @@ void TextTable::AddRow(std::vector<std::string> cells) {
 std::string TextTable::Render(const std::string& indent) const {
   std::vector<size_t> width(headers_.size());
   for (size_t c = 0; c < headers_.size(); ++c) {
-    width[c] = headers_[c].size();
-    for (const auto& row : rows_) width[c] = std::max(width[c], row[c].size());
+    width[c] = Width(headers_[c]);
+    for (const auto& row : rows_) width[c] = std::max(width[c], Width(row[c]));
   }
   auto line = [&](const std::vector<std::string>& cells) {
     std::string out = indent;
     for (size_t c = 0; c < cells.size(); ++c) {
       if (c > 0) out += "  ";
-      const std::string pad(width[c] - cells[c].size(), ' ');
+      const std::string pad(width[c] - Width(cells[c]), ' ');
       out += aligns_[c] == Align::kLeft ? cells[c] + pad : pad + cells[c];
     }
     while (!out.empty() && out.back() == ' ') out.pop_back();

@@ -11,7 +11,8 @@ class TextTable {
  public:
   enum class Align { kLeft, kRight };
 
-  // Adds a column; cells of this column are padded to its widest cell.
+  // Adds a column; cells of this column are padded to its widest cell
+  // (widths in UTF-8 code points: "°" is one).
   void AddColumn(std::string header, Align align);
   // Adds a row; missing cells are blank, extra cells are dropped.
   void AddRow(std::vector<std::string> cells);

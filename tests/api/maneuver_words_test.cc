@@ -60,6 +60,11 @@ TEST(ManeuverWords, TurnsMergeIntoSegmentsWithTheirEndHeadings) {
   EXPECT_EQ(right.instruction(),
             "straight for 10 s, then turn right 2°/s for 10 s, then right 1°/s for 10 s");
   EXPECT_NEAR(right.segments(2).end_heading_deg(), 90 + 20 + 10, 1e-9);
+  // A reversal says "turn" again; left 10 deg then right 20: 090 - 10 + 20.
+  const v1::PlanAssessment reversal = Plan({1, 1, 4, 4, 0}, v1::MODE_PRESET_PAPER_HORIZONTAL);
+  EXPECT_EQ(reversal.instruction(),
+            "turn left 1°/s for 10 s, then turn right 2°/s for 10 s, then straight");
+  EXPECT_NEAR(reversal.segments(2).end_heading_deg(), 100, 1e-9);
 }
 
 // Paper vertical modes: 0 CH, 1 CC+10, 2 CD-10, 3 CC+20, 4 CD-20 (m/s).

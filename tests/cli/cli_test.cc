@@ -106,6 +106,28 @@ TEST_F(CliEndToEnd, ResolveJsonPrintsOnlyTheResponse) {
   EXPECT_EQ(response.diagnostics().algorithm(), cdr::v1::ALGORITHM_CSLVA);
 }
 
+// The maneuver in words: the report prints the JSON's instruction and one
+// row per segment; detect prints the current plan's.
+TEST_F(CliEndToEnd, TheReportSaysTheManeuverInWordsAsTheJsonHasIt) {
+  const std::string file = GoodRequestFile();
+  const CliRun json = Cli("resolve " + file + " --json");
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  cdr::v1::ResolveResponse response;
+  ASSERT_THAT(cdr::api::JsonToMessage(json.out, &response), IsOk());
+  ASSERT_EQ(response.termination(), cdr::v1::TERMINATION_RESOLVED);
+  const std::string& words = response.maneuver().instruction();
+  EXPECT_THAT(words, HasSubstr("turn "));
+  EXPECT_THAT(json.out, HasSubstr("\"instruction\": \"" + words + "\""));
+  const CliRun text = Cli("resolve " + file);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_THAT(text.out, HasSubstr("  in words: " + words + "\n"));
+  for (const cdr::v1::ManeuverSegment& s : response.maneuver().segments())
+    EXPECT_THAT(text.out, HasSubstr("  " + s.words() + " ")) << s.words();
+  const CliRun detect = Cli("detect " + file);
+  ASSERT_EQ(detect.exit_code, 0) << detect.err;
+  EXPECT_THAT(detect.out, HasSubstr("Current plan in words: straight\n"));
+}
+
 TEST_F(CliEndToEnd, FlagsOverrideTheFileOptions) {
   const CliRun r = Cli("resolve " + GoodRequestFile() +
                        " --json --pc-method monte-carlo --samples 200 --seed 7");
