@@ -13,8 +13,8 @@ import grpc
 import cdr_client
 from cdr.v1 import cdr_pb2
 from cdr_client import CdrError, Client, Termination
-from cdr_testing import (PAPER_SCENARIOS, ServerProcess, cli_json, json_differences, load_json,
-                         make_pki, scenario, very_hard_request)
+from cdr_testing import (PAPER_SCENARIOS, SOURCE_DIR, ServerProcess, cli_json, json_differences,
+                         load_json, make_pki, scenario, very_hard_request)
 
 
 class SchemaTest(unittest.TestCase):
@@ -46,7 +46,7 @@ class SchemaTest(unittest.TestCase):
         for cls in (cdr_client.Resolution, cdr_client.Detection, cdr_client.PlanAssessment,
                     cdr_client.IntruderPc, cdr_client.TrackPoint, cdr_client.Kinematics,
                     cdr_client.ManeuverOption, cdr_client.Guidance, cdr_client.Diagnostics,
-                    cdr_client.Timing):
+                    cdr_client.Timing, cdr_client.ManeuverSegment, cdr_client.GeodeticPoint):
             message = {"Resolution": "ResolveResponse", "Detection": "DetectResponse"}.get(
                 cls.__name__, cls.__name__)
             with self.subTest(message=message):
@@ -104,6 +104,27 @@ class ClientTest(unittest.TestCase):
         unavoidable = self.client.resolve(scenario("unavoidable"))
         self.assertEqual(unavoidable.termination, Termination.TERMINATION_NO_SAFE_MANEUVER)
         self.assertFalse(unavoidable.safe)
+
+    def test_the_maneuver_in_words_and_the_geodetic_form(self):
+        # h1-1: CT+1 for a step, CT+2 for eight, CV; heading 090 -> 085 -> 005.
+        r = self.client.resolve(scenario("h1-1"))
+        self.assertEqual(r.maneuver.instruction,
+                         "turn left 1°/s for 5 s, then left 2°/s for 40 s, then straight")
+        self.assertEqual([s.words for s in r.maneuver.segments],
+                         ["turn left 1°/s for 5 s", "left 2°/s for 40 s", "straight"])
+        self.assertIsInstance(r.maneuver.segments[0], cdr_client.ManeuverSegment)
+        self.assertAlmostEqual(r.maneuver.segments[1].end_heading_deg, 5, places=9)
+        self.assertIsNone(r.maneuver.track[0].position_geodetic)
+        # The same scenario in the geodetic form: the same plan and words, and
+        # positions on WGS-84 (the reference is 0 N, 30 W, 30000 ft).
+        g = self.client.resolve(os.path.join(SOURCE_DIR, "clients/scenarios/paper-geodetic/h1-1.json"))
+        self.assertEqual(g.maneuver.mode_indices, r.maneuver.mode_indices)
+        self.assertEqual(g.maneuver.instruction, r.maneuver.instruction)
+        start = g.maneuver.track[0].position_geodetic
+        self.assertIsInstance(start, cdr_client.GeodeticPoint)
+        self.assertAlmostEqual(start.latitude_deg, 0, places=9)
+        self.assertAlmostEqual(start.longitude_deg, -30, places=9)
+        self.assertAlmostEqual(start.altitude_ft, 30000, places=3)
 
     def test_every_encounter_form_gives_the_same_resolution(self):
         path = scenario("h2-2")

@@ -33,6 +33,21 @@ TEST(ServerRest, DetectAndResolveEqualInProcessEngineForEveryPaperScenario) {
     ASSERT_TRUE(want.ok());
     std::string diff;
     EXPECT_TRUE(SameMessage(WithoutTiming(got), WithoutTiming(*want), &diff)) << diff;
+    EXPECT_THAT(res->body, HasSubstr(want->maneuver().instruction()));  // the words, in JSON
+    EXPECT_FALSE(want->maneuver().instruction().empty());
+
+    // The same scenario in the geodetic form answers with the same plan.
+    auto geo = http->Post("/v1/resolve",
+                          ReadFile(SourceDir() +
+                                   "/clients/scenarios/paper-geodetic/" + name + ".json"),
+                          "application/json");
+    ASSERT_TRUE(geo) << http->error();
+    ASSERT_EQ(geo->status, 200) << geo->body;
+    v1::ResolveResponse got_geo;
+    ASSERT_TRUE(api::JsonToMessage(geo->body, &got_geo).ok()) << geo->body;
+    EXPECT_EQ(got_geo.maneuver().instruction(), got.maneuver().instruction());
+    EXPECT_EQ(got_geo.maneuver().cost(), got.maneuver().cost());
+    EXPECT_TRUE(got_geo.maneuver().track(0).has_position_geodetic());
 
     res = http->Post("/v1/detect", body, "application/json");
     ASSERT_TRUE(res);

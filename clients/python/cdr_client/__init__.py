@@ -6,6 +6,7 @@ resolution, proto/cdr/v1/cdr.proto).
         r = client.resolve("clients/scenarios/paper/h1-2.json")
         print(r.termination.name, r.maneuver.mode_names, r.maneuver.cost, r.safe)
         # TERMINATION_RESOLVED ('CT+2', ...) 4.0 True
+        print(r.maneuver.instruction)  # the maneuver in a controller's words
 
 The generated stubs (cdr.v1.cdr_pb2, cdr_pb2_grpc) come from the build: either put
 the build tree's clients/python on PYTHONPATH, or `pip install ./clients/python`
@@ -17,12 +18,13 @@ message).
 from .client import Client
 from .errors import CdrError
 from .requests import EncounterLike, OptionsLike, build_request, load_request
-from .results import (AlertLevel, Algorithm, Detection, Diagnostics, Guidance, IntruderPc,
-                      Kinematics, ManeuverOption, PcMethod, PlanAssessment, Resolution,
+from .results import (AlertLevel, Algorithm, Detection, Diagnostics, GeodeticPoint, Guidance,
+                      IntruderPc, Kinematics, ManeuverOption, ManeuverSegment, PcMethod,
+                      PlanAssessment, Resolution,
                       SafetyGuarantee,
                       StopReason, Termination, Timing, TrackPoint, mode_runs)
 
 __all__ = ["Client", "CdrError", "EncounterLike", "OptionsLike", "build_request", "load_request",
-           "AlertLevel", "Algorithm", "Detection", "Diagnostics", "Guidance", "IntruderPc",
-           "Kinematics", "ManeuverOption", "PcMethod", "PlanAssessment", "Resolution", "SafetyGuarantee",
+           "AlertLevel", "Algorithm", "Detection", "Diagnostics", "GeodeticPoint", "Guidance",
+           "IntruderPc", "Kinematics", "ManeuverOption", "ManeuverSegment", "PcMethod", "PlanAssessment", "Resolution", "SafetyGuarantee",
            "StopReason", "Termination", "Timing", "TrackPoint", "mode_runs"]

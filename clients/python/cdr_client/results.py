@@ -60,16 +60,57 @@ class Kinematics:
 
 
 @dataclass(frozen=True)
+class GeodeticPoint:
+    """A WGS-84 point: latitude and longitude in degrees, height above the ellipsoid in ft."""
+    latitude_deg: float
+    longitude_deg: float
+    altitude_ft: float
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.GeodeticPoint) -> GeodeticPoint:
+        return cls(m.latitude_deg, m.longitude_deg, m.altitude_ft)
+
+
+@dataclass(frozen=True)
 class TrackPoint:
     """The ownship's predicted state at one step (0..N) along a plan."""
     step: int
     time_s: float
     mean: Kinematics
     std_dev: Kinematics  # square roots of the covariance diagonal
+    # The mean position on WGS-84 when the encounter has a geodetic reference; else None.
+    position_geodetic: GeodeticPoint | None = None
 
     @classmethod
     def from_proto(cls, m: cdr_pb2.TrackPoint) -> TrackPoint:
-        return cls(m.step, m.time_s, Kinematics.from_proto(m.mean), Kinematics.from_proto(m.std_dev))
+        return cls(m.step, m.time_s, Kinematics.from_proto(m.mean), Kinematics.from_proto(m.std_dev),
+                   GeodeticPoint.from_proto(m.position_geodetic)
+                   if m.HasField("position_geodetic") else None)
+
+
+@dataclass(frozen=True)
+class ManeuverSegment:
+    """Consecutive steps flown in one ownship mode, in a controller's words
+    ("turn left 2°/s for 30 s"), with the predicted track angle and altitude at its end."""
+    mode: int
+    mode_name: str
+    first_step: int            # 1..N
+    last_step: int
+    start_time_s: float        # s from now
+    duration_s: float
+    turn_rate_deg_s: float     # positive = left
+    vertical_rate_mps: float   # positive climbs
+    vertical_rate_fpm: float
+    end_heading_deg: float     # track angle at the end, deg clockwise from (true) north
+    end_altitude_m: float      # above the ellipsoid with a geodetic reference, else ENU z
+    end_altitude_ft: float
+    words: str
+
+    @classmethod
+    def from_proto(cls, m: cdr_pb2.ManeuverSegment) -> ManeuverSegment:
+        return cls(m.mode, m.mode_name, m.first_step, m.last_step, m.start_time_s, m.duration_s,
+                   m.turn_rate_deg_s, m.vertical_rate_mps, m.vertical_rate_fpm, m.end_heading_deg,
+                   m.end_altitude_m, m.end_altitude_ft, m.words)
 
 
 @dataclass(frozen=True)
@@ -109,6 +150,10 @@ class PlanAssessment:
     track: tuple[TrackPoint, ...]
     alert_level: AlertLevel      # the highest over intruders
     alert_time_s: float          # s from now of the earliest step at that level; 0 = none
+    # The plan in a controller's words, segment by segment, and joined:
+    # "turn left 2°/s for 30 s, then left 1°/s for 10 s, then straight".
+    segments: tuple[ManeuverSegment, ...] = ()
+    instruction: str = ""
 
     def pc(self, intruder_id: str) -> tuple[float, ...]:
         """The PC of `intruder_id` at steps 1..N. Raises KeyError for an unknown id."""
@@ -122,7 +167,8 @@ class PlanAssessment:
         return cls(tuple(m.mode_indices), tuple(m.mode_names), m.cost, m.conflict, m.max_pc,
                    m.earliest_conflict_step, tuple(IntruderPc.from_proto(i) for i in m.intruders),
                    tuple(TrackPoint.from_proto(p) for p in m.track), AlertLevel(m.alert_level),
-                   m.alert_time_s)
+                   m.alert_time_s, tuple(ManeuverSegment.from_proto(s) for s in m.segments),
+                   m.instruction)
 
 
 @dataclass(frozen=True)
