@@ -1,6 +1,6 @@
 # Every program answers --version with "<name> <the project's VERSION>" on
 # stdout and exit 0 (one ctest per program; check_version.cmake runs it).
-foreach(_program cdr-server cdr-cli cdr-sim cdr-load cdr-plot cdr-bench)
+foreach(_program cdr-server cdr-cli cdr-sim cdr-load cdr-plot cdr-bench cdr-geodetic)
   if(TARGET ${_program})
     add_test(NAME Version.${_program}
       COMMAND ${CMAKE_COMMAND} -DPROGRAM=$<TARGET_FILE:${_program}>
