@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "core/resolver/prepared_encounter.h"
+
 namespace cdr::bench {
 
 inline double NowSeconds() {
@@ -81,6 +83,21 @@ struct ScalingOptions {
 // Resolve time and PC checks against intruders, horizon and mode set; the
 // relevance screen's check; cold and warm draws. Returns a process exit code.
 int RunScaling(const ScalingOptions& options);
+
+struct SectorBenchOptions {
+  std::string headline = "100,200";  // aircraft, 8 seeded pairs each
+  std::string aircraft = "25,50,100,200";  // growth with aircraft (8 pairs)
+  std::string pairs = "0,4,8,16";          // growth with seeded pairs (100 aircraft)
+  int seeds = 3;    // generated sectors per cell
+  int repeats = 3;  // runs of each sector
+  PcMethod method = PcMethod::kExact;  // the API's default
+  bool detect_only = false;
+  bool no_share = false;  // SectorOptions::share_predictions off (the reference path)
+  bool json = false;
+};
+
+// Sector detection and resolution times on generated sectors (bench/sector.cc).
+int RunSector(const SectorBenchOptions& options);
 
 }  // namespace cdr::bench
 

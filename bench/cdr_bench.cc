@@ -2,7 +2,7 @@
 // our scenario files and algorithms; `cdr-bench micro` times the hot paths;
 // `cdr-bench pc-methods` compares the PC methods; `cdr-bench exact-worst` finds
 // EXACT's slowest encounters; `cdr-bench scaling` measures how the work grows
-// with intruders, horizon and modes.
+// with intruders, horizon and modes; `cdr-bench sector` times sector mode.
 #include <malloc.h>
 
 #include <algorithm>
@@ -81,6 +81,21 @@ int main(int argc, char** argv) {
   scaling_cmd->add_flag("--json", scaling.json, "JSON instead of markdown");
   scaling_cmd->add_option("--svg", scaling.svg, "also write the chart (SVG) here");
   scaling_cmd->add_option("--svg-subtitle", scaling.svg_subtitle, "the chart's subtitle");
+  cdr::bench::SectorBenchOptions sector;
+  CLI::App* sector_cmd = app.add_subcommand(
+      "sector", "sector mode: detect and resolve times against aircraft and conflicting pairs");
+  sector_cmd->add_option("--headline", sector.headline, "aircraft counts with 8 seeded pairs");
+  sector_cmd->add_option("--aircraft", sector.aircraft, "aircraft counts of the growth rows (8 pairs)");
+  sector_cmd->add_option("--pairs", sector.pairs, "seeded pair counts of the growth rows (100 aircraft)");
+  sector_cmd->add_option("--seeds", sector.seeds, "generated sectors per cell")->check(CLI::PositiveNumber);
+  sector_cmd->add_option("--repeats", sector.repeats, "runs of each sector")->check(CLI::PositiveNumber);
+  std::string sector_method = "exact";
+  sector_cmd->add_option("--method", sector_method, "PC method: exact (default), mc")
+      ->check(CLI::IsMember({"exact", "mc"}));
+  sector_cmd->add_flag("--detect-only", sector.detect_only, "time detection only");
+  sector_cmd->add_flag("--no-share", sector.no_share,
+                       "predict every intruder in every encounter (the reference path)");
+  sector_cmd->add_flag("--json", sector.json, "JSON instead of markdown");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -91,6 +106,10 @@ int main(int argc, char** argv) {
   if (scaling_cmd->parsed()) {
     scaling.min_repeats = std::min(scaling.min_repeats, scaling.repeats);
     return cdr::bench::RunScaling(scaling);
+  }
+  if (sector_cmd->parsed()) {
+    sector.method = sector_method == "mc" ? cdr::PcMethod::kMonteCarlo : cdr::PcMethod::kExact;
+    return cdr::bench::RunSector(sector);
   }
   if (worst_cmd->parsed()) return cdr::bench::RunExactWorst(worst);
   return cdr::bench::RunTable(table);

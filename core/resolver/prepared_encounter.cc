@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "core/common/status_macros.h"
 #include "core/probability/binomial_bound.h"
+#include "core/probability/composite_pc.h"
 #include "core/random/standard_draws.h"
 #include "core/screening/screened_pc.h"
 
@@ -61,6 +62,33 @@ double ScreenEpsilon(const ResolverOptions& o) {
 
 absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& encounter,
                                                             const ResolverOptions& options) {
+  return Build(encounter, options, nullptr);
+}
+
+absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& encounter,
+                                                            const ResolverOptions& options,
+                                                            const SharedPrediction& shared) {
+  if (shared.cache == nullptr) return absl::InvalidArgumentError("shared prediction: no cache");
+  if (shared.identity.size() != encounter.intruders.size())
+    return absl::InvalidArgumentError(absl::StrCat("shared prediction: ", shared.identity.size(),
+                                                   " identities for ",
+                                                   encounter.intruders.size(), " intruders"));
+  if (shared.screen != nullptr && shared.screen->intruders.size() != encounter.intruders.size())
+    return absl::InvalidArgumentError("shared prediction: the screen has another intruder count");
+  const PredictionCache::Context context{
+      encounter.zone.horizontal_m, encounter.zone.vertical_m, encounter.step_s,
+      encounter.horizon_steps,     options.pc_method,         options.samples,
+      options.pc_threshold,        options.confidence_level,  options.seed};
+  if (!shared.cache->context_) shared.cache->context_ = context;
+  if (!(*shared.cache->context_ == context))
+    return absl::InvalidArgumentError(
+        "shared prediction: the cache was filled for another zone, step, horizon or PC options");
+  return Build(encounter, options, &shared);
+}
+
+absl::StatusOr<PreparedEncounter> PreparedEncounter::Build(const Encounter& encounter,
+                                                           const ResolverOptions& options,
+                                                           const SharedPrediction* shared) {
   CDR_RETURN_IF_ERROR(ValidateOptions(options));
   CDR_RETURN_IF_ERROR(ValidateEncounter(encounter, options.caps));
   // The search's deadline and cancel flag also stop the preparation.
@@ -78,66 +106,106 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
       DiscretizeModes(own.modes, encounter.step_s, own.noise));
 
   p.pc_method_ = options.pc_method;
-  auto screen = std::make_shared<const RelevanceScreen>(
-      ScreenIntruders(encounter, *p.dynamics_, ScreenEpsilon(options)));
+  std::shared_ptr<const RelevanceScreen> screen =
+      shared != nullptr && shared->screen != nullptr
+          ? shared->screen
+          : std::make_shared<const RelevanceScreen>(
+                ScreenIntruders(encounter, *p.dynamics_, ScreenEpsilon(options)));
   p.screen_ = screen;
   const std::vector<int>& relevant = screen->relevant;
   auto clouds = std::make_shared<std::vector<SampleCloud>>();
-  if (options.pc_method == PcMethod::kExact) {
-    // Exact mixture expansion (eqs. 10-12), identical components merged, cut
-    // only by the component budget; the cut weight is part of the upper bound.
+  clouds->resize(options.pc_method == PcMethod::kExact ? 0 : encounter.intruders.size());
+  // Exact mixture expansion (eqs. 10-12), identical components merged, cut
+  // only by the component budget; the cut weight is part of the upper bound.
+  MixturePredictionOptions prune;
+  prune.merge_identical = true;
+  prune.max_components = std::max<std::size_t>(
+      1, options.exact_max_components /
+             (static_cast<std::size_t>(n) * std::max<std::size_t>(1, relevant.size())));
+  ExactPcOptions exact;
+  exact.threshold = options.pc_threshold;
+  MonteCarloPcOptions mc;
+  mc.threshold = options.pc_threshold;
+  if (options.pc_method == PcMethod::kMonteCarloConfidence)
+    mc.confidence_level = options.confidence_level;
+  const auto bad = [](int b, const absl::Status& s) {
+    return IsStop(s) ? s
+                     : absl::InvalidArgumentError(
+                           absl::StrCat("encounter.intruders[", b, "]: ", s.message()));
+  };
+  if (shared != nullptr) {
+    // Each relevant intruder's estimator on its own, from the cache when it
+    // was made for the same intruder with the same draw stream or budget.
+    std::vector<std::shared_ptr<const PcEstimator>> parts;
+    parts.reserve(relevant.size());
+    for (int b : relevant) {
+      const uint64_t variant = options.pc_method == PcMethod::kExact
+                                   ? static_cast<uint64_t>(prune.max_components)
+                                   : static_cast<uint64_t>(b);
+      std::shared_ptr<const PcEstimator>& part =
+          shared->cache->parts_[{shared->identity[b], variant}];
+      if (part != nullptr) {
+        ++shared->cache->reused_;
+        parts.push_back(part);
+        continue;
+      }
+      const Intruder& intruder = encounter.intruders[b];
+      if (options.pc_method == PcMethod::kExact) {
+        auto mixture = PredictMixture(intruder, encounter.step_s, n, prune, stop);
+        if (!mixture.ok()) return bad(b, mixture.status());
+        std::vector<std::vector<PredictedMixture>> one;
+        one.push_back(std::move(*mixture));
+        CDR_ASSIGN_OR_RETURN(auto estimator, ExactPcEstimator::Create(one, encounter.zone, n, exact));
+        part = std::move(estimator);
+      } else {
+        auto draws = GetStandardDraws(options.seed, b, options.samples, n, stop);
+        if (draws == nullptr) return stop.Check("random draws");
+        auto cloud = SampleIntruder(intruder, encounter.step_s, n, *draws, stop);
+        if (!cloud.ok()) return bad(b, cloud.status());
+        std::vector<SampleCloud> one;
+        one.push_back(std::move(*cloud));
+        CDR_ASSIGN_OR_RETURN(auto estimator, MonteCarloPcEstimator::Create(
+                                                 one, {draws}, encounter.zone, n, mc, stop));
+        part = std::move(estimator);
+      }
+      ++shared->cache->made_;
+      parts.push_back(part);
+    }
+    p.pc_ = std::make_shared<const CompositePcEstimator>(std::move(parts), n);
+  } else if (options.pc_method == PcMethod::kExact) {
     std::vector<std::vector<PredictedMixture>> mixtures;
-    MixturePredictionOptions prune;
-    prune.merge_identical = true;
-    prune.max_components = std::max<std::size_t>(
-        1, options.exact_max_components /
-               (static_cast<std::size_t>(n) * std::max<std::size_t>(1, relevant.size())));
     for (int b : relevant) {
       auto mixture = PredictMixture(encounter.intruders[b], encounter.step_s, n, prune, stop);
-      if (IsStop(mixture.status())) return mixture.status();
-      if (!mixture.ok())
-        return absl::InvalidArgumentError(
-            absl::StrCat("encounter.intruders[", b, "]: ", mixture.status().message()));
+      if (!mixture.ok()) return bad(b, mixture.status());
       mixtures.push_back(std::move(*mixture));
     }
-    ExactPcOptions exact;
-    exact.threshold = options.pc_threshold;
     CDR_ASSIGN_OR_RETURN(auto estimator,
                          ExactPcEstimator::Create(mixtures, encounter.zone, n, exact));
     p.pc_ = std::move(estimator);
-    const double epsilon = ScreenEpsilon(options);
-    if (options.screen.per_step && epsilon > 0.0) {
-      std::vector<std::vector<StepReach>> reach;
-      for (int b : relevant) reach.push_back(screen->intruders[b].reach);
-      const Vector3d scale(1.0 / encounter.zone.horizontal_m, 1.0 / encounter.zone.horizontal_m,
-                           1.0 / encounter.zone.vertical_m);
-      p.step_screen_ = std::make_shared<const StepScreen>(std::move(reach), scale, epsilon);
-    }
   } else {
     // Draws keyed by the intruder's index in the request, screened or not.
     std::vector<std::shared_ptr<const StandardDraws>> draws;
     std::vector<SampleCloud> relevant_clouds;
-    clouds->resize(encounter.intruders.size());
     for (int b : relevant) {
       draws.push_back(GetStandardDraws(options.seed, b, options.samples, n, stop));
       if (draws.back() == nullptr) return stop.Check("random draws");
       auto cloud =
           SampleIntruder(encounter.intruders[b], encounter.step_s, n, *draws.back(), stop);
-      if (IsStop(cloud.status())) return cloud.status();
-      if (!cloud.ok())
-        return absl::InvalidArgumentError(
-            absl::StrCat("encounter.intruders[", b, "]: ", cloud.status().message()));
+      if (!cloud.ok()) return bad(b, cloud.status());
       relevant_clouds.push_back(std::move(*cloud));
     }
-    MonteCarloPcOptions mc;
-    mc.threshold = options.pc_threshold;
-    if (options.pc_method == PcMethod::kMonteCarloConfidence)
-      mc.confidence_level = options.confidence_level;
     CDR_ASSIGN_OR_RETURN(auto estimator, MonteCarloPcEstimator::Create(relevant_clouds, draws,
                                                                        encounter.zone, n, mc, stop));
     p.pc_ = std::move(estimator);
     for (size_t k = 0; k < relevant.size(); ++k)
       (*clouds)[relevant[k]] = std::move(relevant_clouds[k]);
+  }
+  const double epsilon = ScreenEpsilon(options);
+  if (options.pc_method == PcMethod::kExact && options.screen.per_step && epsilon > 0.0) {
+    std::vector<std::vector<StepReach>> reach;
+    for (int b : relevant) reach.push_back(screen->intruders[b].reach);
+    p.step_screen_ =
+        std::make_shared<const StepScreen>(std::move(reach), ZoneScale(encounter.zone), epsilon);
   }
   p.clouds_ = std::move(clouds);
   p.all_pc_ = screen->screened == 0 ? p.pc_

@@ -8,7 +8,10 @@
 #define CDR_CORE_RESOLVER_PREPARED_ENCOUNTER_H_
 
 #include <cstddef>
+#include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
@@ -118,6 +121,48 @@ struct PlanEvaluation {
   PlanAlerts alerts;              // alert levels of `pc` (filled by Detect / Resolve)
 };
 
+// Intruder predictions made once and handed to several encounters (sector
+// mode: each aircraft is an intruder of every ownship near it). An intruder's
+// prepared PC state is a pure function of the intruder, the encounter's zone,
+// step and horizon, the options' PC method, samples, threshold, confidence
+// level and seed, and of its Monte Carlo draw stream (its index in the
+// encounter) or, for the exact PC, its component budget; the cache keys it by
+// the caller's identity of the intruder and by those last two, and refuses
+// other zones, steps, horizons or options than those of its first use. An
+// encounter prepared through the cache answers exactly what it answers
+// without. Not thread-safe: one caller at a time.
+class PredictionCache {
+ public:
+  int made() const { return made_; }      // predictions computed
+  int reused() const { return reused_; }  // handed out again
+ private:
+  friend class PreparedEncounter;
+  struct Context {
+    double zone_horizontal_m = 0, zone_vertical_m = 0;
+    double step_s = 0;
+    int horizon = 0;
+    PcMethod method = PcMethod::kMonteCarlo;
+    int samples = 0;
+    double threshold = 0, confidence_level = 0;
+    uint64_t seed = 0;
+    bool operator==(const Context&) const = default;
+  };
+  std::optional<Context> context_;
+  std::map<std::pair<uint64_t, uint64_t>, std::shared_ptr<const PcEstimator>> parts_;
+  int made_ = 0, reused_ = 0;
+};
+
+// How PreparedEncounter::Create may reuse work done for other encounters.
+struct SharedPrediction {
+  // identity[b]: who intruder b is. REQUIRES: intruders with the same
+  // identity are the same Intruder (wherever the cache meets them).
+  std::vector<uint64_t> identity;
+  PredictionCache* cache = nullptr;  // not null
+  // This encounter's relevance screen, when the caller has it (ScreenPieces,
+  // exactly ScreenIntruders' verdicts); null: computed here.
+  std::shared_ptr<const RelevanceScreen> screen;
+};
+
 class PreparedEncounter {
  public:
   // Errors: kInvalidArgument for a malformed encounter or options;
@@ -126,6 +171,11 @@ class PreparedEncounter {
   // mixture components, so it returns within milliseconds of the stop).
   static absl::StatusOr<PreparedEncounter> Create(const Encounter& encounter,
                                                   const ResolverOptions& options);
+  // The same encounter, its intruders' predictions taken from (or added to)
+  // shared.cache; identical answers. clouds() is then empty.
+  static absl::StatusOr<PreparedEncounter> Create(const Encounter& encounter,
+                                                  const ResolverOptions& options,
+                                                  const SharedPrediction& shared);
 
   const Encounter& encounter() const { return *encounter_; }
   const Trellis& trellis() const { return *trellis_; }
@@ -136,7 +186,7 @@ class PreparedEncounter {
   const PcEstimator& pc() const { return *all_pc_; }
   PcMethod pc_method() const { return pc_method_; }
   // Intruder b's predicted position samples (for pictures and tests); empty
-  // for kExact and for a screened intruder.
+  // for kExact, for a screened intruder and with shared predictions.
   const std::vector<SampleCloud>& clouds() const { return *clouds_; }
   // Which intruders the relevance screen removed, and its bounds.
   const RelevanceScreen& screen() const { return *screen_; }
@@ -156,6 +206,9 @@ class PreparedEncounter {
 
  private:
   PreparedEncounter() = default;
+  static absl::StatusOr<PreparedEncounter> Build(const Encounter& encounter,
+                                                 const ResolverOptions& options,
+                                                 const SharedPrediction* shared);
   std::shared_ptr<const Encounter> encounter_;
   std::shared_ptr<const Trellis> trellis_;
   std::shared_ptr<const std::vector<ModeDynamics>> dynamics_;

@@ -83,14 +83,22 @@ absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
                                        const ResolverOptions& options) {
   const absl::Time start = absl::Now();
   CDR_ASSIGN_OR_RETURN(PreparedEncounter prepared, PreparedEncounter::Create(encounter, options));
+  const double prediction_s = SecondsSince(start);
+  CDR_ASSIGN_OR_RETURN(DetectionResult out, Detect(prepared, options));
+  out.timing.prediction_s = prediction_s;
+  out.timing.total_s = SecondsSince(start);
+  return out;
+}
+
+absl::StatusOr<DetectionResult> Detect(const PreparedEncounter& prepared,
+                                       const ResolverOptions& options) {
+  const absl::Time start = absl::Now();
   DetectionResult out;
   out.intruders_screened = prepared.screen().screened;
-  out.timing.prediction_s = SecondsSince(start);
-  const absl::Time detect_start = absl::Now();
   CDR_ASSIGN_OR_RETURN(out.current_plan,
-                       EvaluateWithAlerts(prepared, encounter.ownship.plan, options));
-  out.timing.detection_s = SecondsSince(detect_start);
-  out.timing.total_s = SecondsSince(start);
+                       EvaluateWithAlerts(prepared, prepared.encounter().ownship.plan, options));
+  out.timing.detection_s = SecondsSince(start);
+  out.timing.total_s = out.timing.detection_s;
   return out;
 }
 

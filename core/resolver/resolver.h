@@ -74,6 +74,9 @@ struct Resolution {
 // kCancelled / kDeadlineExceeded when options.limits stops the preparation.
 absl::StatusOr<DetectionResult> Detect(const Encounter& encounter,
                                        const ResolverOptions& options);
+// Detect on an already prepared encounter (prediction_s is then 0).
+absl::StatusOr<DetectionResult> Detect(const PreparedEncounter& prepared,
+                                       const ResolverOptions& options);
 
 // Finds the cheapest ownship mode sequence whose predicted PC stays below
 // `options.pc_threshold` for every intruder and step (paper eqs. 15-16).

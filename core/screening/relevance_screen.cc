@@ -56,61 +56,89 @@ StepReach Enclose(const StepReach& a, const StepReach& b) {
   return out;
 }
 
+Vector3d ZoneScale(const ProtectedZone& zone) {
+  return Vector3d(1.0 / zone.horizontal_m, 1.0 / zone.horizontal_m, 1.0 / zone.vertical_m);
+}
+
+std::vector<StepReach> OwnshipReach(const Encounter& encounter,
+                                    const std::vector<ModeDynamics>& ownship_dynamics) {
+  return ReachOf(encounter.ownship.state, ownship_dynamics, encounter.horizon_steps,
+                 ZoneScale(encounter.zone));
+}
+
+IntruderPieces PiecesOf(const Intruder& intruder, double step_s, int steps,
+                        const Vector3d& scale) {
+  IntruderPieces out;
+  out.steps.resize(static_cast<std::size_t>(std::max(steps, 0)));
+  if (!intruder.predicted.empty()) {
+    if (static_cast<int>(intruder.predicted.size()) < steps) {
+      out.bounded = false;
+      return out;
+    }
+    for (int n = 1; n <= steps; ++n)
+      for (const PredictedComponent& c : intruder.predicted[n - 1])
+        if (c.weight > 0.0) out.steps[n - 1].push_back(PointReach(c.state, scale));
+    return out;
+  }
+  const std::vector<ModeDynamics> dynamics = DiscretizeModes(intruder.modes, step_s, intruder.noise);
+  // The reach ignores the component's mode: components with the same
+  // Gaussian (an intruder given as one state) share one.
+  std::vector<const Gaussian*> done;
+  for (const FilterComponent& c : intruder.filter) {
+    if (!(c.weight > 0.0)) continue;
+    if (std::any_of(done.begin(), done.end(), [&](const Gaussian* g) {
+          return g->mean == c.state.mean && g->covariance == c.state.covariance;
+        }))
+      continue;
+    done.push_back(&c.state);
+    const std::vector<StepReach> reach = ReachOf(c.state, dynamics, steps, scale);
+    if (static_cast<int>(reach.size()) != steps) {
+      out.bounded = false;
+      return out;
+    }
+    for (int n = 1; n <= steps; ++n) out.steps[n - 1].push_back(reach[n - 1]);
+  }
+  return out;
+}
+
+IntruderScreen ScreenPieces(const std::vector<StepReach>& own, const IntruderPieces& pieces,
+                            int steps, const Vector3d& scale, double epsilon) {
+  IntruderScreen s;
+  s.step_bound.assign(static_cast<std::size_t>(steps), 0.0);
+  const bool bounded = static_cast<int>(own.size()) == steps && pieces.bounded;
+  // bound_n = the largest over the intruder's pieces at step n; reach[n - 1]
+  // encloses them.
+  bool every_step = bounded;
+  if (bounded) {
+    s.reach.assign(static_cast<std::size_t>(steps), StepReach{});
+    for (int n = 1; n <= steps; ++n) {
+      const std::vector<StepReach>& at = pieces.steps[n - 1];
+      every_step = every_step && !at.empty();
+      for (size_t k = 0; k < at.size(); ++k) {
+        s.step_bound[n - 1] = std::max(s.step_bound[n - 1], StepBound(own[n - 1], at[k], scale));
+        s.reach[n - 1] = k ? Enclose(s.reach[n - 1], at[k]) : at[k];
+      }
+    }
+  }
+  if (!every_step) s.reach.clear();
+  if (!bounded) std::fill(s.step_bound.begin(), s.step_bound.end(), 1.0);
+  s.bound = s.step_bound.empty() ? 0.0
+                                 : *std::max_element(s.step_bound.begin(), s.step_bound.end());
+  s.screened = bounded && !s.step_bound.empty() && s.bound <= epsilon;
+  return s;
+}
+
 RelevanceScreen ScreenIntruders(const Encounter& encounter,
                                 const std::vector<ModeDynamics>& ownship_dynamics,
                                 double epsilon) {
   const int steps = encounter.horizon_steps;
-  const Vector3d scale(1.0 / encounter.zone.horizontal_m, 1.0 / encounter.zone.horizontal_m,
-                       1.0 / encounter.zone.vertical_m);
-  const std::vector<StepReach> own =
-      ReachOf(encounter.ownship.state, ownship_dynamics, steps, scale);
+  const Vector3d scale = ZoneScale(encounter.zone);
+  const std::vector<StepReach> own = OwnshipReach(encounter, ownship_dynamics);
   RelevanceScreen out;
   for (size_t b = 0; b < encounter.intruders.size(); ++b) {
-    const Intruder& intruder = encounter.intruders[b];
-    IntruderScreen s;
-    s.step_bound.assign(static_cast<std::size_t>(steps), 0.0);
-    bool bounded = static_cast<int>(own.size()) == steps;
-    // bound_n = the largest over the intruder's pieces at step n; reach[n - 1]
-    // encloses them.
-    std::vector<bool> seen(static_cast<std::size_t>(steps), false);
-    s.reach.assign(static_cast<std::size_t>(steps), StepReach{});
-    const auto take = [&](int n, const StepReach& piece) {
-      s.step_bound[n - 1] = std::max(s.step_bound[n - 1], StepBound(own[n - 1], piece, scale));
-      s.reach[n - 1] = seen[n - 1] ? Enclose(s.reach[n - 1], piece) : piece;
-      seen[n - 1] = true;
-    };
-    if (!bounded) {
-    } else if (!intruder.predicted.empty()) {
-      if (static_cast<int>(intruder.predicted.size()) < steps) bounded = false;
-      for (int n = 1; bounded && n <= steps; ++n)
-        for (const PredictedComponent& c : intruder.predicted[n - 1])
-          if (c.weight > 0.0) take(n, PointReach(c.state, scale));
-    } else {
-      const std::vector<ModeDynamics> dynamics =
-          DiscretizeModes(intruder.modes, encounter.step_s, intruder.noise);
-      // The reach ignores the component's mode: components with the same
-      // Gaussian (an intruder given as one state) share one.
-      std::vector<const Gaussian*> done;
-      for (const FilterComponent& c : intruder.filter) {
-        if (!(c.weight > 0.0)) continue;
-        if (std::any_of(done.begin(), done.end(), [&](const Gaussian* g) {
-              return g->mean == c.state.mean && g->covariance == c.state.covariance;
-            }))
-          continue;
-        done.push_back(&c.state);
-        const std::vector<StepReach> reach = ReachOf(c.state, dynamics, steps, scale);
-        if (static_cast<int>(reach.size()) != steps) {
-          bounded = false;
-          break;
-        }
-        for (int n = 1; n <= steps; ++n) take(n, reach[n - 1]);
-      }
-    }
-    if (!bounded || std::find(seen.begin(), seen.end(), false) != seen.end()) s.reach.clear();
-    if (!bounded) std::fill(s.step_bound.begin(), s.step_bound.end(), 1.0);
-    s.bound = s.step_bound.empty() ? 0.0
-                                   : *std::max_element(s.step_bound.begin(), s.step_bound.end());
-    s.screened = bounded && !s.step_bound.empty() && s.bound <= epsilon;
+    IntruderScreen s = ScreenPieces(
+        own, PiecesOf(encounter.intruders[b], encounter.step_s, steps, scale), steps, scale,
+        epsilon);
     if (s.screened) ++out.screened;
     else out.relevant.push_back(static_cast<int>(b));
     out.intruders.push_back(std::move(s));

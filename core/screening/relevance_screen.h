@@ -84,6 +84,27 @@ RelevanceScreen ScreenIntruders(const Encounter& encounter,
                                 const std::vector<ModeDynamics>& ownship_dynamics,
                                 double epsilon);
 
+// ScreenIntruders in two halves, for callers that meet the same aircraft in
+// many encounters (sector mode): each side's reach is computed once, and
+// ScreenPieces(OwnshipReach(e, d), IntruderPieces(e.intruders[b], ...), eps)
+// is exactly ScreenIntruders(e, d, eps).intruders[b].
+// The ownship's reach at steps 1..N (empty when its modes have no bound).
+std::vector<StepReach> OwnshipReach(const Encounter& encounter,
+                                    const std::vector<ModeDynamics>& ownship_dynamics);
+// An intruder's pieces: per step n ([n - 1]) the reach of each filter
+// component (distinct Gaussians only) or predicted component; `bounded` false
+// when some piece has no bound.
+struct IntruderPieces {
+  bool bounded = true;
+  std::vector<std::vector<StepReach>> steps;
+};
+IntruderPieces PiecesOf(const Intruder& intruder, double step_s, int steps, const Vector3d& scale);
+// One intruder's verdict from the two reaches.
+IntruderScreen ScreenPieces(const std::vector<StepReach>& own, const IntruderPieces& pieces,
+                            int steps, const Vector3d& scale, double epsilon);
+// The diagonal of Lambda of a zone.
+Vector3d ZoneScale(const ProtectedZone& zone);
+
 }  // namespace cdr
 
 #endif  // CDR_CORE_SCREENING_RELEVANCE_SCREEN_H_

@@ -40,23 +40,37 @@ PairView ViewOf(const PlanEvaluation& plan, int b, bool other_committed) {
 
 absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOptions& options,
                                             const std::vector<bool>& committed,
-                                            const std::vector<std::vector<Gaussian>>& tracks) {
+                                            SectorPredictions& predictions) {
   const absl::Time start = absl::Now();
   const int count = static_cast<int>(sector.aircraft.size());
   const ResolverOptions resolver = EncounterOptions(options, count);
+  const int made = predictions.cache().made(), reused = predictions.cache().reused();
   // plans[i]: aircraft i's Detect (intruders: SectorSources, one per other aircraft).
   std::vector<PlanEvaluation> plans(count);
+  std::vector<std::vector<bool>> screened(count);
   SectorDetection out;
   out.aircraft.resize(count);
   for (int i = 0; i < count; ++i) {
     const std::vector<EncounterSource> sources = SectorSources(i, committed, /*plan_slots=*/false);
-    auto detection = Detect(BuildEncounter(sector, i, sources, tracks), resolver);
+    const Encounter encounter = BuildEncounter(sector, i, sources, predictions.tracks());
+    absl::StatusOr<DetectionResult> detection;
+    if (options.share_predictions) {
+      const SharedPrediction shared = predictions.For(i, sources);
+      auto prepared = PreparedEncounter::Create(encounter, resolver, shared);
+      if (!prepared.ok()) return InSectorTerms(prepared.status(), i, sources);
+      detection = Detect(*prepared, resolver);
+    } else {
+      detection = Detect(encounter, resolver);
+    }
     if (!detection.ok()) return InSectorTerms(detection.status(), i, sources);
     out.intruders_screened += detection->intruders_screened;
     plans[i] = std::move(detection->current_plan);
+    for (double bound : plans[i].pc.screened_bound) screened[i].push_back(bound > 0.0);
     out.aircraft[i].track = plans[i].track;
     out.aircraft[i].plan_cost = plans[i].cost;
   }
+  out.predictions_made = predictions.cache().made() - made;
+  out.predictions_reused = predictions.cache().reused() - reused;
   for (int i = 0; i < count; ++i) {
     for (int j = i + 1; j < count; ++j) {
       SectorPair p;
@@ -69,6 +83,7 @@ absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOp
           EarlierStep(p.first_view.earliest_conflict_step, p.second_view.earliest_conflict_step);
       p.alert = Higher(p.first_view.alert, p.second_view.alert);
       p.max_pc = std::max(p.first_view.max_pc, p.second_view.max_pc);
+      out.pairs_screened += screened[i][ViewSlot(i, j)] && screened[j][ViewSlot(j, i)];
       for (int k : {i, j}) {
         SectorAircraftStatus& s = out.aircraft[k];
         s.alert = Higher(s.alert, p.alert);
@@ -87,9 +102,8 @@ absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOp
 
 absl::StatusOr<SectorDetection> DetectSector(const Sector& sector, const SectorOptions& options) {
   CDR_RETURN_IF_ERROR(ValidateSector(sector, options));
-  const size_t count = sector.aircraft.size();
-  return DetectPairs(sector, options, std::vector<bool>(count, false),
-                     std::vector<std::vector<Gaussian>>(count));
+  SectorPredictions predictions(sector, EncounterOptions(options, static_cast<int>(sector.aircraft.size())));
+  return DetectPairs(sector, options, std::vector<bool>(sector.aircraft.size(), false), predictions);
 }
 
 }  // namespace cdr

@@ -17,6 +17,7 @@
 #include "absl/status/statusor.h"
 #include "core/resolver/alert_levels.h"
 #include "core/sector/sector.h"
+#include "core/sector/sector_predictions.h"
 
 namespace cdr {
 
@@ -60,6 +61,11 @@ struct SectorDetection {
   // Intruders the relevance screen removed, over every aircraft's Detect
   // (one intruder per other aircraft).
   int intruders_screened = 0;
+  // Pairs whose both views the relevance screen removed (no prediction made).
+  int pairs_screened = 0;
+  // Intruder predictions made, and handed out again to another encounter
+  // (SectorOptions::share_predictions; 0 without).
+  int predictions_made = 0, predictions_reused = 0;
   double wall_s = 0.0;
 };
 
@@ -70,12 +76,13 @@ struct SectorDetection {
 absl::StatusOr<SectorDetection> DetectSector(const Sector& sector, const SectorOptions& options);
 
 // DetectSector for an already validated sector with some aircraft committed
-// (`committed[i]`: seen along its plan, whose prediction is `tracks[i]`,
-// steps 0..N, as PlanEvaluation::track; other tracks may be empty). Used by
-// ResolveSector.
+// (`committed[i]`: seen along its plan, whose prediction is
+// predictions.tracks()[i], steps 0..N, as PlanEvaluation::track; other tracks
+// may be empty). `predictions` was made for `sector` (its plans may have
+// changed since, with the tracks set accordingly). Used by ResolveSector.
 absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOptions& options,
                                             const std::vector<bool>& committed,
-                                            const std::vector<std::vector<Gaussian>>& tracks);
+                                            SectorPredictions& predictions);
 
 }  // namespace cdr
 

@@ -40,9 +40,9 @@ absl::StatusOr<SectorResolution> ResolveSector(const Sector& sector, const Secto
   const ResolverOptions resolver = EncounterOptions(options, count);
   SectorResolution out;
   std::vector<bool> committed(count, false);
-  std::vector<std::vector<Gaussian>> tracks(count);
-  CDR_ASSIGN_OR_RETURN(out.before, DetectPairs(sector, options, committed, tracks));
-  for (int i = 0; i < count; ++i) tracks[i] = out.before.aircraft[i].track;
+  SectorPredictions predictions(sector, resolver);
+  CDR_ASSIGN_OR_RETURN(out.before, DetectPairs(sector, options, committed, predictions));
+  for (int i = 0; i < count; ++i) predictions.SetTrack(i, out.before.aircraft[i].track);
   out.aircraft.resize(count);
   for (int i = 0; i < count; ++i) out.aircraft[i].plan = sector.aircraft[i].plan;
 
@@ -62,7 +62,15 @@ absl::StatusOr<SectorResolution> ResolveSector(const Sector& sector, const Secto
     const absl::Time resolve_start = absl::Now();
     for (int k : order) {
       const std::vector<EncounterSource> sources = SectorSources(k, committed, /*plan_slots=*/true);
-      auto resolution = Resolve(BuildEncounter(work, k, sources, tracks), resolver);
+      const Encounter encounter = BuildEncounter(work, k, sources, predictions.tracks());
+      absl::StatusOr<Resolution> resolution;
+      if (options.share_predictions) {
+        auto prepared = PreparedEncounter::Create(encounter, resolver, predictions.For(k, sources));
+        if (!prepared.ok()) return InSectorTerms(prepared.status(), k, sources);
+        resolution = Resolve(*prepared, resolver);
+      } else {
+        resolution = Resolve(encounter, resolver);
+      }
       if (!resolution.ok()) return InSectorTerms(resolution.status(), k, sources);
       SectorAircraftResolution& r = out.aircraft[k];
       ++r.resolve_calls;
@@ -71,14 +79,14 @@ absl::StatusOr<SectorResolution> ResolveSector(const Sector& sector, const Secto
       r.stop_reason = resolution->stop_reason;
       changed = changed || !committed[k] || resolution->maneuver.modes != work.aircraft[k].plan;
       work.aircraft[k].plan = resolution->maneuver.modes;
-      tracks[k] = std::move(resolution->maneuver.track);
+      predictions.SetTrack(k, std::move(resolution->maneuver.track));
       committed[k] = true;
     }
     out.resolve_s += SecondsSince(resolve_start);
     // Unchanged plans and commitments: `current` still holds, and the next
     // round would make the same calls.
     if (!changed) break;
-    CDR_ASSIGN_OR_RETURN(current, DetectPairs(work, options, committed, tracks));
+    CDR_ASSIGN_OR_RETURN(current, DetectPairs(work, options, committed, predictions));
   }
   out.after = std::move(current);
 

@@ -71,6 +71,10 @@ struct SectorOptions {
   int max_rounds = 3;
   // Most aircraft in a sector (a request beyond it is kInvalidArgument).
   int max_aircraft = 256;
+  // Predict each aircraft once per call and share it between the encounters
+  // that see it (sector_predictions.h); false: every encounter predicts its
+  // intruders itself. Same answers either way; false is the reference.
+  bool share_predictions = true;
 };
 
 // Checks the options (the resolver's too), the sector-wide fields and every

@@ -411,6 +411,116 @@ TEST(ResolveSector, SameInputSameAnswer) {
   EXPECT_EQ(a->total_cost, b->total_cost);
 }
 
+// ------------------------------------------------ shared predictions
+
+void ExpectSameView(const PairView& a, const PairView& b, const std::string& what) {
+  EXPECT_EQ(a.pc, b.pc) << what;
+  EXPECT_EQ(a.pc_upper_bound, b.pc_upper_bound) << what;
+  EXPECT_EQ(a.screened_bound, b.screened_bound) << what;
+  EXPECT_EQ(a.earliest_conflict_step, b.earliest_conflict_step) << what;
+  EXPECT_EQ(a.conflict, b.conflict) << what;
+  EXPECT_EQ(a.alert.level, b.alert.level) << what;
+  EXPECT_EQ(a.alert.step, b.alert.step) << what;
+  EXPECT_EQ(a.other_committed, b.other_committed) << what;
+}
+
+void ExpectSameDetection(const SectorDetection& a, const SectorDetection& b,
+                         const std::string& what) {
+  EXPECT_EQ(a.conflicting_pairs, b.conflicting_pairs) << what;
+  EXPECT_EQ(a.intruders_screened, b.intruders_screened) << what;
+  EXPECT_EQ(a.pairs_screened, b.pairs_screened) << what;
+  ASSERT_EQ(a.pairs.size(), b.pairs.size()) << what;
+  for (size_t k = 0; k < a.pairs.size(); ++k) {
+    const std::string pair = what + " pair " + std::to_string(a.pairs[k].first) + "-" +
+                             std::to_string(a.pairs[k].second);
+    EXPECT_EQ(a.pairs[k].first, b.pairs[k].first) << pair;
+    EXPECT_EQ(a.pairs[k].second, b.pairs[k].second) << pair;
+    ExpectSameView(a.pairs[k].first_view, b.pairs[k].first_view, pair + " first view");
+    ExpectSameView(a.pairs[k].second_view, b.pairs[k].second_view, pair + " second view");
+  }
+  ASSERT_EQ(a.aircraft.size(), b.aircraft.size()) << what;
+  for (size_t i = 0; i < a.aircraft.size(); ++i) {
+    EXPECT_EQ(a.aircraft[i].max_pc, b.aircraft[i].max_pc) << what << " aircraft " << i;
+    EXPECT_EQ(a.aircraft[i].alert.level, b.aircraft[i].alert.level) << what << " aircraft " << i;
+    EXPECT_EQ(a.aircraft[i].conflicts, b.aircraft[i].conflicts) << what << " aircraft " << i;
+    EXPECT_EQ(a.aircraft[i].plan_cost, b.aircraft[i].plan_cost) << what << " aircraft " << i;
+  }
+}
+
+// Each aircraft predicted once and shared between the encounters that see it
+// answers exactly what one independent Detect / Resolve per aircraft answers:
+// every PC, bound, alert and plan, with Monte Carlo (draws keyed by each
+// encounter's intruder index) and with the exact PC under a component budget
+// small enough to cut (budgets that differ with the relevant intruder count).
+TEST(SectorPredictions, SharedPredictionsGiveTheIndependentAnswers) {
+  int shared_pairs = 0, reused = 0;
+  for (PcMethod method : {PcMethod::kMonteCarlo, PcMethod::kExact}) {
+    const bool exact = method == PcMethod::kExact;
+    for (uint64_t seed = 1; seed <= (exact ? 1u : 3u); ++seed) {
+      SectorGeneratorOptions g = SmallSectorOptions(seed, exact ? 5 : 10, 2);
+      g.side_m = 40'000;
+      g.levels = 3;
+      const Sector s = GenerateSector(g);
+      SectorOptions on;
+      on.resolver.pc_method = method;
+      on.resolver.exact_max_components = 1 << 12;
+      SectorOptions off = on;
+      off.share_predictions = false;
+      const std::string what = std::string(exact ? "exact" : "mc") + " seed " + std::to_string(seed);
+      auto a = DetectSector(s, on);
+      auto b = DetectSector(s, off);
+      ASSERT_THAT(a, IsOk());
+      ASSERT_THAT(b, IsOk());
+      ExpectSameDetection(*a, *b, what);
+      EXPECT_EQ(b->predictions_made + b->predictions_reused, 0) << what;
+      reused += a->predictions_reused;
+      shared_pairs += static_cast<int>(a->pairs.size());
+      auto ra = ResolveSector(s, on);
+      auto rb = ResolveSector(s, off);
+      ASSERT_THAT(ra, IsOk());
+      ASSERT_THAT(rb, IsOk());
+      EXPECT_EQ(ra->rounds, rb->rounds) << what;
+      EXPECT_EQ(ra->resolve_calls, rb->resolve_calls) << what;
+      EXPECT_EQ(ra->total_cost, rb->total_cost) << what;
+      EXPECT_EQ(ra->unresolved.size(), rb->unresolved.size()) << what;
+      for (size_t i = 0; i < s.aircraft.size(); ++i) {
+        EXPECT_EQ(ra->aircraft[i].plan, rb->aircraft[i].plan) << what << " aircraft " << i;
+        EXPECT_EQ(ra->aircraft[i].termination, rb->aircraft[i].termination) << what;
+        EXPECT_EQ(ra->aircraft[i].max_pc, rb->aircraft[i].max_pc) << what;
+        EXPECT_EQ(ra->aircraft[i].committed, rb->aircraft[i].committed) << what;
+      }
+      ExpectSameDetection(ra->after, rb->after, what + " after");
+    }
+  }
+  EXPECT_GT(shared_pairs, 0);
+  EXPECT_GT(reused, 0) << "no prediction was shared";
+}
+
+TEST(SectorPredictions, ScreenPiecesAreScreenIntruders) {
+  // The pair screen's verdicts, from each side's reach computed once, are the
+  // relevance screen's of the whole encounter.
+  const Sector s = GenerateSector(SmallSectorOptions(3, 8, 2));
+  Encounter e = Alone(s, s.aircraft[0]);
+  for (size_t j = 1; j < s.aircraft.size(); ++j) e.intruders.push_back(IntentOf(s.aircraft[j]));
+  e.intruders.push_back(AlongPlan(s, s.aircraft[1], ResolverOptions{}));
+  const auto dynamics = DiscretizeModes(e.ownship.modes, e.step_s, e.ownship.noise);
+  const double eps = ScreenEpsilon(ResolverOptions{});
+  const RelevanceScreen whole = ScreenIntruders(e, dynamics, eps);
+  const auto own = OwnshipReach(e, dynamics);
+  const Vector3d scale = ZoneScale(e.zone);
+  int screened = 0;
+  for (size_t b = 0; b < e.intruders.size(); ++b) {
+    const IntruderScreen one = ScreenPieces(
+        own, PiecesOf(e.intruders[b], e.step_s, e.horizon_steps, scale), e.horizon_steps, scale, eps);
+    EXPECT_EQ(one.screened, whole.intruders[b].screened) << b;
+    EXPECT_EQ(one.step_bound, whole.intruders[b].step_bound) << b;
+    EXPECT_EQ(one.reach.size(), whole.intruders[b].reach.size()) << b;
+    screened += one.screened;
+  }
+  EXPECT_GT(screened, 0);
+  EXPECT_LT(screened, static_cast<int>(e.intruders.size()));
+}
+
 // ----------------------------------------------------------- bad input
 
 absl::Status DetectStatus(const Sector& s, const SectorOptions& o = {}) {

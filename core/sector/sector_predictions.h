@@ -1,0 +1,55 @@
+// What one sector call computes once per aircraft and shares between the
+// single-ownship encounters it is made of (docs/design.md#sector-mode): each
+// aircraft's reach as an ownship and as the other side of a pair (intent, and
+// along its plan), the pair screen over them, and the intruder predictions
+// (PredictionCache). Each aircraft is predicted once per draw stream (Monte
+// Carlo) or component budget (exact PC) instead of once per ownship that sees
+// it, and a screened pair costs two reach comparisons; the answers are
+// exactly those of independent Detect / Resolve calls.
+#ifndef CDR_CORE_SECTOR_SECTOR_PREDICTIONS_H_
+#define CDR_CORE_SECTOR_SECTOR_PREDICTIONS_H_
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/resolver/prepared_encounter.h"
+#include "core/screening/relevance_screen.h"
+#include "core/sector/sector.h"
+#include "core/sector/sector_encounters.h"
+
+namespace cdr {
+
+class SectorPredictions {
+ public:
+  // REQUIRES: `sector` valid (ValidateSector); it must outlive this object.
+  SectorPredictions(const Sector& sector, const ResolverOptions& options);
+
+  // Aircraft j's prediction along its plan (steps 0..N), as the plan view
+  // sees it; empty until set. Setting it makes its plan-view predictions anew.
+  void SetTrack(int j, std::vector<Gaussian> track);
+  const std::vector<std::vector<Gaussian>>& tracks() const { return tracks_; }
+
+  // How aircraft k's encounter with these intruder sources (tracks set for
+  // every kPlan source) is prepared: the screen of each source from the
+  // reaches, identities of (aircraft, view, track version).
+  SharedPrediction For(int k, const std::vector<EncounterSource>& sources);
+
+  const PredictionCache& cache() const { return cache_; }
+
+ private:
+  const IntruderPieces& Pieces(int j, OtherView view);
+  const Sector& sector_;
+  Vector3d scale_;
+  double epsilon_ = 0;
+  std::vector<std::vector<StepReach>> own_reach_;  // as an ownship
+  std::vector<IntruderPieces> intent_pieces_;
+  std::vector<std::unique_ptr<IntruderPieces>> plan_pieces_;  // null until needed
+  std::vector<std::vector<Gaussian>> tracks_;
+  std::vector<uint32_t> track_version_;
+  PredictionCache cache_;
+};
+
+}  // namespace cdr
+
+#endif  // CDR_CORE_SECTOR_SECTOR_PREDICTIONS_H_
