@@ -1,4 +1,4 @@
 cdr_cc_library(NAME motion
-  SRCS mode_dynamics.cc
-  HDRS mode_dynamics.h
+  SRCS mode_dynamics.cc reach.cc
+  HDRS mode_dynamics.h reach.h
   DEPS cdr::model)

@@ -12,6 +12,7 @@
 #include "absl/status/statusor.h"
 #include "core/common/interrupt.h"
 #include "core/model/encounter.h"
+#include "core/motion/reach.h"
 
 namespace cdr {
 
@@ -21,13 +22,28 @@ struct MixtureComponent {
   Gaussian state;
 };
 
+// Where pruned weight can be at one step: components of total `weight`
+// (dropped at this step or earlier, with all their descendants) whose position
+// means lie in `reach`'s cylinder and whose scaled position variance is at
+// most its `variance` (reach.h).
+struct PrunedPiece {
+  double weight = 0.0;
+  StepReach reach;
+};
+
 // The predicted density of one step: components, plus the total weight that
 // pruning removed up to this step (0 for the exact expansion). The weights of
-// `components` sum to 1 - discarded_weight.
+// `components` sum to 1 - discarded_weight. With
+// MixturePredictionOptions::pruned_scale set, `pruned` holds at most
+// kMaxPrunedPieces pieces whose weights sum to discarded_weight (empty when
+// some pruned component's reach has no bound).
 struct PredictedMixture {
   std::vector<MixtureComponent> components;
   double discarded_weight = 0.0;
+  std::vector<PrunedPiece> pruned;
 };
+
+inline constexpr int kMaxPrunedPieces = 64;
 
 struct MixturePredictionOptions {
   // Components with weight below this are dropped at each step (0 = exact).
@@ -42,6 +58,9 @@ struct MixturePredictionOptions {
   // T v to z, so 3^11 sequences are 15 distinct Gaussians at N = 10; identical
   // filter components (an intruder given as one `state`) meet after one step.
   bool merge_identical = false;
+  // The Lambda scale (ZoneScale) in which to record where pruned weight can
+  // be (PredictedMixture::pruned); zero: not recorded.
+  Vector3d pruned_scale = Vector3d::Zero();
 };
 
 // Predicted mixtures for steps 1..horizon (element n-1 is step n) of an

@@ -58,8 +58,8 @@ absl::StatusOr<std::unique_ptr<ExactPcEstimator>> ExactPcEstimator::Create(
       for (const MixtureComponent& c : mix.components)
         if (!(c.weight >= 0.0))
           return absl::InvalidArgumentError(absl::StrCat("intruder ", b, ": negative weight"));
-      e->blocks_.push_back(
-          {ComponentTree(mix, e->scale_, options.leaf_size), std::max(0.0, mix.discarded_weight)});
+      e->blocks_.push_back({ComponentTree(mix, e->scale_, options.leaf_size),
+                            std::max(0.0, mix.discarded_weight), mix.pruned});
     }
   }
   return e;
@@ -260,6 +260,29 @@ double InverseTrace(const double s[6], const Matrix3d& q, double eta, uint8_t ac
 
 }  // namespace
 
+double ExactPcEstimator::PrunedBound(const Block& block, const Vector3d& a,
+                                     double own_max_variance) const {
+  if (!(block.pruned_weight > 0.0)) return 0.0;
+  if (block.pruned.empty()) return block.pruned_weight;
+  double bound = 0.0;
+  for (const PrunedPiece& piece : block.pruned) {
+    const StepReach& r = piece.reach;
+    // Scaled distance from the ownship's mean to the piece's cylinder.
+    const double horizontal =
+        std::max(0.0, std::hypot(a[0] - r.x * scale_[0], a[1] - r.y * scale_[1]) -
+                          r.radius * scale_[0]);
+    const double vertical = std::max({0.0, r.z_lo * scale_[2] - a[2], a[2] - r.z_hi * scale_[2]});
+    const double distance = std::hypot(horizontal, vertical) * (1.0 - 1e-12);
+    const double sigma2 = r.variance + own_max_variance;
+    if (distance <= 1.0 || !(sigma2 > 0.0)) {
+      bound += distance <= 1.0 ? piece.weight : 0.0;
+      continue;
+    }
+    bound += piece.weight * NormalCdf(-(distance - 1.0) / std::sqrt(sigma2)) * (1.0 + 1e-13);
+  }
+  return std::min(block.pruned_weight, bound * (1.0 + 1e-12));
+}
+
 PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,
                                     double stop_above_pc) const {
   const Block& block = BlockAt(intruder, step);
@@ -267,19 +290,20 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
   const double delta = options_.threshold;
   PcResult result;
   result.pruned_weight = block.pruned_weight;
-  if (tree.empty()) {
-    result.pc = 0.0;
-    result.upper_bound = std::min(1.0, block.pruned_weight);
-    result.error_bound = result.upper_bound;
-    result.conflict = result.upper_bound >= delta;
-    return result;
-  }
   const Vector3d a = own.mean.cwiseProduct(scale_);
   const Matrix3d own_factor = scale_.asDiagonal() * own.factor;
   const Matrix3d own_cov = own_factor * own_factor.transpose();
   const double p[6] = {own_cov(0, 0), own_cov(0, 1), own_cov(0, 2),
                        own_cov(1, 1), own_cov(1, 2), own_cov(2, 2)};
   const double own_max_variance = std::max(0.0, MaxEigenvalueBound(p));
+  const double pruned_bound = PrunedBound(block, a, own_max_variance);
+  if (tree.empty()) {
+    result.pc = 0.0;
+    result.upper_bound = std::min(1.0, pruned_bound);
+    result.error_bound = result.upper_bound;
+    result.conflict = result.upper_bound >= delta;
+    return result;
+  }
   uint8_t own_support = 0;
   for (int k = 0; k < 3; ++k)
     if (own_cov(k, k) > 0.0) own_support |= 1 << k;
@@ -471,7 +495,7 @@ PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPositio
     return std::max(0.0, (fixed_lower + open_lower) * (1.0 - kSumRounding));
   };
   const auto upper_sum = [&] {
-    return (fixed_upper + open_upper) * (1.0 + kSumRounding) + block.pruned_weight;
+    return (fixed_upper + open_upper) * (1.0 + kSumRounding) + pruned_bound;
   };
 
   bound_node(0);

@@ -19,8 +19,11 @@
 // be narrowed below delta is called a conflict. The decision never depends on
 // how much of the value was asked for: a full value (stop_above_pc >= 1)
 // continues the same refinement to the stated accuracy.
-// Pruned mixture weight (MixturePredictionOptions, a component budget) can lie
-// anywhere: it is added to the upper bound in full and reported apart.
+// Pruned mixture weight (MixturePredictionOptions, a component budget) is
+// reported apart; the upper bound adds, per piece of it (PredictedMixture::
+// pruned: a cylinder holding its means, a variance bound), the half-space
+// bound of that piece at the ownship — the whole weight only where the
+// prediction did not say where it is.
 #ifndef CDR_CORE_PROBABILITY_EXACT_PC_H_
 #define CDR_CORE_PROBABILITY_EXACT_PC_H_
 
@@ -81,7 +84,13 @@ class ExactPcEstimator final : public PcEstimator {
   struct Block {  // one (intruder, step)
     ComponentTree tree;
     double pruned_weight;
+    std::vector<PrunedPiece> pruned;  // where it can be; empty: anywhere
   };
+  // An upper bound of the pruned weight's PC at the ownship's (scaled) mean
+  // with the given variance bound: the half-space bound of each piece's
+  // cylinder, or the whole weight when nothing says where it is.
+  double PrunedBound(const Block& block, const Vector3d& own_scaled,
+                     double own_max_variance) const;
   const Block& BlockAt(int intruder, int step) const {
     return blocks_[static_cast<std::size_t>(intruder) * steps_ + (step - 1)];
   }

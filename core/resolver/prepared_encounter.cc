@@ -116,9 +116,11 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Build(const Encounter& enco
   auto clouds = std::make_shared<std::vector<SampleCloud>>();
   clouds->resize(options.pc_method == PcMethod::kExact ? 0 : encounter.intruders.size());
   // Exact mixture expansion (eqs. 10-12), identical components merged, cut
-  // only by the component budget; the cut weight is part of the upper bound.
+  // only by the component budget; the cut weight is part of the upper bound,
+  // bounded by where it can be (its reach in the zone's frame).
   MixturePredictionOptions prune;
   prune.merge_identical = true;
+  prune.pruned_scale = ZoneScale(encounter.zone);
   prune.max_components = std::max<std::size_t>(
       1, options.exact_max_components /
              (static_cast<std::size_t>(n) * std::max<std::size_t>(1, relevant.size())));

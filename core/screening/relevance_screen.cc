@@ -35,27 +35,6 @@ double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d
   return ChiSquare6Tail(t * t / variance);
 }
 
-StepReach Enclose(const StepReach& a, const StepReach& b) {
-  StepReach out;
-  const double dx = b.x - a.x, dy = b.y - a.y, d = std::hypot(dx, dy);
-  if (d + b.radius <= a.radius) {
-    out = a;
-  } else if (d + a.radius <= b.radius) {
-    out = b;
-  } else {  // the smallest disc holding both: centre on the line between them
-    out.radius = 0.5 * (d + a.radius + b.radius);
-    const double t = (out.radius - a.radius) / d;
-    out.x = a.x + t * dx;
-    out.y = a.y + t * dy;
-  }
-  // A few roundings of coordinates up to ~1e7 m: 1e-12 relative is thousands of ulp.
-  out.radius += 1e-12 * (out.radius + d + std::abs(out.x) + std::abs(out.y) + 1.0);
-  out.z_lo = std::min(a.z_lo, b.z_lo);
-  out.z_hi = std::max(a.z_hi, b.z_hi);
-  out.variance = std::max(a.variance, b.variance);
-  return out;
-}
-
 Vector3d ZoneScale(const ProtectedZone& zone) {
   return Vector3d(1.0 / zone.horizontal_m, 1.0 / zone.horizontal_m, 1.0 / zone.vertical_m);
 }

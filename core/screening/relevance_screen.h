@@ -33,7 +33,7 @@
 
 #include "core/model/encounter.h"
 #include "core/motion/mode_dynamics.h"
-#include "core/screening/reach.h"
+#include "core/motion/reach.h"
 
 namespace cdr {
 
@@ -72,10 +72,6 @@ inline constexpr double kScreenMargin = 1e-3;
 // The bound of one step from the two reaches (ownship and one intruder piece):
 // Q_6(t^2 / (var_a + var_b)), 1 when t <= 0.
 double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale);
-
-// A reach enclosing both `a` and `b`: a disc holding both discs, the union of
-// the altitude intervals, the larger variance (rounded outwards).
-StepReach Enclose(const StepReach& a, const StepReach& b);
 
 // Screens every intruder of a valid encounter (core/validation) against the
 // ownship flying any sequence of its modes (`ownship_dynamics`, the trellis

@@ -12,7 +12,7 @@
 
 #include "core/common/linalg.h"
 #include "core/probability/pc_estimator.h"
-#include "core/screening/reach.h"
+#include "core/motion/reach.h"
 
 namespace cdr {
 

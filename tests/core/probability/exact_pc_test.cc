@@ -422,6 +422,77 @@ TEST(ComponentTree, MomentMatchedBracketHoldsOnEveryNode) {
   EXPECT_EQ(tighter, small_spread);
 }
 
+// A component budget cuts the mixture; the cut weight's contribution is
+// bounded by where it can be (each pruned component's reach, grouped into
+// cylinders): the upper bound still covers the uncut mixture's PC at ownship
+// positions on the cut components' descendants, and away from them it is far
+// below the cut weight (which the bound used to add in full).
+TEST(ExactPc, PrunedWeightIsBoundedByWhereItCanBe) {
+  const Vector3d scale(1 / kZone.horizontal_m, 1 / kZone.horizontal_m, 1 / kZone.vertical_m);
+  int checks = 0, below_tenth = 0, far_checks = 0;
+  for (uint64_t seed = 0; seed < 4; ++seed) {
+    const bool three_d = seed % 2 == 1;
+    const int steps = 7;
+    const std::vector<PredictedMixture> exact = PaperMixtures(three_d, steps, seed);
+    // The same intruder, cut to 20 components a step.
+    CounterRng rng0(seed, RandomStream::kSimulation, 3, 1, 4);
+    Intruder in;
+    in.modes = {{"CV", 0.0, 0.0}, {"CT+1", 1.0, three_d ? 10.0 : 0.0},
+                {"CT-1", -1.0, three_d ? -10.0 : 0.0}};
+    in.transition_probabilities = {0.8, 0.1, 0.1, 0.9, 0.1, 0.0, 0.9, 0.0, 0.1};
+    in.noise = {5.0, three_d ? 1.0 : 0.0};
+    Gaussian g;
+    g.mean = Vector5d(15000.0 * rng0.Uniform(), -200.0 + 40 * rng0.Normal(),
+                      3000.0 * rng0.Normal(), 30.0 * rng0.Normal(), 0.0);
+    const double sd[5] = {200, 5.5, 200, 5.5, three_d ? 30.0 : 0.0};
+    for (int k = 0; k < 5; ++k) g.covariance(k, k) = sd[k] * sd[k];
+    for (int mode = 0; mode < 3; ++mode) in.filter.push_back({mode, mode == 0 ? 0.8 : 0.1, g});
+    MixturePredictionOptions cut;
+    cut.merge_identical = true;
+    cut.max_components = 20;
+    cut.pruned_scale = scale;
+    const std::vector<PredictedMixture> pruned = PredictMixture(in, 5.0, steps, cut).value();
+    ASSERT_EQ(exact[0].components.size(), PaperMixtures(three_d, steps, seed)[0].components.size());
+    auto est = ExactPcEstimator::Create({pruned}, kZone, steps, {});
+    ASSERT_THAT(est, testing::IsOk());
+    CounterRng rng(seed, RandomStream::kSimulation, 6, 6, 6);
+    for (int n = 4; n <= steps; ++n) {
+      const PredictedMixture& cut_step = pruned[n - 1];
+      ASSERT_GT(cut_step.discarded_weight, 0.0) << n;
+      ASSERT_FALSE(cut_step.pruned.empty()) << n;
+      ASSERT_LE(cut_step.pruned.size(), static_cast<size_t>(kMaxPrunedPieces));
+      double pieces = 0.0;
+      for (const PrunedPiece& p : cut_step.pruned) pieces += p.weight;
+      EXPECT_NEAR(pieces, cut_step.discarded_weight, 1e-12) << n;
+      for (int k = 0; k < 12; ++k) {
+        // On a light component of the uncut mixture (likely cut), or far off.
+        const bool far = k >= 8;
+        const PredictedMixture& full = exact[n - 1];
+        const auto& c = full.components[full.components.size() - 1 -
+                                        static_cast<size_t>(rng.Uniform() * full.components.size() / 2)];
+        OwnshipPosition own;
+        const double off = far ? 20000.0 + 10000.0 * rng.Uniform() : 300.0 * rng.Normal();
+        const double a = 6.283185307179586 * rng.Uniform();
+        own.mean = PositionOf(c.state.mean) + Vector3d(off * std::cos(a), off * std::sin(a), 0.0);
+        own.factor = Vector3d(80.0, 80.0, three_d ? 20.0 : 0.0).asDiagonal();
+        double lo, hi;
+        BruteForce(full, own, &lo, &hi);
+        const PcResult r = (*est)->Evaluate(0, n, own);
+        EXPECT_GE(r.upper_bound, lo * (1 - 1e-9) - 1e-15)
+            << "seed " << seed << " step " << n << " check " << k;
+        EXPECT_EQ(r.pruned_weight, cut_step.discarded_weight);
+        if (far) {
+          ++far_checks;
+          below_tenth += r.upper_bound < 0.1 * cut_step.discarded_weight;
+        }
+        ++checks;
+      }
+    }
+  }
+  EXPECT_EQ(checks, 4 * 4 * 12);
+  EXPECT_EQ(below_tenth, far_checks);
+}
+
 TEST(ExactPc, IdenticalComponentsAreMergedWithTheirWeightsAdded) {
   Case c;
   c.own.mean = Vector3d(4000, 0, 0);

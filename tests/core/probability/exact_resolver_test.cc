@@ -108,17 +108,21 @@ TEST(ExactResolver, ComponentBudgetWidensTheBoundAroundTheSamePc) {
   ASSERT_THAT(cut, testing::IsOk());
   const PcTable& f = full->current_plan.pc;
   const PcTable& c = cut->current_plan.pc;
-  bool wider = false;
+  bool wider = false, located = false;
   for (size_t n = 0; n < f.pc[0].size(); ++n) {
     // Both brackets hold the full expansion's PC: they overlap.
     EXPECT_LE(c.pc[0][n] - c.pc_error_bound[0][n], f.pc[0][n] + f.pc_error_bound[0][n]) << n;
     EXPECT_GE(c.pc_upper_bound[0][n], f.pc[0][n] - f.pc_error_bound[0][n]) << n;
-    // What the budget cut is reported, and is part of the bound.
-    EXPECT_GE(c.pc_error_bound[0][n], c.pc_pruned_weight[0][n]) << n;
+    // What the budget cut is reported; its part of the bound is at most the
+    // cut weight, and less where the cut components cannot reach the ownship.
+    EXPECT_LE(c.pc_upper_bound[0][n] - c.pc[0][n], c.pc_error_bound[0][n] * (1 + 1e-12)) << n;
     EXPECT_EQ(f.pc_pruned_weight[0][n], 0.0) << n;
     wider = wider || c.pc_pruned_weight[0][n] > 1e-6;
+    located = located || (c.pc_pruned_weight[0][n] > 1e-6 &&
+                          c.pc_upper_bound[0][n] - c.pc[0][n] < 0.5 * c.pc_pruned_weight[0][n]);
   }
   EXPECT_TRUE(wider);  // 200 of the ~8k merged components at the last steps cut real weight
+  EXPECT_TRUE(located);
   EXPECT_TRUE(c.conflict);  // the nominal plan still conflicts
 }
 

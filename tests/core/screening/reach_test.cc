@@ -1,7 +1,7 @@
 // ReachOf against the Kalman prediction along explicit mode sequences: every
 // sequence's mean lies in the step's cylinder and its scaled position
 // covariance below the variance bound; straight flight meets the bounds.
-#include "core/screening/reach.h"
+#include "core/motion/reach.h"
 
 #include <cmath>
 #include <random>

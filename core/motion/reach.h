@@ -21,8 +21,8 @@
 //    max(s_h^2 sum_j ||C_j||^2, s_z^2 n ||G_z||^2) (s = the Lambda scale).
 // Start and end constraints and forbidden transitions are ignored: every
 // sequence of the modes is covered.
-#ifndef CDR_CORE_SCREENING_REACH_H_
-#define CDR_CORE_SCREENING_REACH_H_
+#ifndef CDR_CORE_MOTION_REACH_H_
+#define CDR_CORE_MOTION_REACH_H_
 
 #include <vector>
 
@@ -52,10 +52,14 @@ std::vector<StepReach> ReachOf(const Gaussian& start, const std::vector<ModeDyna
 // intruder's predicted mixture component).
 StepReach PointReach(const Gaussian& component, const Vector3d& scale);
 
+// A reach enclosing both `a` and `b`: a disc holding both discs, the union of
+// the altitude intervals, the larger variance (rounded outwards).
+StepReach Enclose(const StepReach& a, const StepReach& b);
+
 // An upper bound of the largest eigenvalue of the symmetric `m` (Gershgorin:
 // the largest row sum of absolute values; exact for a diagonal matrix).
 double MaxEigenvalueUpper(const Matrix3d& m);
 
 }  // namespace cdr
 
-#endif  // CDR_CORE_SCREENING_REACH_H_
+#endif  // CDR_CORE_MOTION_REACH_H_
