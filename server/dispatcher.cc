@@ -138,7 +138,10 @@ Dispatcher::Dispatcher(WorkerPool* pool, Metrics* metrics, const LimitOptions& l
       budget_((limits.memory_budget_mb - std::min<uint64_t>(
                                              limits.memory_budget_mb,
                                              limits.search_memory_mb * pool->workers()))
-              << 20) {}
+              << 20),
+      draining_status_(absl::UnavailableError("server is draining (shutting down)")),
+      queue_full_status_(absl::ResourceExhaustedError(absl::StrFormat(
+          "work queue full (%d waiting, every worker busy); retry later", pool->queue_capacity()))) {}
 
 Dispatcher::~Dispatcher() {
   CancelAll();
@@ -169,14 +172,49 @@ void Dispatcher::RecordRefusal(const std::string& method, const absl::Status& st
   Finish(call, status, &rec);
 }
 
-absl::Status Dispatcher::ShedNow(const std::string& method, const std::string& peer) {
-  absl::Status s;
-  if (draining()) s = absl::UnavailableError("server is draining (shutting down)");
-  else if (!pool_->WouldAccept())
-    s = absl::ResourceExhaustedError(absl::StrFormat(
-        "work queue full (%d waiting, every worker busy); retry later", pool_->queue_capacity()));
-  if (!s.ok()) RecordRefusal(method, s, peer);
-  return s;
+const absl::Status& Dispatcher::ShedNow(ShedMethod method, absl::Time received,
+                                        absl::FunctionRef<std::string()> peer) {
+  ShedCode code;
+  if (draining()) code = ShedCode::kUnavailable;
+  else if (!pool_->WouldAccept()) code = ShedCode::kResourceExhausted;
+  else return ok_status_;
+  const absl::Time now = absl::Now();
+  metrics_->RecordShed(method, code, now - received);
+  const absl::Status& status = ShedStatus(code);
+  if (log_ && MayLogShed(now)) {
+    RequestRecord rec;
+    rec.method = ShedMethodName(method);
+    rec.code = ShedCodeName(code);
+    rec.latency = now - received;
+    CallContext logged;
+    logged.peer = peer();
+    logged.request_id = NewRequestId();
+    log_(RequestLogLine(rec, logged, status));
+  }
+  return status;
+}
+
+bool Dispatcher::MayLogShed(absl::Time now) {
+  std::string summary;
+  {
+    std::lock_guard<std::mutex> lock(shed_log_mu_);
+    if (now - shed_log_second_ >= absl::Seconds(1)) {
+      if (shed_unlogged_ > 0)
+        summary = absl::StrFormat(
+            "cdr-server: %d more calls shed (RESOURCE_EXHAUSTED / UNAVAILABLE) in the second "
+            "before, not logged one by one",
+            shed_unlogged_);
+      shed_log_second_ = now;
+      shed_logged_ = shed_unlogged_ = 0;
+    }
+    if (shed_logged_ >= kShedLinesPerSecond) {
+      ++shed_unlogged_;
+      return false;
+    }
+    ++shed_logged_;
+  }
+  if (!summary.empty()) log_(summary);
+  return true;
 }
 
 void Dispatcher::Finish(const Call& call, const absl::Status& status, RequestRecord* rec) {
@@ -189,28 +227,11 @@ void Dispatcher::Finish(const Call& call, const absl::Status& status, RequestRec
   rec->cost_bytes = call.cost_bytes;
   metrics_->Record(*rec);
   if (!log_) return;
-  if (!call.ran && (status.code() == absl::StatusCode::kResourceExhausted ||
-                    status.code() == absl::StatusCode::kUnavailable)) {
-    std::string summary;
-    {
-      std::lock_guard<std::mutex> lock(shed_log_mu_);
-      if (now - shed_log_second_ >= absl::Seconds(1)) {
-        if (shed_unlogged_ > 0)
-          summary = absl::StrFormat(
-              "cdr-server: %d more calls shed (RESOURCE_EXHAUSTED / UNAVAILABLE) in the second "
-              "before, not logged one by one",
-              shed_unlogged_);
-        shed_log_second_ = now;
-        shed_logged_ = shed_unlogged_ = 0;
-      }
-      if (shed_logged_ >= kShedLinesPerSecond) {
-        ++shed_unlogged_;
-        return;
-      }
-      ++shed_logged_;
-    }
-    if (!summary.empty()) log_(summary);
-  }
+  if (!call.ran &&
+      (status.code() == absl::StatusCode::kResourceExhausted ||
+       status.code() == absl::StatusCode::kUnavailable) &&
+      !MayLogShed(now))
+    return;
   CallContext logged;
   logged.peer = call.peer;
   logged.request_id = call.request_id.empty() ? NewRequestId() : call.request_id;
@@ -238,12 +259,9 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
     done(status);
   };
   try {
-    if (draining()) return refuse(absl::UnavailableError("server is draining (shutting down)"));
+    if (draining()) return refuse(draining_status_);
     // The cheap refusal first: under overload most calls end here.
-    if (!pool_->WouldAccept())
-      return refuse(absl::ResourceExhaustedError(absl::StrFormat(
-          "work queue full (%d waiting, every worker busy); retry later",
-          pool_->queue_capacity())));
+    if (!pool_->WouldAccept()) return refuse(queue_full_status_);
     if (absl::Status s = CheckCaps(request, limits_); !s.ok()) return refuse(s);
     ResolverOptions base = base_;
     base.limits.deadline = EngineDeadline(call->start, call->deadline);
@@ -324,6 +342,7 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
       done(std::move(r));
     };
     absl::Status submitted = pool_->TrySubmit(std::move(job), std::move(deliver));
+    if (submitted.ok()) metrics_->CountPoolJob();
     metrics_->SetMemoryReserved(static_cast<double>(budget_.in_use()));
     metrics_->SetQueueDepth(static_cast<double>(pool_->queued()));
     if (!submitted.ok()) {

@@ -24,6 +24,7 @@
 #include <string>
 #include <unordered_set>
 
+#include "absl/functional/function_ref.h"
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "cdr/v1/cdr.pb.h"
@@ -116,10 +117,19 @@ class Dispatcher {
   // it (e.g. the open-stream cap).
   void RecordRefusal(const std::string& method, const absl::Status& status,
                      const std::string& peer);
-  // The refusal a call would get now whatever it asks (draining, a full
-  // queue), recorded as RecordRefusal does; OK otherwise. Lets a transport
-  // shed before it even parses the request.
-  absl::Status ShedNow(const std::string& method, const std::string& peer);
+  // The refusal a call would get now whatever it asks — UNAVAILABLE while
+  // draining, RESOURCE_EXHAUSTED while the work queue is full — counted and
+  // logged (rate-limited) as RecordRefusal does; OK otherwise. Lets a
+  // transport shed a call before it parses or copies the request, and costs
+  // no allocation: the statuses are built once (ShedStatus), the metrics
+  // series are kept, `peer` is called only when the refusal is logged.
+  // `received` is when the transport got the call (its latency).
+  const absl::Status& ShedNow(ShedMethod method, absl::Time received,
+                              absl::FunctionRef<std::string()> peer);
+  // The status ShedNow answers with `code` (the same object every time).
+  const absl::Status& ShedStatus(ShedCode code) const {
+    return code == ShedCode::kUnavailable ? draining_status_ : queue_full_status_;
+  }
 
   // From now on every call answers kUnavailable; calls already accepted finish.
   void StartDraining() { draining_.store(true); }
@@ -139,6 +149,9 @@ class Dispatcher {
       const CallContext& ctx,
       const std::function<void(const CallContext&, Done<Response>)>& start);
   void Finish(const Call& call, const absl::Status& status, RequestRecord* rec);
+  // Whether one more shed call may be logged now (kShedLinesPerSecond); logs
+  // the summary of the second before when a new second begins.
+  bool MayLogShed(absl::Time now);
 
   WorkerPool* pool_;
   Metrics* metrics_;
@@ -146,6 +159,7 @@ class Dispatcher {
   ResolverOptions base_;
   LogSink log_;
   MemoryBudget budget_;  // what is left beside the workers' search memory
+  const absl::Status ok_status_, draining_status_, queue_full_status_;
   std::atomic<bool> draining_{false};
   std::atomic<int> inflight_{0};
   // Shed calls (RESOURCE_EXHAUSTED, UNAVAILABLE) are counted each, but

@@ -1,5 +1,7 @@
 #include "server/grpc_service.h"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <memory>
 #include <mutex>
@@ -97,8 +99,14 @@ class GrpcService::UnaryCall {
     service_->ListenOne(cq_, [&](GrpcService* s, grpc::ServerCompletionQueue* q) {
       new UnaryCall(s, q, method_);
     });
+    // Shed before anything is parsed, copied or allocated for the call.
+    if (const grpc::Status* shed = service_->Shed(
+            method_ == kDetect ? ShedMethod::kDetect : ShedMethod::kResolve, &ctx_)) {
+      finishing_ = true;
+      return writer_.FinishWithError(*shed, &op_);
+    }
     Dispatcher* d = service_->dispatcher_;
-    if (absl::Status s = d->ShedNow(Name(), ctx_.peer()); !s.ok()) return Fail(s);  // unparsed
+    cancelled_ = std::make_shared<std::atomic<bool>>(false);
     const CallContext ctx = ContextOf(&ctx_, cancelled_);
     if (method_ == kDetect) {
       v1::DetectRequest parsed;
@@ -129,7 +137,7 @@ class GrpcService::UnaryCall {
     writer_.FinishWithError(ToGrpcStatus(s), &op_);
   }
   void OnDone(bool) {
-    if (ctx_.IsCancelled()) cancelled_->store(true);
+    if (cancelled_ && ctx_.IsCancelled()) cancelled_->store(true);
     refs_.Drop(this);
   }
 
@@ -139,7 +147,7 @@ class GrpcService::UnaryCall {
   grpc::ServerContext ctx_;
   grpc::ByteBuffer request_, response_;
   grpc::ServerAsyncResponseWriter<grpc::ByteBuffer> writer_;
-  std::shared_ptr<std::atomic<bool>> cancelled_ = std::make_shared<std::atomic<bool>>(false);
+  std::shared_ptr<std::atomic<bool>> cancelled_;  // made once the call is admitted
   bool finishing_ = false;
   Refs<UnaryCall> refs_;
   Step<UnaryCall> op_{this, &UnaryCall::OnOp};
@@ -202,6 +210,8 @@ class GrpcService::StreamCall {
   }
   void Run() {
     state_ = kRunning;
+    if (const grpc::Status* shed = service_->Shed(ShedMethod::kResolveStream, &ctx_))
+      return Finish(*shed);
     v1::ResolveStreamRequest parsed;
     if (absl::Status s = Parse(&request_, &parsed); !s.ok()) {
       service_->dispatcher_->RecordRefusal("ResolveStream", s, ctx_call_.peer);
@@ -463,6 +473,15 @@ class GrpcService::UnknownCall {
   Step<UnknownCall> op_{this, &UnknownCall::OnOp};
 };
 
+const grpc::Status* GrpcService::Shed(ShedMethod method, grpc::ServerContext* ctx) {
+  const absl::Status& s =
+      dispatcher_->ShedNow(method, absl::Now(), [ctx] { return ctx->peer(); });
+  if (s.ok()) return nullptr;
+  return &shed_status_[static_cast<int>(s.code() == absl::StatusCode::kUnavailable
+                                            ? ShedCode::kUnavailable
+                                            : ShedCode::kResourceExhausted)];
+}
+
 int GrpcService::ServingStatusOf(const std::string& service) const {
   if (service != "" && service != v1::ConflictResolutionService::service_full_name())
     return kServiceUnknown;
@@ -491,7 +510,10 @@ GrpcService::GrpcService(Dispatcher* dispatcher, Metrics* metrics, int threads, 
       metrics_(metrics),
       thread_count_(std::max(1, threads)),
       max_streams_(max_streams),
-      health_(std::make_unique<Health>()) {}
+      health_(std::make_unique<Health>()) {
+  for (ShedCode c : {ShedCode::kResourceExhausted, ShedCode::kUnavailable})
+    shed_status_[static_cast<int>(c)] = ToGrpcStatus(dispatcher->ShedStatus(c));
+}
 
 GrpcService::~GrpcService() { Stop(); }
 
@@ -519,6 +541,7 @@ void GrpcService::Start() {
     new HealthWatchCall(this, cq.get());
     new UnknownCall(this, cq.get());
     threads_.emplace_back([q = cq.get()] {
+      pthread_setname_np(pthread_self(), "cdr-grpc");  // as top -H and /proc show it
       void* tag = nullptr;
       bool ok = false;
       while (q->Next(&tag, &ok)) static_cast<Tag*>(tag)->Proceed(ok);

@@ -77,6 +77,9 @@ class GrpcService {
   class HealthCheckCall;
   class HealthWatchCall;
   class UnknownCall;
+  // The refusal of a call shed now (Dispatcher::ShedNow), built once; null
+  // when the call may go on.
+  const grpc::Status* Shed(ShedMethod method, grpc::ServerContext* ctx);
   int ServingStatusOf(const std::string& service) const;
   bool AddWatcher(HealthWatchCall* call);
   void RemoveWatcher(HealthWatchCall* call);
@@ -88,6 +91,7 @@ class GrpcService {
   Metrics* metrics_;
   const int thread_count_;
   const int max_streams_;
+  grpc::Status shed_status_[kShedCodes];
   std::atomic<int> open_streams_{0};
   std::atomic<bool> serving_{false};
   std::mutex watchers_mu_;

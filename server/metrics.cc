@@ -23,6 +23,19 @@ Histogram::BucketBoundaries CountBuckets() {
 
 }  // namespace
 
+const char* ShedMethodName(ShedMethod m) {
+  switch (m) {
+    case ShedMethod::kDetect: return "Detect";
+    case ShedMethod::kResolve: return "Resolve";
+    case ShedMethod::kResolveStream: return "ResolveStream";
+  }
+  return "unknown";
+}
+
+const char* ShedCodeName(ShedCode c) {
+  return c == ShedCode::kUnavailable ? "UNAVAILABLE" : "RESOURCE_EXHAUSTED";
+}
+
 Metrics::Metrics(const std::string& version) : registry_(std::make_shared<prometheus::Registry>()) {
   auto& r = *registry_;
   requests_ = &prometheus::BuildCounter()
@@ -92,6 +105,12 @@ Metrics::Metrics(const std::string& version) : registry_(std::make_shared<promet
                        .Help("ResolveStream calls open")
                        .Register(r)
                        .Add({});
+  pool_jobs_ = &prometheus::BuildCounter()
+                    .Name("cdr_pool_jobs_total")
+                    .Help("Requests the worker pool accepted (a call shed or refused before "
+                          "it is not counted)")
+                    .Register(r)
+                    .Add({});
   prometheus::BuildGauge()
       .Name("cdr_build_info")
       .Help("Build information; the value is always 1")
@@ -118,6 +137,24 @@ void Metrics::Record(const RequestRecord& rec) {
     pc_checks_->Observe(static_cast<double>(rec.pc_checks));
   }
 }
+
+void Metrics::RecordShed(ShedMethod method, ShedCode code, absl::Duration latency) {
+  const int m = static_cast<int>(method), c = static_cast<int>(code);
+  prometheus::Counter* requests = shed_requests_[m][c].load(std::memory_order_acquire);
+  if (requests == nullptr) {  // Family::Add returns the same series for the same labels
+    requests = &requests_->Add({{"method", ShedMethodName(method)}, {"code", ShedCodeName(code)}});
+    shed_requests_[m][c].store(requests, std::memory_order_release);
+  }
+  prometheus::Histogram* duration = shed_duration_[m].load(std::memory_order_acquire);
+  if (duration == nullptr) {
+    duration = &duration_->Add({{"method", ShedMethodName(method)}}, SecondsBuckets());
+    shed_duration_[m].store(duration, std::memory_order_release);
+  }
+  requests->Increment();
+  duration->Observe(absl::ToDoubleSeconds(latency));
+}
+
+void Metrics::CountPoolJob() { pool_jobs_->Increment(); }
 
 void Metrics::RecordRefusal(const std::string& method, const std::string& code,
                             const std::string& reason) {

@@ -3,6 +3,7 @@
 #ifndef CDR_SERVER_METRICS_H_
 #define CDR_SERVER_METRICS_H_
 
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -21,6 +22,15 @@ class Counter;
 namespace cdr::server {
 
 class HttpServer;
+
+// The RPCs a call can be shed from before any work, and the codes of a shed
+// call: the fixed keys of Metrics::RecordShed.
+enum class ShedMethod { kDetect, kResolve, kResolveStream };
+enum class ShedCode { kResourceExhausted, kUnavailable };
+inline constexpr int kShedMethods = 3;
+inline constexpr int kShedCodes = 2;
+const char* ShedMethodName(ShedMethod m);  // "Detect", "Resolve", "ResolveStream"
+const char* ShedCodeName(ShedCode c);      // "RESOURCE_EXHAUSTED", "UNAVAILABLE"
 
 // What one finished request contributes.
 struct RequestRecord {
@@ -43,6 +53,14 @@ class Metrics {
   ~Metrics();
 
   void Record(const RequestRecord& r);
+  // What Record does for a call shed before any work (latency only), without
+  // a lock or an allocation once each series exists: the same
+  // cdr_requests_total{method, code} and cdr_request_duration_seconds{method}
+  // series, looked up on first use and kept.
+  void RecordShed(ShedMethod method, ShedCode code, absl::Duration latency);
+  // One more job accepted by the worker pool (cdr_pool_jobs_total): a call
+  // refused before it does not count.
+  void CountPoolJob();
   // A request refused before it reached the dispatcher (REST: bad JSON, 404,
   // 405, 413, 431, 408, 503 at the connection cap): one more
   // cdr_requests_total{method, code} (method "http" when the path names no
@@ -78,6 +96,9 @@ class Metrics {
   prometheus::Gauge* memory_reserved_;
   prometheus::Gauge* memory_budget_;
   prometheus::Gauge* open_streams_;
+  prometheus::Counter* pool_jobs_;
+  std::atomic<prometheus::Counter*> shed_requests_[kShedMethods][kShedCodes] = {};
+  std::atomic<prometheus::Histogram*> shed_duration_[kShedMethods] = {};
 };
 
 }  // namespace cdr::server

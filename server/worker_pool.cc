@@ -1,5 +1,7 @@
 #include "server/worker_pool.h"
 
+#include <pthread.h>
+
 #include <chrono>
 #include <utility>
 
@@ -66,6 +68,7 @@ size_t WorkerPool::running() const {
 }
 
 void WorkerPool::WorkerLoop() {
+  pthread_setname_np(pthread_self(), "cdr-worker");  // as top -H and /proc show it
   std::unique_lock<std::mutex> lock(mu_);
   ++idle_;
   for (;;) {
