@@ -9,4 +9,4 @@ endif()
 add_executable(cdr-load main.cc histogram.h)
 target_compile_definitions(cdr-load PRIVATE CDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cdr-load PRIVATE cdr::version cdr::api cdr::proto cdr::cli_remote gRPC::grpc++ CLI11::CLI11
-  absl::status absl::statusor absl::strings absl::str_format Threads::Threads)
+  absl::status absl::statusor absl::strings absl::str_format absl::synchronization Threads::Threads)

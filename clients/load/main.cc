@@ -4,7 +4,8 @@
 //   cdr-load [--target ADDR[,ADDR...]] [--concurrency C | --rate R]
 //            [--duration-s S] [--requests N] [--scenarios a.json,b.json,...]
 //            [--deadline-ms MS] [--service-config JSON|FILE]
-//            [--tls-ca CA.pem [--tls-cert C.pem --tls-key K.pem]] [--json]
+//            [--tls-ca CA.pem [--tls-cert C.pem --tls-key K.pem]]
+//            [--capacity-first [--capacity-duration-s S]] [--server-pid PID] [--json]
 //
 // Closed loop (default): C callers, each sends its next request when its
 // previous one is answered. Open loop (--rate R): requests leave on a fixed
@@ -16,6 +17,18 @@
 // Requests cycle round-robin through the scenario files (parsed once at
 // start) and round-robin through the targets (one channel, i.e. one HTTP/2
 // connection, per target and --connections-per-target).
+//
+// --capacity-first (with --rate) runs a closed-loop phase first (--concurrency
+// callers: the capacity), then the open loop, and prints both and the goodput,
+// the open loop's OK/s as a share of the capacity's. --server-pid adds the
+// server's CPU seconds and largest thread count per phase (from /proc), and
+// every phase reports cdr-load's own CPU seconds.
+//
+// The generator is built to cost the machine it shares with a server little:
+// the scenarios are serialised once (generic stub, byte buffers), only OK
+// answers are decoded, and in open loop the sending thread also handles the
+// answers of its completion queue between sends (with --threads 1, the
+// default, one thread does everything: no wake-up hand-over per call).
 //
 // --service-config sets the channels' gRPC service config (e.g. a retry
 // policy for UNAVAILABLE, so calls ride out a server restart); --tls-* make
@@ -29,6 +42,9 @@
 // one small record per call in flight.
 // Exit codes: 0 the run finished (whatever the status codes); 1 a target did
 // not connect; 2 bad usage or an unreadable / invalid scenario file.
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -48,12 +64,15 @@
 #include <CLI/CLI.hpp>
 #include <google/protobuf/struct.pb.h>
 #include <google/protobuf/util/json_util.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
+#include <grpcpp/support/proto_buffer_reader.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_split.h"
+#include "absl/synchronization/mutex.h"
 #include "api/json.h"
 #include "cdr/v1/cdr.grpc.pb.h"
 #include "clients/cli/remote.h"
@@ -88,6 +107,9 @@ struct Flags {
   std::string service_config;  // JSON text, or a file holding it; empty = gRPC's default
   cli::ClientTls tls;
   bool json = false;
+  bool capacity_first = false;    // a closed-loop capacity phase before the open loop
+  double capacity_duration_s = 0;  // 0 = --duration-s
+  int server_pid = 0;             // > 0: read its threads and CPU from /proc
 };
 
 int Fail(int code, const std::string& message) {
@@ -135,12 +157,23 @@ absl::StatusOr<std::vector<v1::ResolveRequest>> LoadScenarios(const std::vector<
   return out;
 }
 
-// One Resolve call in flight.
+// What one phase of a run is: closed loop (rate 0, `concurrency` callers)
+// or open loop (`rate` requests/s), bounded by `duration_s` and/or `requests`.
+struct Phase {
+  int concurrency = 8;
+  double rate = 0;
+  double duration_s = 0;  // 0 = no time bound
+  int64_t requests = 0;   // 0 = no count bound
+  bool open_loop() const { return rate > 0; }
+};
+
+// One Resolve call in flight. The request is one of the pre-serialised
+// scenarios (no encoding per call); only an OK answer is decoded.
 struct Call {
   grpc::ClientContext context;
-  v1::ResolveResponse response;
+  grpc::ByteBuffer response;
   grpc::Status status;
-  std::unique_ptr<grpc::ClientAsyncResponseReader<v1::ResolveResponse>> reader;
+  std::unique_ptr<grpc::GenericClientAsyncResponseReader> reader;
   Clock::time_point start;  // closed loop: the send time; open loop: the scheduled time
   size_t channel = 0;
 };
@@ -156,6 +189,56 @@ struct Stats {
   Clock::time_point last_answer{};
 };
 
+// CPU seconds (user + system) of this process so far.
+double OwnCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_utime.tv_sec + u.ru_stime.tv_sec + 1e-6 * (u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+// Another process seen through /proc (the server under test, --server-pid):
+// its thread count and CPU seconds; -1 when it cannot be read.
+int ProcThreads(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line))
+    if (line.rfind("Threads:", 0) == 0) return std::atoi(line.c_str() + 8);
+  return -1;
+}
+double ProcCpuSeconds(int pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string stat((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const size_t paren = stat.rfind(')');  // the command name may hold spaces
+  if (paren == std::string::npos) return -1;
+  std::istringstream fields(stat.substr(paren + 2));
+  std::string f;
+  double utime = 0, stime = 0;
+  for (int i = 3; fields >> f; ++i) {  // field 3 is the state; 14 utime, 15 stime
+    if (i == 14) utime = std::atof(f.c_str());
+    if (i == 15) {
+      stime = std::atof(f.c_str());
+      return (utime + stime) / static_cast<double>(sysconf(_SC_CLK_TCK));
+    }
+  }
+  return -1;
+}
+
+// The results of one phase, merged over the completion threads.
+struct PhaseResult {
+  Phase phase;
+  Stats all;
+  uint64_t sent = 0;
+  double elapsed_s = 0;
+  int64_t max_lag_us = 0;
+  double load_cpu_s = 0;        // this process
+  double server_cpu_s = -1;     // --server-pid, else -1
+  int server_threads_max = -1;  // --server-pid, else -1
+
+  uint64_t ok() const { return all.by_code.count(0) ? all.by_code.at(0) : 0; }
+  double ok_rps() const { return elapsed_s > 0 ? ok() / elapsed_s : 0; }
+  double rps() const { return elapsed_s > 0 ? all.answered / elapsed_s : 0; }
+};
+
 class LoadRun {
  public:
   LoadRun(const Flags& flags, std::vector<std::string> targets,
@@ -163,9 +246,14 @@ class LoadRun {
           std::shared_ptr<grpc::ChannelCredentials> credentials, std::string service_config)
       : flags_(flags),
         targets_(std::move(targets)),
-        requests_(std::move(requests)),
+        scenarios_(requests.size()),
         credentials_(std::move(credentials)),
-        service_config_(std::move(service_config)) {}
+        service_config_(std::move(service_config)) {
+    for (const v1::ResolveRequest& r : requests) {
+      grpc::Slice slice(r.SerializeAsString());
+      requests_.emplace_back(&slice, 1);
+    }
+  }
 
   // Creates one channel per target and connection; false (and a message) if
   // one does not connect within the timeout.
@@ -186,7 +274,7 @@ class LoadRun {
                    absl::StrFormat("%g", flags_.connect_timeout_s) + " s";
           return false;
         }
-        stubs_.push_back(v1::ConflictResolutionService::NewStub(channel));
+        stubs_.push_back(std::make_unique<grpc::GenericStub>(channel));
         channel_target_.push_back(ti);
         channels_.push_back(std::move(channel));
       }
@@ -194,144 +282,192 @@ class LoadRun {
     return true;
   }
 
-  void Run() {
+  // Runs one phase to its end (every call answered or past its deadline).
+  PhaseResult Run(const Phase& phase) {
+    phase_ = phase;
+    sent_ = 0;
+    admitted_ = 0;
+    inflight_ = 0;
+    max_lag_us_ = 0;
+    cqs_.clear();
+    stats_.clear();
     const int nthreads = std::max(1, flags_.threads);
     for (int i = 0; i < nthreads; ++i) {
       cqs_.push_back(std::make_unique<grpc::CompletionQueue>());
       stats_.emplace_back();
       stats_.back().by_channel.assign(stubs_.size(), 0);
     }
+    const double cpu0 = OwnCpuSeconds();
+    const double server_cpu0 = flags_.server_pid > 0 ? ProcCpuSeconds(flags_.server_pid) : -1;
+    std::atomic<bool> sampling{flags_.server_pid > 0};
+    std::atomic<int> threads_max{-1};
+    std::thread sampler;
+    if (sampling.load()) {
+      sampler = std::thread([&] {
+        while (sampling.load()) {
+          threads_max.store(std::max(threads_max.load(), ProcThreads(flags_.server_pid)));
+          std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        }
+      });
+    }
     start_ = Clock::now();
-    has_end_ = flags_.duration_s > 0;
-    end_ = start_ + std::chrono::microseconds(static_cast<int64_t>(flags_.duration_s * 1e6));
+    has_end_ = phase.duration_s > 0;
+    end_ = start_ + std::chrono::microseconds(static_cast<int64_t>(phase.duration_s * 1e6));
+    // Open loop: the first thread sends on schedule and polls its queue in
+    // between (one thread, no wake-up hand-over); the others poll.
     std::vector<std::thread> pollers;
-    for (int i = 0; i < nthreads; ++i) pollers.emplace_back([this, i] { Poll(i); });
+    for (int i = phase.open_loop() ? 1 : 0; i < nthreads; ++i)
+      pollers.emplace_back([this, i] { Poll(i, Clock::time_point::max()); });
 
-    if (open_loop()) {
+    if (phase.open_loop()) {
       Schedule();
     } else {
-      for (int c = 0; c < flags_.concurrency; ++c) {
+      for (int c = 0; c < phase.concurrency; ++c) {
         if (!Admit()) break;
         Send(static_cast<size_t>(c) % cqs_.size(), Clock::now());
       }
     }
     // Every sender has stopped (closed loop: a caller stops when it may not
     // send again); wait for the calls in flight, each bounded by its deadline.
-    while (true) {
-      {
-        std::lock_guard<std::mutex> lock(mu_);
-        if (!open_loop() || schedule_done_) {
-          if (inflight_.load() == 0) break;
-        }
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (inflight_.load() > 0) {
+      if (phase.open_loop()) Poll(0, Clock::now() + std::chrono::milliseconds(1));
+      else std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
     for (auto& cq : cqs_) cq->Shutdown();
+    if (phase.open_loop()) Poll(0, Clock::time_point::max());  // drains to the shutdown
     for (auto& t : pollers) t.join();
+
+    PhaseResult r;
+    r.phase = phase;
+    r.all.by_channel.assign(stubs_.size(), 0);
+    r.all.last_answer = start_;
+    for (const Stats& s : stats_) {
+      r.all.latency.Merge(s.latency);
+      r.all.ok_latency.Merge(s.ok_latency);
+      for (auto [k, v] : s.by_code) r.all.by_code[k] += v;
+      for (auto [k, v] : s.by_termination) r.all.by_termination[k] += v;
+      for (size_t i = 0; i < s.by_channel.size(); ++i) r.all.by_channel[i] += s.by_channel[i];
+      r.all.answered += s.answered;
+      r.all.last_answer = std::max(r.all.last_answer, s.last_answer);
+    }
+    r.sent = sent_.load();
+    r.elapsed_s = std::chrono::duration<double>(r.all.last_answer - start_).count();
+    r.max_lag_us = max_lag_us_;
+    r.load_cpu_s = OwnCpuSeconds() - cpu0;
+    if (sampler.joinable()) {
+      sampling.store(false);
+      sampler.join();
+      const double server_cpu1 = ProcCpuSeconds(flags_.server_pid);
+      if (server_cpu0 >= 0 && server_cpu1 >= 0) r.server_cpu_s = server_cpu1 - server_cpu0;
+      r.server_threads_max = threads_max.load();
+    }
+    return r;
   }
 
-  void Print(bool json) const {
-    Stats all;
-    all.by_channel.assign(stubs_.size(), 0);
-    all.last_answer = start_;
-    for (const Stats& s : stats_) {
-      all.latency.Merge(s.latency);
-      all.ok_latency.Merge(s.ok_latency);
-      for (auto [k, v] : s.by_code) all.by_code[k] += v;
-      for (auto [k, v] : s.by_termination) all.by_termination[k] += v;
-      for (size_t i = 0; i < s.by_channel.size(); ++i) all.by_channel[i] += s.by_channel[i];
-      all.answered += s.answered;
-      all.last_answer = std::max(all.last_answer, s.last_answer);
+  // The phase as one JSON object's members (no braces).
+  std::string JsonFields(const PhaseResult& r) const {
+    const Stats& all = r.all;
+    const Phase& ph = r.phase;
+    std::string o;
+    o += absl::StrFormat("\"mode\":\"%s\",", ph.open_loop() ? "open" : "closed");
+    o += absl::StrFormat("\"concurrency\":%d,\"rate\":%g,", ph.open_loop() ? 0 : ph.concurrency,
+                         ph.open_loop() ? ph.rate : 0.0);
+    o += absl::StrFormat("\"duration_s\":%g,\"requests_limit\":%d,\"deadline_ms\":%d,",
+                         ph.duration_s, ph.requests, flags_.deadline_ms);
+    o += absl::StrFormat("\"scenarios\":%d,\"sent\":%d,\"answered\":%d,\"ok\":%d,\"errors\":%d,",
+                         scenarios_, r.sent, all.answered, r.ok(), all.answered - r.ok());
+    o += absl::StrFormat("\"elapsed_s\":%.6f,\"throughput_rps\":%.3f,\"ok_rps\":%.3f,",
+                         r.elapsed_s, r.rps(), r.ok_rps());
+    o += absl::StrFormat(
+        "\"latency_ms\":{\"p50\":%.3f,\"p90\":%.3f,\"p99\":%.3f,\"max\":%.3f,\"mean\":%.3f},",
+        Ms(all.latency.Percentile(0.50)), Ms(all.latency.Percentile(0.90)),
+        Ms(all.latency.Percentile(0.99)), Ms(all.latency.max_us()), all.latency.mean_us() / 1000.0);
+    o += absl::StrFormat("\"ok_latency_ms\":{\"p50\":%.3f,\"p99\":%.3f,\"max\":%.3f},",
+                         Ms(all.ok_latency.Percentile(0.50)), Ms(all.ok_latency.Percentile(0.99)),
+                         Ms(all.ok_latency.max_us()));
+    if (ph.open_loop()) o += absl::StrFormat("\"max_send_lag_ms\":%.3f,", r.max_lag_us / 1000.0);
+    o += absl::StrFormat("\"load_cpu_s\":%.3f,", r.load_cpu_s);
+    if (r.server_cpu_s >= 0) o += absl::StrFormat("\"server_cpu_s\":%.3f,", r.server_cpu_s);
+    if (r.server_threads_max >= 0)
+      o += absl::StrFormat("\"server_threads_max\":%d,", r.server_threads_max);
+    o += "\"status\":{";
+    bool first = true;
+    for (auto [k, v] : all.by_code) {
+      o += absl::StrFormat("%s\"%s\":%d", first ? "" : ",", CodeName(k), v);
+      first = false;
     }
-    std::vector<uint64_t> by_target(targets_.size(), 0);
-    for (size_t i = 0; i < all.by_channel.size(); ++i) by_target[channel_target_[i]] += all.by_channel[i];
-    const double elapsed_s = std::chrono::duration<double>(all.last_answer - start_).count();
-    const uint64_t ok = all.by_code.count(0) ? all.by_code.at(0) : 0;
-    const double rps = elapsed_s > 0 ? all.answered / elapsed_s : 0;
-    const double ok_rps = elapsed_s > 0 ? ok / elapsed_s : 0;
-    auto ms = [](uint64_t us) { return us / 1000.0; };
-    const double p50 = ms(all.latency.Percentile(0.50)), p90 = ms(all.latency.Percentile(0.90)),
-                 p99 = ms(all.latency.Percentile(0.99)), pmax = ms(all.latency.max_us()),
-                 mean = all.latency.mean_us() / 1000.0;
-    const double ok_p50 = ms(all.ok_latency.Percentile(0.50)),
-                 ok_p99 = ms(all.ok_latency.Percentile(0.99)), ok_max = ms(all.ok_latency.max_us());
-    const uint64_t sent = sent_.load();
-    const uint64_t errors = all.answered - ok;
-    auto code_name = [](int c) {
-      return absl::StatusCodeToString(static_cast<absl::StatusCode>(c));
-    };
-    auto term_name = [](int t) { return v1::Termination_Name(static_cast<v1::Termination>(t)); };
+    o += "},\"terminations\":{";
+    first = true;
+    for (auto [k, v] : all.by_termination) {
+      o += absl::StrFormat("%s\"%s\":%d", first ? "" : ",", TermName(k), v);
+      first = false;
+    }
+    o += "},\"targets\":[";
+    const std::vector<uint64_t> by_target = ByTarget(r);
+    for (size_t i = 0; i < targets_.size(); ++i) {
+      o += absl::StrFormat("%s{\"target\":\"%s\",\"answered\":%d}", i ? "," : "", targets_[i],
+                           by_target[i]);
+    }
+    o += "]";
+    return o;
+  }
 
-    if (json) {
-      std::string o = "{";
-      o += absl::StrFormat("\"mode\":\"%s\",", open_loop() ? "open" : "closed");
-      o += absl::StrFormat("\"concurrency\":%d,\"rate\":%g,", open_loop() ? 0 : flags_.concurrency,
-                           open_loop() ? flags_.rate : 0.0);
-      o += absl::StrFormat("\"duration_s\":%g,\"requests_limit\":%d,\"deadline_ms\":%d,",
-                           flags_.duration_s, flags_.requests, flags_.deadline_ms);
-      o += absl::StrFormat("\"scenarios\":%d,\"sent\":%d,\"answered\":%d,\"ok\":%d,\"errors\":%d,",
-                           requests_.size(), sent, all.answered, ok, errors);
-      o += absl::StrFormat("\"elapsed_s\":%.6f,\"throughput_rps\":%.3f,\"ok_rps\":%.3f,", elapsed_s,
-                           rps, ok_rps);
-      o += absl::StrFormat(
-          "\"latency_ms\":{\"p50\":%.3f,\"p90\":%.3f,\"p99\":%.3f,\"max\":%.3f,\"mean\":%.3f},",
-          p50, p90, p99, pmax, mean);
-      o += absl::StrFormat("\"ok_latency_ms\":{\"p50\":%.3f,\"p99\":%.3f,\"max\":%.3f},", ok_p50,
-                           ok_p99, ok_max);
-      if (open_loop()) o += absl::StrFormat("\"max_send_lag_ms\":%.3f,", max_lag_us_ / 1000.0);
-      o += "\"status\":{";
-      bool first = true;
-      for (auto [k, v] : all.by_code) {
-        o += absl::StrFormat("%s\"%s\":%d", first ? "" : ",", code_name(k), v);
-        first = false;
-      }
-      o += "},\"terminations\":{";
-      first = true;
-      for (auto [k, v] : all.by_termination) {
-        o += absl::StrFormat("%s\"%s\":%d", first ? "" : ",", term_name(k), v);
-        first = false;
-      }
-      o += "},\"targets\":[";
-      for (size_t i = 0; i < targets_.size(); ++i) {
-        o += absl::StrFormat("%s{\"target\":\"%s\",\"answered\":%d}", i ? "," : "", targets_[i],
-                             by_target[i]);
-      }
-      o += "]}\n";
-      std::fputs(o.c_str(), stdout);
-      return;
-    }
+  void PrintText(const PhaseResult& r) const {
+    const Stats& all = r.all;
+    const Phase& ph = r.phase;
     std::printf("cdr-load: %s, %zu scenario(s), %zu target(s), deadline %d ms\n",
-                open_loop() ? absl::StrFormat("open loop at %g requests/s", flags_.rate).c_str()
-                            : absl::StrFormat("closed loop, concurrency %d", flags_.concurrency).c_str(),
-                requests_.size(), targets_.size(), flags_.deadline_ms);
+                ph.open_loop() ? absl::StrFormat("open loop at %g requests/s", ph.rate).c_str()
+                               : absl::StrFormat("closed loop, concurrency %d", ph.concurrency).c_str(),
+                scenarios_, targets_.size(), flags_.deadline_ms);
     std::printf("requests:    %llu sent, %llu answered (%llu OK, %llu errors) in %.3f s\n",
-                static_cast<unsigned long long>(sent), static_cast<unsigned long long>(all.answered),
-                static_cast<unsigned long long>(ok), static_cast<unsigned long long>(errors), elapsed_s);
-    std::printf("throughput:  %.1f answered/s (%.1f OK/s)\n", rps, ok_rps);
-    std::printf("latency ms:  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f  (mean %.3f)%s\n", p50, p90,
-                p99, pmax, mean, open_loop() ? "  from the scheduled send time" : "");
-    std::printf("OK calls ms: p50 %.3f  p99 %.3f  max %.3f\n", ok_p50, ok_p99, ok_max);
-    if (open_loop()) std::printf("send lag:    max %.3f ms behind schedule\n", max_lag_us_ / 1000.0);
+                static_cast<unsigned long long>(r.sent),
+                static_cast<unsigned long long>(all.answered),
+                static_cast<unsigned long long>(r.ok()),
+                static_cast<unsigned long long>(all.answered - r.ok()), r.elapsed_s);
+    std::printf("throughput:  %.1f answered/s (%.1f OK/s)\n", r.rps(), r.ok_rps());
+    std::printf("latency ms:  p50 %.3f  p90 %.3f  p99 %.3f  max %.3f  (mean %.3f)%s\n",
+                Ms(all.latency.Percentile(0.50)), Ms(all.latency.Percentile(0.90)),
+                Ms(all.latency.Percentile(0.99)), Ms(all.latency.max_us()),
+                all.latency.mean_us() / 1000.0, ph.open_loop() ? "  from the scheduled send time" : "");
+    std::printf("OK calls ms: p50 %.3f  p99 %.3f  max %.3f\n", Ms(all.ok_latency.Percentile(0.50)),
+                Ms(all.ok_latency.Percentile(0.99)), Ms(all.ok_latency.max_us()));
+    if (ph.open_loop()) std::printf("send lag:    max %.3f ms behind schedule\n", r.max_lag_us / 1000.0);
     std::printf("status:     ");
     for (auto [k, v] : all.by_code)
-      std::printf(" %s %llu", code_name(k).c_str(), static_cast<unsigned long long>(v));
+      std::printf(" %s %llu", CodeName(k).c_str(), static_cast<unsigned long long>(v));
     std::printf("\nterminations:");
     for (auto [k, v] : all.by_termination)
-      std::printf(" %s %llu", term_name(k).c_str(), static_cast<unsigned long long>(v));
+      std::printf(" %s %llu", TermName(k).c_str(), static_cast<unsigned long long>(v));
     std::printf("\ntargets:    ");
+    const std::vector<uint64_t> by_target = ByTarget(r);
     for (size_t i = 0; i < targets_.size(); ++i)
       std::printf(" %s %llu", targets_[i].c_str(), static_cast<unsigned long long>(by_target[i]));
+    std::printf("\ncpu:         cdr-load %.2f s", r.load_cpu_s);
+    if (r.server_cpu_s >= 0) std::printf(", server %.2f s", r.server_cpu_s);
+    if (r.server_threads_max >= 0) std::printf("; server threads: max %d", r.server_threads_max);
     std::printf("\n");
   }
 
  private:
-  bool open_loop() const { return flags_.rate > 0; }
+  static double Ms(uint64_t us) { return us / 1000.0; }
+  static std::string CodeName(int c) {
+    return absl::StatusCodeToString(static_cast<absl::StatusCode>(c));
+  }
+  static std::string TermName(int t) {
+    return v1::Termination_Name(static_cast<v1::Termination>(t));
+  }
+  std::vector<uint64_t> ByTarget(const PhaseResult& r) const {
+    std::vector<uint64_t> by_target(targets_.size(), 0);
+    for (size_t i = 0; i < r.all.by_channel.size(); ++i)
+      by_target[channel_target_[i]] += r.all.by_channel[i];
+    return by_target;
+  }
 
   // Claims the right to send one more request: false once a bound is reached.
   bool Admit() {
     if (has_end_ && Clock::now() >= end_) return false;
-    if (flags_.requests > 0) {
-      if (admitted_.fetch_add(1) >= static_cast<uint64_t>(flags_.requests)) return false;
+    if (phase_.requests > 0) {
+      if (admitted_.fetch_add(1) >= static_cast<uint64_t>(phase_.requests)) return false;
     }
     return true;
   }
@@ -346,74 +482,93 @@ class LoadRun {
     call->context.set_deadline(std::chrono::system_clock::now() +
                                std::chrono::milliseconds(flags_.deadline_ms));
     inflight_.fetch_add(1);
-    call->reader = stubs_[call->channel]->PrepareAsyncResolve(
-        &call->context, requests_[scenario], cqs_[cq_index].get());
+    call->reader = stubs_[call->channel]->PrepareUnaryCall(&call->context, kResolveMethod,
+                                                           requests_[scenario],
+                                                           cqs_[cq_index].get());
     call->reader->StartCall();
     call->reader->Finish(&call->response, &call->status, call);
   }
 
-  void Poll(int i) {
+  // Handles the answers on queue `i` until `until` (or its shutdown).
+  void Poll(int i, Clock::time_point until) {
     grpc::CompletionQueue* cq = cqs_[i].get();
     Stats& st = stats_[i];
     void* tag = nullptr;
     bool ok = false;
-    while (cq->Next(&tag, &ok)) {
-      auto* call = static_cast<Call*>(tag);
-      const Clock::time_point now = Clock::now();
-      const int64_t us =
-          std::chrono::duration_cast<std::chrono::microseconds>(now - call->start).count();
-      st.latency.Record(us);
-      const int code = static_cast<int>(call->status.error_code());
-      if (code == 0) st.ok_latency.Record(us);
-      ++st.by_code[code];
-      if (code == 0) ++st.by_termination[static_cast<int>(call->response.termination())];
-      ++st.by_channel[call->channel];
-      ++st.answered;
-      st.last_answer = now;
-      delete call;
-      // Closed loop: this caller sends its next request (before the in-flight
-      // count drops, so the drain loop never sees a false zero).
-      if (!open_loop() && Admit()) Send(static_cast<size_t>(i), Clock::now());
-      inflight_.fetch_sub(1);
+    for (;;) {
+      const grpc::CompletionQueue::NextStatus next =
+          until == Clock::time_point::max()
+              ? (cq->Next(&tag, &ok) ? grpc::CompletionQueue::GOT_EVENT
+                                     : grpc::CompletionQueue::SHUTDOWN)
+              : cq->AsyncNext(&tag, &ok, std::chrono::system_clock::now() + (until - Clock::now()));
+      if (next != grpc::CompletionQueue::GOT_EVENT) return;
+      Handle(i, static_cast<Call*>(tag), &st);
+      if (until != Clock::time_point::max() && Clock::now() >= until) return;
     }
   }
 
-  // Open loop: request k leaves at start + k/R.
+  // One answer: recorded in `st` (the queue's own), then the call is freed.
+  void Handle(int i, Call* call, Stats* stats) {
+    Stats& st = *stats;
+    const Clock::time_point now = Clock::now();
+    const int64_t us =
+        std::chrono::duration_cast<std::chrono::microseconds>(now - call->start).count();
+    st.latency.Record(us);
+    const int code = static_cast<int>(call->status.error_code());
+    ++st.by_code[code];
+    if (code == 0) {
+      st.ok_latency.Record(us);
+      v1::ResolveResponse response;
+      grpc::ProtoBufferReader reader(&call->response);
+      response.ParseFromZeroCopyStream(&reader);
+      ++st.by_termination[static_cast<int>(response.termination())];
+    }
+    ++st.by_channel[call->channel];
+    ++st.answered;
+    st.last_answer = now;
+    delete call;
+    // Closed loop: this caller sends its next request (before the in-flight
+    // count drops, so the drain loop never sees a false zero).
+    if (!phase_.open_loop() && Admit()) Send(static_cast<size_t>(i), Clock::now());
+    inflight_.fetch_sub(1);
+  }
+
+  // Open loop: request k leaves at start + k/R; in between, this thread
+  // handles the answers on its own queue (queue 0).
   void Schedule() {
-    const double period_us = 1e6 / flags_.rate;
+    const double period_us = 1e6 / phase_.rate;
     uint64_t total = UINT64_MAX;
-    if (has_end_) total = static_cast<uint64_t>(std::floor(flags_.duration_s * flags_.rate + 1e-9));
-    if (flags_.requests > 0) total = std::min<uint64_t>(total, static_cast<uint64_t>(flags_.requests));
+    if (has_end_) total = static_cast<uint64_t>(std::floor(phase_.duration_s * phase_.rate + 1e-9));
+    if (phase_.requests > 0) total = std::min<uint64_t>(total, static_cast<uint64_t>(phase_.requests));
     for (uint64_t k = 0; k < total; ++k) {
       const Clock::time_point at =
           start_ + std::chrono::microseconds(static_cast<int64_t>(std::llround(k * period_us)));
-      std::this_thread::sleep_until(at);
+      while (Clock::now() < at) Poll(0, at);
       const int64_t lag =
           std::chrono::duration_cast<std::chrono::microseconds>(Clock::now() - at).count();
       max_lag_us_ = std::max<int64_t>(max_lag_us_, lag);
       Send(static_cast<size_t>(k % cqs_.size()), at);
     }
-    std::lock_guard<std::mutex> lock(mu_);
-    schedule_done_ = true;
   }
 
+  const std::string kResolveMethod = "/cdr.v1.ConflictResolutionService/Resolve";
   const Flags flags_;
   const std::vector<std::string> targets_;
-  const std::vector<v1::ResolveRequest> requests_;
+  const size_t scenarios_;
+  std::vector<grpc::ByteBuffer> requests_;  // serialised once
   const std::shared_ptr<grpc::ChannelCredentials> credentials_;
   const std::string service_config_;
   std::vector<std::shared_ptr<grpc::Channel>> channels_;
-  std::vector<std::unique_ptr<v1::ConflictResolutionService::Stub>> stubs_;
+  std::vector<std::unique_ptr<grpc::GenericStub>> stubs_;
   std::vector<size_t> channel_target_;  // channel -> index into targets_
   std::vector<std::unique_ptr<grpc::CompletionQueue>> cqs_;
   std::vector<Stats> stats_;  // one per completion thread
+  Phase phase_;
   Clock::time_point start_, end_;
   bool has_end_ = false;
   std::atomic<uint64_t> sent_{0}, admitted_{0};
   std::atomic<int64_t> inflight_{0};
   int64_t max_lag_us_ = 0;  // written by the scheduler only, read after it ends
-  std::mutex mu_;
-  bool schedule_done_ = false;
 };
 
 int Main(int argc, char** argv) {
@@ -474,6 +629,17 @@ int Main(int argc, char** argv) {
   app.add_option("--tls-ca", f.tls.ca_file, "TLS: PEM CA that signed the server's certificate");
   app.add_option("--tls-cert", f.tls.cert_file, "TLS: PEM client certificate (mutual TLS)");
   app.add_option("--tls-key", f.tls.key_file, "TLS: PEM private key of --tls-cert");
+  app.add_flag("--capacity-first", f.capacity_first,
+               "with --rate: first a closed-loop phase of --concurrency callers for\n"
+               "--capacity-duration-s (the capacity: its OK/s), then the open loop; prints both\n"
+               "and \"goodput: X % of capacity\" (the open loop's OK/s over the capacity's)");
+  app.add_option("--capacity-duration-s", f.capacity_duration_s,
+                 "length of the --capacity-first phase (default: --duration-s)")
+      ->check(CLI::Range(0.0, 86400.0));
+  app.add_option("--server-pid", f.server_pid,
+                 "pid of the server under test (same machine): each phase also reports its\n"
+                 "CPU seconds and its largest thread count (from /proc)")
+      ->check(CLI::Range(1, 1 << 30));
   app.add_flag("--json", f.json, "print the results as one JSON object on stdout, nothing else");
   try {
     app.parse(argc, argv);
@@ -481,6 +647,8 @@ int Main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   if (f.duration_s <= 0 && f.requests <= 0) f.duration_s = 10;
+  if (f.capacity_first && f.rate <= 0)
+    return Fail(kExitUsage, "--capacity-first needs --rate (the open loop measured against it)");
 
   const std::vector<std::string> targets = SplitTargets(f.target);
   if (targets.empty()) return Fail(kExitUsage, "--target: no address in '" + f.target + "'");
@@ -516,12 +684,49 @@ int Main(int argc, char** argv) {
   LoadRun run(f, targets, *std::move(requests), *std::move(credentials), std::move(service_config));
   std::string error;
   if (!run.Connect(&error)) return Fail(kExitConnect, error);
-  run.Run();
-  run.Print(f.json);
+  Phase open;
+  open.concurrency = f.concurrency;
+  open.rate = f.rate;
+  open.duration_s = f.duration_s;
+  open.requests = f.requests;
+  if (!f.capacity_first) {
+    const PhaseResult r = run.Run(open);
+    if (f.json) std::fputs(("{" + run.JsonFields(r) + "}\n").c_str(), stdout);
+    else run.PrintText(r);
+    return kExitOk;
+  }
+  Phase capacity = open;
+  capacity.rate = 0;
+  if (f.capacity_duration_s > 0) capacity.duration_s = f.capacity_duration_s;
+  if (capacity.duration_s <= 0) capacity.duration_s = 10;
+  const PhaseResult cap = run.Run(capacity);
+  const PhaseResult over = run.Run(open);
+  const double ratio = cap.ok_rps() > 0 ? over.ok_rps() / cap.ok_rps() : 0;
+  const int threads = std::max(cap.server_threads_max, over.server_threads_max);
+  if (f.json) {
+    std::string o = "{" + run.JsonFields(over) + ",\"capacity\":{" + run.JsonFields(cap) + "}";
+    o += absl::StrFormat(",\"capacity_ok_rps\":%.3f,\"goodput_ratio\":%.4f", cap.ok_rps(), ratio);
+    if (threads >= 0) o += absl::StrFormat(",\"server_threads_max\":%d", threads);
+    std::fputs((o + "}\n").c_str(), stdout);
+    return kExitOk;
+  }
+  std::printf("== capacity (closed loop)\n");
+  run.PrintText(cap);
+  std::printf("== overload (open loop)\n");
+  run.PrintText(over);
+  std::printf("goodput: %.1f %% of capacity (%.1f OK/s at %g requests/s; capacity %.1f OK/s)",
+              100 * ratio, over.ok_rps(), f.rate, cap.ok_rps());
+  if (threads >= 0) std::printf("; server threads: max %d", threads);
+  std::printf("\n");
   return kExitOk;
 }
 
 }  // namespace
 }  // namespace cdr::load
 
-int main(int argc, char** argv) { return cdr::load::Main(argc, argv); }
+int main(int argc, char** argv) {
+  // Debian's Abseil checks every mutex acquisition for deadlock cycles (a
+  // debug feature; gRPC locks on every call): off, as in cdr-server.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
+  return cdr::load::Main(argc, argv);
+}
