@@ -706,7 +706,6 @@ int Main(int argc, char** argv) {
   if (f.json) {
     std::string o = "{" + run.JsonFields(over) + ",\"capacity\":{" + run.JsonFields(cap) + "}";
     o += absl::StrFormat(",\"capacity_ok_rps\":%.3f,\"goodput_ratio\":%.4f", cap.ok_rps(), ratio);
-    if (threads >= 0) o += absl::StrFormat(",\"server_threads_max\":%d", threads);
     std::fputs((o + "}\n").c_str(), stdout);
     return kExitOk;
   }

@@ -117,6 +117,47 @@ TEST(LoadOpenLoop, TwoHundredPerSecondForOneAndAHalfSecondsSendsAboutThreeHundre
   EXPECT_LT(r.Number("elapsed_s"), 3.0) << r.out;
 }
 
+// --capacity-first: a closed-loop phase (the capacity), then the open loop,
+// the goodput as the ratio of their OK/s, and the server's threads and CPU
+// read from /proc (--server-pid).
+TEST(LoadGoodput, CapacityFirstRunsBothPhasesAndReportsTheGoodputAndTheServersThreads) {
+  ServerProcess server;
+  ASSERT_TRUE(server.started()) << server.Log();
+  const LoadResult r = RunLoad(
+      "--target " + server.grpc_address() + " --capacity-first --concurrency 2 " +
+      "--capacity-duration-s 1 --rate 50 --duration-s 1 --server-pid " +
+      std::to_string(server.pid()) + " --scenarios " + MonteCarloCopy("h1-1"));
+  ASSERT_EQ(r.exit_code, 0) << r.out;
+  ASSERT_TRUE(r.parsed) << r.out;
+  // The open loop at the top level, as without --capacity-first.
+  EXPECT_EQ(r.json.fields().at("mode").string_value(), "open") << r.out;
+  EXPECT_EQ(r.Number("sent"), 50) << r.out;
+  EXPECT_EQ(r.Number("answered"), 50) << r.out;
+  EXPECT_GT(r.Number("ok"), 0) << r.out;
+  // The capacity phase: closed loop, 2 callers, every call answered.
+  ASSERT_TRUE(r.json.fields().count("capacity")) << r.out;
+  const auto& cap = r.Object("capacity").fields();
+  EXPECT_EQ(cap.at("mode").string_value(), "closed") << r.out;
+  EXPECT_EQ(cap.at("concurrency").number_value(), 2) << r.out;
+  EXPECT_GT(cap.at("ok").number_value(), 0) << r.out;
+  EXPECT_EQ(cap.at("sent").number_value(), cap.at("answered").number_value()) << r.out;
+  EXPECT_EQ(r.Number("capacity_ok_rps"), cap.at("ok_rps").number_value()) << r.out;
+  EXPECT_NEAR(r.Number("goodput_ratio"), r.Number("ok_rps") / r.Number("capacity_ok_rps"), 1e-3)
+      << r.out;
+  // The server's threads (the largest count) and CPU, per phase.
+  EXPECT_GT(r.Number("server_threads_max"), 0) << r.out;
+  EXPECT_GT(cap.at("server_threads_max").number_value(), 0) << r.out;
+  EXPECT_GT(cap.at("server_cpu_s").number_value(), 0) << r.out;
+  EXPECT_GT(r.Number("server_cpu_s"), 0) << r.out;
+  EXPECT_GE(r.Number("load_cpu_s"), 0) << r.out;
+}
+
+TEST(LoadUsage, CapacityFirstWithoutARateExitsTwo) {
+  const LoadResult r = RunLoad("--target 127.0.0.1:1 --capacity-first");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(r.out.empty()) << r.out;
+}
+
 TEST(LoadUsage, UnreadableScenarioFileExitsTwoBeforeConnecting) {
   const LoadResult r = RunLoad("--target 127.0.0.1:1 --scenarios /nonexistent/x.json");
   EXPECT_EQ(r.exit_code, 2);
