@@ -191,7 +191,7 @@ TEST(ApiBadInput, UnreachableEndModeIsRejected) {
 TEST(ApiBadInput, IntruderWithoutEstimateIsRejected) {
   auto r = SmallHeadOnRequest();
   Intruder0(r)->clear_state();
-  ExpectRejected(r, "encounter.intruders[0]: one of state, filter or predicted is required");
+  ExpectRejected(r, "encounter.intruders[0]: one of state, geodetic_state, filter or predicted is required");
 }
 
 }  // namespace

@@ -188,7 +188,7 @@ inline std::vector<BadInput> BadInputCatalogue() {
       {"empty: intruder state without a mean", [](auto& r) { In0(r)->mutable_state()->clear_mean(); },
        "encounter.intruders[0].state.mean", "required"},
       {"empty: intruder without an estimate", [](auto& r) { In0(r)->clear_state(); },
-       "encounter.intruders[0]", "one of state, filter or predicted is required"},
+       "encounter.intruders[0]", "one of state, geodetic_state, filter or predicted is required"},
       {"empty: filter without components",
        [](auto& r) {
          In0(r)->clear_state();
