@@ -5,7 +5,7 @@
 # CMakeLists.txt) converts the geodetic form of an encounter to the ENU frame
 # (geodetic.h): a wire-form concern, so core/ stays free of it.
 cdr_cc_library(NAME api
-  SRCS defaults.cc convert.cc engine.cc geodetic.cc json.cc maneuver_words.cc
-  HDRS defaults.h convert.h engine.h geodetic.h json.h maneuver_words.h
-  DEPS cdr::resolver cdr::proto absl::status absl::statusor absl::strings absl::time
+  SRCS defaults.cc convert.cc engine.cc geodetic.cc json.cc maneuver_words.cc sector.cc
+  HDRS defaults.h convert.h engine.h geodetic.h json.h maneuver_words.h sector.h
+  DEPS cdr::resolver cdr::sector cdr::proto absl::status absl::statusor absl::strings absl::time
        PkgConfig::GEOGRAPHICLIB)

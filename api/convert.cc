@@ -322,15 +322,6 @@ std::string IntruderId(const Encounter& e, size_t b) {
   return absl::StrCat("B", b + 1);
 }
 
-v1::Termination TerminationToProto(Termination t) {
-  switch (t) {
-    case Termination::kNoConflict: return v1::TERMINATION_NO_CONFLICT;
-    case Termination::kResolved: return v1::TERMINATION_RESOLVED;
-    case Termination::kNoSafeManeuver: return v1::TERMINATION_NO_SAFE_MANEUVER;
-    case Termination::kLimitReached: return v1::TERMINATION_LIMIT_REACHED;
-  }
-  return v1::TERMINATION_UNSPECIFIED;
-}
 
 void TimingToProto(const Timing& t, v1::Timing* out) {
   out->set_prediction_s(t.prediction_s);
@@ -351,15 +342,6 @@ void AlertsFromProto(const v1::AlertThresholds& p, AlertOptions* out) {
   }
 }
 
-v1::AlertLevel AlertLevelToProto(AlertLevel level) {
-  switch (level) {
-    case AlertLevel::kNone: return v1::ALERT_LEVEL_NONE;
-    case AlertLevel::kPreventive: return v1::ALERT_LEVEL_PREVENTIVE;
-    case AlertLevel::kCorrective: return v1::ALERT_LEVEL_CORRECTIVE;
-    case AlertLevel::kWarning: return v1::ALERT_LEVEL_WARNING;
-  }
-  return v1::ALERT_LEVEL_UNSPECIFIED;
-}
 
 v1::PcMethod PcMethodToProto(PcMethod m) {
   switch (m) {
@@ -378,6 +360,30 @@ v1::Algorithm AlgorithmToProto(Algorithm a) {
     case Algorithm::kBruteForce: return v1::ALGORITHM_BRUTE;
   }
   return v1::ALGORITHM_UNSPECIFIED;
+}
+
+
+
+}  // namespace
+
+v1::Termination TerminationToProto(Termination t) {
+  switch (t) {
+    case Termination::kNoConflict: return v1::TERMINATION_NO_CONFLICT;
+    case Termination::kResolved: return v1::TERMINATION_RESOLVED;
+    case Termination::kNoSafeManeuver: return v1::TERMINATION_NO_SAFE_MANEUVER;
+    case Termination::kLimitReached: return v1::TERMINATION_LIMIT_REACHED;
+  }
+  return v1::TERMINATION_UNSPECIFIED;
+}
+
+v1::AlertLevel AlertLevelToProto(AlertLevel level) {
+  switch (level) {
+    case AlertLevel::kNone: return v1::ALERT_LEVEL_NONE;
+    case AlertLevel::kPreventive: return v1::ALERT_LEVEL_PREVENTIVE;
+    case AlertLevel::kCorrective: return v1::ALERT_LEVEL_CORRECTIVE;
+    case AlertLevel::kWarning: return v1::ALERT_LEVEL_WARNING;
+  }
+  return v1::ALERT_LEVEL_UNSPECIFIED;
 }
 
 v1::StopReason StopReasonToProto(StopReason r) {
@@ -413,7 +419,22 @@ void EchoOptions(const ResolverOptions& options, v1::Diagnostics* d) {
   }
 }
 
-}  // namespace
+void TrackToProto(const std::vector<Gaussian>& track, double step_s, const GeodeticFrame* frame,
+                  google::protobuf::RepeatedPtrField<v1::TrackPoint>* out) {
+  for (size_t n = 0; n < track.size(); ++n) {
+    v1::TrackPoint* p = out->Add();
+    p->set_step(static_cast<uint32_t>(n));
+    p->set_time_s(static_cast<double>(n) * step_s);
+    KinematicsToProto(track[n].mean, p->mutable_mean());
+    KinematicsToProto(track[n].covariance.diagonal().cwiseMax(0.0).cwiseSqrt(),
+                      p->mutable_std_dev());
+    if (frame != nullptr) {
+      const Vector5d& x = track[n].mean;
+      *p->mutable_position_geodetic() =
+          GeodeticPointFromPosition(Vector3d(x[kX], x[kY], x[kZ]), *frame);
+    }
+  }
+}
 
 absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
                                              const EncounterCaps& caps) {
@@ -573,19 +594,7 @@ v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& enco
     out.set_alert_level(AlertLevelToProto(plan.alerts.overall.level));
     out.set_alert_time_s(plan.alerts.overall.step * encounter.step_s);
   }
-  for (size_t n = 0; n < plan.track.size(); ++n) {
-    v1::TrackPoint* p = out.add_track();
-    p->set_step(static_cast<uint32_t>(n));
-    p->set_time_s(static_cast<double>(n) * encounter.step_s);
-    KinematicsToProto(plan.track[n].mean, p->mutable_mean());
-    KinematicsToProto(plan.track[n].covariance.diagonal().cwiseMax(0.0).cwiseSqrt(),
-                      p->mutable_std_dev());
-    if (frame != nullptr) {
-      const Vector5d& x = plan.track[n].mean;
-      *p->mutable_position_geodetic() =
-          GeodeticPointFromPosition(Vector3d(x[kX], x[kY], x[kZ]), *frame);
-    }
-  }
+  TrackToProto(plan.track, encounter.step_s, frame, out.mutable_track());
   DescribeManeuver(plan, encounter, frame, &out);
   return out;
 }

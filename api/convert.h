@@ -9,6 +9,8 @@
 #ifndef CDR_API_CONVERT_H_
 #define CDR_API_CONVERT_H_
 
+#include <vector>
+
 #include "absl/status/statusor.h"
 #include "api/geodetic.h"
 #include "cdr/v1/cdr.pb.h"
@@ -70,6 +72,20 @@ v1::DetectResponse DetectionToProto(const DetectionResult& detection, const Enco
 // (DescribeManeuver).
 v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& encounter,
                                const GeodeticFrame* frame = nullptr);
+
+// The wire names of core enums (never an UNSPECIFIED value for a valid input).
+v1::Termination TerminationToProto(Termination t);
+v1::AlertLevel AlertLevelToProto(AlertLevel level);
+v1::StopReason StopReasonToProto(StopReason r);
+
+// The options in force echoed into `d` (algorithm, PC method, samples where
+// drawn, threshold, confidence level, seed, safety guarantee), stop_reason NONE.
+void EchoOptions(const ResolverOptions& options, v1::Diagnostics* d);
+
+// A predicted track (steps 0..N, `step_s` apart) as TrackPoints appended to
+// `out`, with geodetic positions when `frame` is given.
+void TrackToProto(const std::vector<Gaussian>& track, double step_s, const GeodeticFrame* frame,
+                  google::protobuf::RepeatedPtrField<v1::TrackPoint>* out);
 
 }  // namespace cdr::api
 

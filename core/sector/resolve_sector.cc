@@ -75,6 +75,13 @@ absl::StatusOr<SectorResolution> ResolveSector(const Sector& sector, const Secto
       SectorAircraftResolution& r = out.aircraft[k];
       ++r.resolve_calls;
       ++out.resolve_calls;
+      const SearchStats& st = resolution->stats;
+      out.search.search_depth = std::max(out.search.search_depth, st.search_depth);
+      out.search.paths_enumerated += st.paths_enumerated;
+      out.search.paths_rejected_without_pc += st.paths_rejected_without_pc;
+      out.search.pc_checks += st.pc_checks;
+      out.search.pc_checks_screened += st.pc_checks_screened;
+      out.search.nodes += st.nodes;
       r.termination = resolution->termination;
       r.stop_reason = resolution->stop_reason;
       changed = changed || !committed[k] || resolution->maneuver.modes != work.aircraft[k].plan;

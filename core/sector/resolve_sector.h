@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "core/search/search.h"
 #include "core/sector/detect_sector.h"
 #include "core/sector/sector.h"
 
@@ -68,6 +69,8 @@ struct SectorResolution {
   SectorDetection after;   // returned plans, the resolved aircraft committed
   int rounds = 0;
   int resolve_calls = 0;
+  // The Resolve calls' search counters, summed (search_depth: the largest).
+  SearchStats search;
   double total_cost = 0.0;  // sum of `cost` over the maneuvered aircraft
   // Empty exactly when after.conflicting_pairs == 0: a pair left in conflict
   // is never a silent success.
