@@ -12,6 +12,8 @@
 
 #include "absl/strings/str_format.h"
 #include "api/engine.h"
+#include "api/sector.h"
+#include "core/sector/sector_cost.h"
 #include "core/resolver/request_cost.h"
 
 namespace cdr::server {
@@ -28,6 +30,16 @@ void Describe(const v1::DetectResponse& r, RequestRecord* rec) {
   rec->pc_checks = r.diagnostics().pc_checks();
   rec->conflict = r.current_plan().conflict();
 }
+void Describe(const v1::DetectSectorResponse& r, RequestRecord* rec) {
+  rec->conflict = r.detection().conflicting_pairs() > 0;
+}
+void Describe(const v1::ResolveSectorResponse& r, RequestRecord* rec) {
+  // A sector resolution settles or leaves aircraft unresolved.
+  rec->termination = r.unresolved().empty() ? "SECTOR_RESOLVED" : "SECTOR_UNRESOLVED";
+  rec->search_depth = r.diagnostics().search_depth();
+  rec->pc_checks = r.diagnostics().pc_checks();
+  rec->conflict = r.before().conflicting_pairs() > 0;
+}
 
 // Which limit stopped a LIMIT_REACHED search (STOP_REASON_NONE otherwise).
 v1::StopReason SearchStop(const v1::ResolveResponse& r) {
@@ -35,6 +47,34 @@ v1::StopReason SearchStop(const v1::ResolveResponse& r) {
                                                           : v1::STOP_REASON_NONE;
 }
 v1::StopReason SearchStop(const v1::DetectResponse&) { return v1::STOP_REASON_NONE; }
+v1::StopReason SearchStop(const v1::DetectSectorResponse&) { return v1::STOP_REASON_NONE; }
+// The first aircraft (request order) whose last Resolve a limit stopped.
+v1::StopReason SearchStop(const v1::ResolveSectorResponse& r) {
+  return r.diagnostics().stop_reason();
+}
+
+// Caps a request type has beyond those of every request.
+absl::Status CheckCount(const v1::ResolveRequest&, const LimitOptions&) { return absl::OkStatus(); }
+absl::Status CheckCount(const v1::DetectRequest&, const LimitOptions&) { return absl::OkStatus(); }
+template <typename SectorRequest>
+absl::Status CheckCount(const SectorRequest& request, const LimitOptions& limits) {
+  const int count = request.sector().aircraft_size();
+  if (count > limits.max_sector_aircraft)
+    return absl::InvalidArgumentError(
+        absl::StrFormat("sector.aircraft: %d aircraft exceed the cap of %d (--max-sector-aircraft)",
+                        count, limits.max_sector_aircraft));
+  return absl::OkStatus();
+}
+
+// The admission estimate of a converted request.
+RequestCost CostOf(const api::ConvertedRequest& r, bool search) {
+  RequestCost cost = EstimateRequestCost(r.encounter, r.options);
+  if (!search) cost.search_bytes = 0;
+  return cost;
+}
+RequestCost CostOf(const api::ConvertedSectorRequest& r, bool search) {
+  return EstimateSectorCost(r.sector, r.options, search);
+}
 
 template <typename Request>
 absl::Status CheckCaps(const Request& request, const LimitOptions& limits) {
@@ -48,7 +88,7 @@ absl::Status CheckCaps(const Request& request, const LimitOptions& limits) {
     return absl::InvalidArgumentError(
         absl::StrFormat("options.max_search_depth: %d is over the cap %d (--max-search-depth)",
                         o.max_search_depth(), limits.max_search_depth));
-  return absl::OkStatus();
+  return CheckCount(request, limits);
 }
 
 double Mib(uint64_t bytes) { return static_cast<double>(bytes) / (1 << 20); }
@@ -248,11 +288,10 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
     ResolverOptions base = base_;
     base.limits.deadline = EngineDeadline(call->start, call->deadline);
     base.limits.cancelled = call->cancelled.get();
-    absl::StatusOr<api::ConvertedRequest> converted = convert(request, base);
+    auto converted = convert(request, base);
     if (!converted.ok()) return refuse(converted.status());
 
-    RequestCost cost = EstimateRequestCost(converted->encounter, converted->options);
-    if (!search) cost.search_bytes = 0;
+    const RequestCost cost = CostOf(*converted, search);
     call->cost_bytes = cost.bytes();
     // One request may need at most the per-request budget, and its data no
     // more than the shared budget holds (else it could never run here).
@@ -276,7 +315,7 @@ void Dispatcher::Submit(const std::string& method, const Request& request, const
       calls_.insert(call.get());
     }
 
-    auto input = std::make_shared<api::ConvertedRequest>(std::move(*converted));
+    auto input = std::make_shared<std::decay_t<decltype(*converted)>>(std::move(*converted));
     auto result = std::make_shared<std::optional<absl::StatusOr<Response>>>();
     auto job = [call, input, result, run, pool = pool_, metrics = metrics_]() mutable {
       const absl::Time begun = absl::Now();
@@ -361,6 +400,31 @@ void Dispatcher::DetectAsync(const v1::DetectRequest& request, const CallContext
       std::move(done));
 }
 
+void Dispatcher::DetectSectorAsync(const v1::DetectSectorRequest& request, const CallContext& ctx,
+                                   Done<v1::DetectSectorResponse> done) {
+  const int cap = limits_.max_sector_aircraft;
+  Submit<v1::DetectSectorResponse>(
+      "DetectSector", request, ctx,
+      [cap](const v1::DetectSectorRequest& r, const ResolverOptions& base) {
+        return api::ConvertDetectSectorRequest(r, base, cap);
+      },
+      [](const api::ConvertedSectorRequest& in) { return api::RunDetectSector(in); },
+      /*search=*/false, std::move(done));
+}
+
+void Dispatcher::ResolveSectorAsync(const v1::ResolveSectorRequest& request,
+                                    const CallContext& ctx,
+                                    Done<v1::ResolveSectorResponse> done) {
+  const int cap = limits_.max_sector_aircraft;
+  Submit<v1::ResolveSectorResponse>(
+      "ResolveSector", request, ctx,
+      [cap](const v1::ResolveSectorRequest& r, const ResolverOptions& base) {
+        return api::ConvertResolveSectorRequest(r, base, cap);
+      },
+      [](const api::ConvertedSectorRequest& in) { return api::RunResolveSector(in); },
+      /*search=*/true, std::move(done));
+}
+
 template <typename Response>
 absl::StatusOr<Response> Dispatcher::Wait(
     const CallContext& ctx, const std::function<void(const CallContext&, Done<Response>)>& start) {
@@ -408,6 +472,22 @@ absl::StatusOr<v1::DetectResponse> Dispatcher::Detect(const v1::DetectRequest& r
   return Wait<v1::DetectResponse>(ctx, [&](const CallContext& c, Done<v1::DetectResponse> done) {
     DetectAsync(request, c, std::move(done));
   });
+}
+
+absl::StatusOr<v1::DetectSectorResponse> Dispatcher::DetectSector(
+    const v1::DetectSectorRequest& request, const CallContext& ctx) {
+  return Wait<v1::DetectSectorResponse>(
+      ctx, [&](const CallContext& c, Done<v1::DetectSectorResponse> done) {
+        DetectSectorAsync(request, c, std::move(done));
+      });
+}
+
+absl::StatusOr<v1::ResolveSectorResponse> Dispatcher::ResolveSector(
+    const v1::ResolveSectorRequest& request, const CallContext& ctx) {
+  return Wait<v1::ResolveSectorResponse>(
+      ctx, [&](const CallContext& c, Done<v1::ResolveSectorResponse> done) {
+        ResolveSectorAsync(request, c, std::move(done));
+      });
 }
 
 }  // namespace cdr::server

@@ -104,6 +104,14 @@ class Dispatcher {
                     const std::string& method, Done<v1::ResolveResponse> done);
   void DetectAsync(const v1::DetectRequest& request, const CallContext& ctx,
                    Done<v1::DetectResponse> done);
+  // Sector mode (api/sector.h), the same way: over --max-sector-aircraft is
+  // kInvalidArgument naming sector.aircraft and the flag; admission by
+  // EstimateSectorCost (core/sector/sector_cost.h). Methods "DetectSector",
+  // "ResolveSector".
+  void DetectSectorAsync(const v1::DetectSectorRequest& request, const CallContext& ctx,
+                         Done<v1::DetectSectorResponse> done);
+  void ResolveSectorAsync(const v1::ResolveSectorRequest& request, const CallContext& ctx,
+                          Done<v1::ResolveSectorResponse> done);
 
   // The same, waiting for the answer (REST): the calling thread only waits.
   absl::StatusOr<v1::ResolveResponse> Resolve(const v1::ResolveRequest& request,
@@ -111,6 +119,10 @@ class Dispatcher {
                                               const std::string& method = "Resolve");
   absl::StatusOr<v1::DetectResponse> Detect(const v1::DetectRequest& request,
                                             const CallContext& ctx);
+  absl::StatusOr<v1::DetectSectorResponse> DetectSector(const v1::DetectSectorRequest& request,
+                                                        const CallContext& ctx);
+  absl::StatusOr<v1::ResolveSectorResponse> ResolveSector(
+      const v1::ResolveSectorRequest& request, const CallContext& ctx);
 
   // Counts and logs a call the transport refused before the dispatcher saw
   // it (e.g. the open-stream cap).

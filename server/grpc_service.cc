@@ -75,18 +75,41 @@ grpc::Status ToGrpcStatus(const absl::Status& s) {
 // and is finished by the worker that ran it.
 class GrpcService::UnaryCall {
  public:
-  enum Method { kDetect, kResolve };
+  enum Method { kDetect, kResolve, kDetectSector, kResolveSector };
   UnaryCall(GrpcService* service, grpc::ServerCompletionQueue* cq, Method method)
       : service_(service), cq_(cq), method_(method), writer_(&ctx_) {
     ctx_.AsyncNotifyWhenDone(&done_);
-    if (method == kDetect)
-      service->service_.RequestDetect(&ctx_, &request_, &writer_, cq, cq, &op_);
-    else
-      service->service_.RequestResolve(&ctx_, &request_, &writer_, cq, cq, &op_);
+    RawAsyncService& s = service->service_;
+    switch (method) {
+      case kDetect: s.RequestDetect(&ctx_, &request_, &writer_, cq, cq, &op_); break;
+      case kResolve: s.RequestResolve(&ctx_, &request_, &writer_, cq, cq, &op_); break;
+      case kDetectSector: s.RequestDetectSector(&ctx_, &request_, &writer_, cq, cq, &op_); break;
+      case kResolveSector:
+        s.RequestResolveSector(&ctx_, &request_, &writer_, cq, cq, &op_);
+        break;
+    }
   }
 
  private:
-  const char* Name() const { return method_ == kDetect ? "Detect" : "Resolve"; }
+  const char* Name() const {
+    switch (method_) {
+      case kDetect: return "Detect";
+      case kResolve: return "Resolve";
+      case kDetectSector: return "DetectSector";
+      case kResolveSector: return "ResolveSector";
+    }
+    return "?";
+  }
+  // Parses the request as `Request` and hands it to the dispatcher's `submit`.
+  template <typename Request, typename Submit>
+  void Dispatch(Dispatcher* d, const CallContext& ctx, Submit submit) {
+    Request parsed;
+    if (absl::Status s = Parse(&request_, &parsed); !s.ok()) {
+      d->RecordRefusal(Name(), s, ctx.peer);
+      return Fail(s);
+    }
+    submit(parsed);
+  }
 
   void OnOp(bool ok) {
     if (finishing_ || !ok) {  // finished, or no call came (shutdown)
@@ -100,21 +123,24 @@ class GrpcService::UnaryCall {
     Dispatcher* d = service_->dispatcher_;
     if (absl::Status s = d->ShedNow(Name(), ctx_.peer()); !s.ok()) return Fail(s);  // unparsed
     const CallContext ctx = ContextOf(&ctx_, cancelled_);
-    if (method_ == kDetect) {
-      v1::DetectRequest parsed;
-      if (absl::Status s = Parse(&request_, &parsed); !s.ok()) {
-        d->RecordRefusal(Name(), s, ctx.peer);
-        return Fail(s);
-      }
-      d->DetectAsync(parsed, ctx, [this](absl::StatusOr<v1::DetectResponse> r) { Reply(r); });
-    } else {
-      v1::ResolveRequest parsed;
-      if (absl::Status s = Parse(&request_, &parsed); !s.ok()) {
-        d->RecordRefusal(Name(), s, ctx.peer);
-        return Fail(s);
-      }
-      d->ResolveAsync(parsed, ctx, "Resolve",
-                      [this](absl::StatusOr<v1::ResolveResponse> r) { Reply(r); });
+    auto reply = [this](const auto& r) { Reply(r); };
+    switch (method_) {
+      case kDetect:
+        return Dispatch<v1::DetectRequest>(d, ctx, [&](const v1::DetectRequest& r) {
+          d->DetectAsync(r, ctx, reply);
+        });
+      case kResolve:
+        return Dispatch<v1::ResolveRequest>(d, ctx, [&](const v1::ResolveRequest& r) {
+          d->ResolveAsync(r, ctx, "Resolve", reply);
+        });
+      case kDetectSector:
+        return Dispatch<v1::DetectSectorRequest>(d, ctx, [&](const v1::DetectSectorRequest& r) {
+          d->DetectSectorAsync(r, ctx, reply);
+        });
+      case kResolveSector:
+        return Dispatch<v1::ResolveSectorRequest>(d, ctx, [&](const v1::ResolveSectorRequest& r) {
+          d->ResolveSectorAsync(r, ctx, reply);
+        });
     }
   }
   template <typename Response>
@@ -513,6 +539,8 @@ void GrpcService::Start() {
     for (int k = 0; k < kListeners; ++k) {
       new UnaryCall(this, cq.get(), UnaryCall::kDetect);
       new UnaryCall(this, cq.get(), UnaryCall::kResolve);
+      new UnaryCall(this, cq.get(), UnaryCall::kDetectSector);
+      new UnaryCall(this, cq.get(), UnaryCall::kResolveSector);
       new StreamCall(this, cq.get());
     }
     new HealthCheckCall(this, cq.get());

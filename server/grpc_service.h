@@ -37,7 +37,9 @@ namespace cdr::server {
 using RawAsyncService = v1::ConflictResolutionService::WithRawMethod_Detect<
     v1::ConflictResolutionService::WithRawMethod_Resolve<
         v1::ConflictResolutionService::WithRawMethod_ResolveStream<
-            v1::ConflictResolutionService::Service>>>;
+            v1::ConflictResolutionService::WithRawMethod_DetectSector<
+                v1::ConflictResolutionService::WithRawMethod_ResolveSector<
+                    v1::ConflictResolutionService::Service>>>>>;
 
 class GrpcService {
  public:

@@ -164,6 +164,11 @@ const std::vector<Flag>& Flags() {
        [](const std::string& v, ServerOptions& o) {
          return SetInt(v, o.limits.caps.max_intruders, 1);
        }},
+      {"max-sector-aircraft", "CDR_MAX_SECTOR_AIRCRAFT", Str(d.limits.max_sector_aircraft),
+       "cap on sector.aircraft (DetectSector, ResolveSector)",
+       [](const std::string& v, ServerOptions& o) {
+         return SetInt(v, o.limits.max_sector_aircraft, 1);
+       }},
       {"max-horizon-steps", "CDR_MAX_HORIZON_STEPS", Str(d.limits.caps.max_horizon_steps),
        "cap on encounter.horizon_steps (N)",
        [](const std::string& v, ServerOptions& o) {

@@ -84,6 +84,7 @@ struct TlsOptions {
 struct LimitOptions {
   EncounterCaps caps;                 // intruders, horizon N, modes, ...
   int max_samples = 100'000;          // Monte Carlo runs R per PC
+  int max_sector_aircraft = 200;      // sector.aircraft of DetectSector / ResolveSector
   uint64_t max_search_depth = 10'000'000;  // options.max_search_depth, and the default limit
   // One request message: over it is kInvalidArgument; gRPC itself refuses
   // messages over twice this (RESOURCE_EXHAUSTED), REST bodies over it get 413.

@@ -131,6 +131,8 @@ std::string RequestIdOf(const HttpRequest& req) {
 std::string MethodOf(const std::string& path) {
   if (path == "/v1/detect") return "Detect";
   if (path == "/v1/resolve") return "Resolve";
+  if (path == "/v1/sector/detect") return "DetectSector";
+  if (path == "/v1/sector/resolve") return "ResolveSector";
   return "http";
 }
 
@@ -276,7 +278,9 @@ void RestGateway::Handle(std::shared_ptr<HttpCall> call, HttpResponder respond) 
   const HttpRequest& req = call->request;
   const std::string request_id = RequestIdOf(req);
   const std::string& path = req.path;
-  const bool api = routes_ == Routes::kAll && (path == "/v1/detect" || path == "/v1/resolve");
+  const bool api = routes_ == Routes::kAll && (path == "/v1/detect" || path == "/v1/resolve" ||
+                                               path == "/v1/sector/detect" ||
+                                               path == "/v1/sector/resolve");
   const bool probe = path == "/healthz" || path == "/readyz";
   const std::string method = routes_ == Routes::kAll ? MethodOf(path) : "http";
   auto refuse = [&](int status, const absl::Status& s, const std::string& reason) {
@@ -287,7 +291,8 @@ void RestGateway::Handle(std::shared_ptr<HttpCall> call, HttpResponder respond) 
                   absl::NotFoundError(
                       "no such path: " + path +
                       (routes_ == Routes::kAll
-                           ? " (POST /v1/detect, POST /v1/resolve, GET /healthz, GET /readyz)"
+                           ? " (POST /v1/detect, POST /v1/resolve, POST /v1/sector/detect, "
+                             "POST /v1/sector/resolve, GET /healthz, GET /readyz)"
                            : " (the health port serves GET /healthz and GET /readyz)")),
                   "not_found");
   }
@@ -323,8 +328,7 @@ void RestGateway::Handle(std::shared_ptr<HttpCall> call, HttpResponder respond) 
 
   // Parsing (up to the body cap) and the wait run on a runner thread, never
   // on the event loop.
-  const bool resolve = path == "/v1/resolve";
-  std::function<void()> job = [this, call, respond, ctx, request_id, method, resolve] {
+  std::function<void()> job = [this, call, respond, ctx, request_id, method, path] {
     auto answer = [&](const auto& out) {
       respond(out.ok() ? Json(200, api::MessageToJson(*out, false), request_id)
                        : Error(out.status(), request_id));
@@ -334,14 +338,22 @@ void RestGateway::Handle(std::shared_ptr<HttpCall> call, HttpResponder respond) 
     };
     try {
       const std::string& body = call->request.body;
-      if (resolve) {
+      if (path == "/v1/resolve") {
         absl::StatusOr<v1::ResolveRequest> r = api::ParseResolveRequestJson(body);
         if (!r.ok()) return bad_json(r.status());
         answer(dispatcher_->Resolve(*r, ctx));
-      } else {
+      } else if (path == "/v1/detect") {
         absl::StatusOr<v1::DetectRequest> r = api::ParseDetectRequestJson(body);
         if (!r.ok()) return bad_json(r.status());
         answer(dispatcher_->Detect(*r, ctx));
+      } else if (path == "/v1/sector/resolve") {
+        v1::ResolveSectorRequest r;
+        if (absl::Status s = api::JsonToMessage(body, &r); !s.ok()) return bad_json(s);
+        answer(dispatcher_->ResolveSector(r, ctx));
+      } else {
+        v1::DetectSectorRequest r;
+        if (absl::Status s = api::JsonToMessage(body, &r); !s.ok()) return bad_json(s);
+        answer(dispatcher_->DetectSector(r, ctx));
       }
     } catch (const std::exception& e) {
       respond(Error(absl::InternalError(std::string("internal error: ") + e.what()), request_id));

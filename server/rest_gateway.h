@@ -3,6 +3,8 @@
 //
 //   POST /v1/detect   DetectRequest JSON  -> DetectResponse JSON
 //   POST /v1/resolve  ResolveRequest JSON -> ResolveResponse JSON
+//   POST /v1/sector/detect   DetectSectorRequest JSON  -> DetectSectorResponse JSON
+//   POST /v1/sector/resolve  ResolveSectorRequest JSON -> ResolveSectorResponse JSON
 //   GET  /healthz     200 while the process runs (liveness)
 //   GET  /readyz      200 when ready, 503 while draining (readiness)
 // (the health port serves the last two only).

@@ -39,6 +39,7 @@ endif()
 cdr_cc_test(NAME server_test
   SRCS grpc_test.cc rest_test.cc robustness_test.cc metrics_test.cc cli_server_test.cc
        tls_test.cc bad_input_wire_test.cc fault_test.cc http_limits_test.cc abuse_test.cc
+       sector_test.cc
   DEPS cdr::api cdr::server_options cdr_server_test_proto cdr_server_test_http cdr::testing)
 target_compile_definitions(server_test PRIVATE
   CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
