@@ -7,9 +7,15 @@
 //                             [--seed N] [--samples R] [--json]
 //                             [--pc-method ...] [--confidence-level L]
 //                             [--maneuver-options] [--svg OUT.svg] [--png OUT.png]
+//   cdr-cli detect-sector  SECTOR.json [--json] [--svg OUT.svg] [--seed N] [--samples R]
+//                                      [--pc-method ...] [--server HOST:PORT]
+//   cdr-cli resolve-sector SECTOR.json [... as detect-sector] [--max-rounds K]
+//   cdr-cli generate-sector [--seed N] [--aircraft A] [--conflicts K] [--side-km S]
+//                           [--step-s T] [--horizon-steps N] [--out FILE]
 //
 // FILE is a ResolveRequest (or DetectRequest: same fields) in protobuf's JSON
-// mapping. Flags override the file's options. Without --server the engine
+// mapping; a SECTOR file is a ResolveSectorRequest (clients/scenarios/sector/).
+// Flags override the file's options. Without --server the engine
 // runs in-process; with --server HOST:PORT the request goes to a cdr-server
 // over gRPC and the output is the same. Output: a human report, or with --json only the response's
 // JSON mapping on stdout. Exit codes: 0 success; 2 bad usage or bad input
@@ -35,6 +41,7 @@
 #include "clients/cli/picture_output.h"
 #include "clients/cli/remote.h"
 #include "clients/cli/report.h"
+#include "clients/cli/sector_commands.h"
 
 namespace {
 
@@ -210,11 +217,66 @@ int Main(int argc, char** argv) {
                       "also write a picture of the encounter and its resolution (SVG; "
                       "embedded engine only)");
   resolve->add_option("--png", f.png, "as --svg, as PNG (needs rsvg-convert on PATH)");
+  cdr::cli::SectorFlags sf;
+  std::string sector_pc_method;
+  auto add_sector_flags = [&](CLI::App* cmd) {
+    cmd->add_option("FILE", sf.file, "sector file (ResolveSectorRequest JSON)")->required();
+    cmd->add_flag("--json", sf.json, "print only the response as JSON (protobuf JSON mapping)");
+    cmd->add_option("--svg", sf.svg,
+                    "also write a picture of the sector from above (SVG): tracks before and "
+                    "after, pairs in conflict marked, aircraft ids");
+    cmd->add_option("--seed", sf.seed, "seed of all random draws (overrides the file)");
+    cmd->add_option("--samples", sf.samples, "Monte Carlo samples R per PC (overrides the file)");
+    cmd->add_option("--pc-method", sector_pc_method, "PC estimator (overrides the file)")
+        ->check(CLI::IsMember(Keys(PcMethods())));
+    cmd->add_option("--server", sf.server,
+                    "HOST:PORT of a cdr-server: send the request over gRPC (same output)");
+    cmd->add_option("--timeout", sf.timeout_s, "with --server: the call's deadline in seconds")
+        ->check(CLI::PositiveNumber);
+    cmd->add_option("--tls-ca", sf.tls.ca_file, "with --server: TLS, trusting this PEM CA");
+    cmd->add_option("--tls-cert", sf.tls.cert_file, "with --server: TLS client certificate (PEM)");
+    cmd->add_option("--tls-key", sf.tls.key_file, "with --server: the PEM key of --tls-cert");
+  };
+  CLI::App* detect_sector =
+      app.add_subcommand("detect-sector", "sector mode: the pair PC of every pair of aircraft");
+  add_sector_flags(detect_sector);
+  CLI::App* resolve_sector = app.add_subcommand(
+      "resolve-sector", "sector mode: mutually consistent plans for the aircraft in conflict");
+  add_sector_flags(resolve_sector);
+  resolve_sector->add_option("--max-rounds", sf.max_rounds,
+                             "rounds of resolve-then-detect (overrides the file; default 3)");
+  cdr::cli::GenerateSectorFlags gf;
+  std::string out_file;
+  CLI::App* generate = app.add_subcommand(
+      "generate-sector", "write a random sector file (seeded conflicts) for detect/resolve-sector");
+  generate->add_option("--seed", gf.seed, "generator seed (same flags => same file)");
+  generate->add_option("--aircraft", gf.aircraft, "aircraft in the sector");
+  generate->add_option("--conflicts", gf.conflicts, "pairs aimed at each other");
+  generate->add_option("--side-km", gf.side_km, "side of the square sector, km");
+  generate->add_option("--step-s", gf.step_s, "sampling interval T, s");
+  generate->add_option("--horizon-steps", gf.horizon_steps, "look-ahead N, steps");
+  generate->add_option("--out", out_file, "write here instead of stdout");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);  // prints help or the usage error
     return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (detect_sector->parsed() || resolve_sector->parsed() || generate->parsed()) {
+    if (!sector_pc_method.empty()) sf.pc_method = PcMethods().at(sector_pc_method);
+    const absl::StatusOr<std::string> text =
+        detect_sector->parsed()    ? cdr::cli::DetectSectorCommand(sf)
+        : resolve_sector->parsed() ? cdr::cli::ResolveSectorCommand(sf)
+                                   : cdr::cli::GenerateSectorCommand(gf);
+    if (!text.ok()) return FailStatus(text.status());
+    if (generate->parsed() && !out_file.empty()) {
+      std::ofstream out(out_file, std::ios::binary);
+      if (out) out << *text;
+      if (!out) return Fail(kExitError, out_file + ": cannot write (" + std::strerror(errno) + ")");
+      return kExitOk;
+    }
+    std::cout << *text;
+    return kExitOk;
   }
   return resolve->parsed() ? RunResolve(f) : RunDetect(f);
 }

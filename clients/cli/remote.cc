@@ -73,4 +73,18 @@ absl::StatusOr<v1::DetectResponse> RemoteDetect(const std::string& address,
                                   &v1::ConflictResolutionService::Stub::Detect);
 }
 
+absl::StatusOr<v1::DetectSectorResponse> RemoteDetectSector(
+    const std::string& address, const v1::DetectSectorRequest& request, absl::Duration timeout,
+    const ClientTls& tls) {
+  return Call<v1::DetectSectorResponse>(address, request, timeout, tls,
+                                        &v1::ConflictResolutionService::Stub::DetectSector);
+}
+
+absl::StatusOr<v1::ResolveSectorResponse> RemoteResolveSector(
+    const std::string& address, const v1::ResolveSectorRequest& request, absl::Duration timeout,
+    const ClientTls& tls) {
+  return Call<v1::ResolveSectorResponse>(address, request, timeout, tls,
+                                         &v1::ConflictResolutionService::Stub::ResolveSector);
+}
+
 }  // namespace cdr::cli

@@ -41,6 +41,13 @@ absl::StatusOr<v1::DetectResponse> RemoteDetect(const std::string& address,
                                                 const v1::DetectRequest& request,
                                                 absl::Duration timeout,
                                                 const ClientTls& tls = {});
+// The same for the sector calls (DetectSector, ResolveSector).
+absl::StatusOr<v1::DetectSectorResponse> RemoteDetectSector(
+    const std::string& address, const v1::DetectSectorRequest& request, absl::Duration timeout,
+    const ClientTls& tls = {});
+absl::StatusOr<v1::ResolveSectorResponse> RemoteResolveSector(
+    const std::string& address, const v1::ResolveSectorRequest& request, absl::Duration timeout,
+    const ClientTls& tls = {});
 
 }  // namespace cdr::cli
 

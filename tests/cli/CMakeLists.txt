@@ -24,3 +24,11 @@ cdr_cc_test(NAME cli_certified_test
   DEPS cdr::api cdr::proto cdr::testing)
 target_compile_definitions(cli_certified_test PRIVATE CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>")
 add_dependencies(cli_certified_test cdr-cli)
+
+# detect-sector / resolve-sector / generate-sector on the bundled sector files.
+cdr_cc_test(NAME cli_sector_test
+  SRCS sector_cli_test.cc
+  DEPS cdr::api cdr::proto cdr::testing absl::strings)
+target_compile_definitions(cli_sector_test PRIVATE
+  CDR_CLI_PATH="$<TARGET_FILE:cdr-cli>" CDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(cli_sector_test cdr-cli)
