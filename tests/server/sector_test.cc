@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "absl/strings/str_cat.h"
 #include "api/sector.h"
 #include "core/sector/generate_sector.h"
 #include "server/options.h"
@@ -185,6 +186,37 @@ TEST(ServerSector, BadInputIsInvalidArgumentNamingTheFieldOverGrpcAndRest) {
   const grpc::Status s = stub->DetectSector(&ctx, RequestOf<v1::DetectSectorRequest>(good), &got);
   EXPECT_TRUE(s.ok()) << s.error_message();
   EXPECT_EQ(got.detection().aircraft_size(), 5);
+}
+
+TEST(ServerSector, CliWithServerAnswersAsTheEmbeddedEngine) {
+  ServerProcess server;
+  ASSERT_TRUE(server.started()) << server.Log();
+  const std::string file = SourceDir() + "/clients/scenarios/sector/sector-10.json";
+  const std::string out = ::testing::TempDir() + "/sector_cli_out.json";
+  for (const std::string command : {"detect-sector", "resolve-sector"}) {
+    SCOPED_TRACE(command);
+    v1::ResolveSectorResponse answers[2];  // embedded, --server (detect: in a resolve message)
+    for (int remote = 0; remote < 2; ++remote) {
+      const std::string cmd =
+          absl::StrCat("'", CDR_CLI_PATH, "' ", command, " --json '", file, "'",
+                       remote ? absl::StrCat(" --server 127.0.0.1:", server.grpc_port()) : "",
+                       " >'", out, "'");
+      ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+      const std::string json = ReadFile(out);
+      if (command == "detect-sector") {
+        v1::DetectSectorResponse d;
+        ASSERT_TRUE(api::JsonToMessage(json, &d).ok()) << json;
+        *answers[remote].mutable_before() = d.detection();
+        *answers[remote].mutable_diagnostics() = d.diagnostics();
+      } else {
+        ASSERT_TRUE(api::JsonToMessage(json, &answers[remote]).ok()) << json;
+      }
+      answers[remote] = WithoutWallTimes(answers[remote]);
+    }
+    std::string diff;
+    EXPECT_TRUE(SameMessage(answers[1], answers[0], &diff)) << diff;
+    EXPECT_GT(answers[1].before().conflicting_pairs(), 0u);
+  }
 }
 
 }  // namespace
