@@ -15,11 +15,12 @@ RequestCost EstimateSectorCost(const Sector& sector, const SectorOptions& option
   // priced as if every other aircraft were relevant.
   one.exact_max_components =
       std::max<std::size_t>(1, options.resolver.exact_max_components / others);
-  const int rounds = resolve ? std::max(options.max_rounds, 1) : 0;
-  // Copies of one aircraft's prediction the cache may hold: two draw streams
-  // (its index in an encounter is j or j - 1) per view, the intent view once,
-  // the plan view once per round (and once per track version).
-  const double copies = 2.0 * (1 + 2 * rounds);
+  // Predictions of one aircraft the call holds: its intent view once, and
+  // with resolution its plan view for about half the aircraft (those the
+  // aircraft in conflict see). Calibrated on the bundled sectors with Monte
+  // Carlo (docs/benchmarks.md#sector-memory): the relevance screen leaves each
+  // aircraft predicted about once per view.
+  const double copies = resolve ? 1.5 : 1.0;
   RequestCost cost;
   double input = 0, prediction = 0, work = 0;
   uint64_t search = 0;
@@ -32,8 +33,11 @@ RequestCost EstimateSectorCost(const Sector& sector, const SectorOptions& option
     e.step_s = sector.step_s;
     e.horizon_steps = sector.horizon_steps;
     const RequestCost c = EstimateRequestCost(e, one);
-    // Its encounter holds a row per other aircraft (two with resolution).
-    input += static_cast<double>(c.input_bytes) * others * (resolve ? 2 : 1);
+    // Its encounter and answer, and its detection's PC tables kept for the
+    // pairs: pc, upper and error bound per other aircraft and step (each
+    // detection of a resolution: before and after).
+    input += static_cast<double>(c.input_bytes) +
+             3.0 * sizeof(double) * others * std::max(sector.horizon_steps, 0) * (resolve ? 2 : 1);
     prediction += static_cast<double>(c.prediction_bytes) * copies;
     work += static_cast<double>(c.prediction_work) * copies;
     search = std::max(search, c.search_bytes);
@@ -48,11 +52,11 @@ RequestCost EstimateSectorCost(const Sector& sector, const SectorOptions& option
   cost.prediction_fields =
       options.resolver.pc_method == PcMethod::kExact
           ? absl::StrFormat("options.pc_method EXACT: sector.aircraft %d x sector.horizon_steps "
-                            "%d (exact_max_components %d, x %.0f copies)",
+                            "%d (exact_max_components %d, x %.1f)",
                             count, sector.horizon_steps, options.resolver.exact_max_components,
                             copies)
           : absl::StrFormat("sector.aircraft %d x options.samples %d x sector.horizon_steps %d "
-                            "(x %.0f copies)",
+                            "(x %.1f)",
                             count, options.resolver.samples, sector.horizon_steps, copies);
   return cost;
 }

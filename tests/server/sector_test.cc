@@ -188,6 +188,29 @@ TEST(ServerSector, BadInputIsInvalidArgumentNamingTheFieldOverGrpcAndRest) {
   EXPECT_EQ(got.detection().aircraft_size(), 5);
 }
 
+TEST(ServerSector, SectorOverTheRequestMemoryBudgetIsRefusedNamingTheFields) {
+  ServerProcess server;  // default limits
+  ASSERT_TRUE(server.started()) << server.Log();
+  v1::ResolveSectorRequest r;
+  ASSERT_TRUE(api::JsonToMessage(
+                  ReadFile(SourceDir() + "/clients/scenarios/sector/sector-100.json"), &r)
+                  .ok());
+  r.mutable_options()->set_samples(100'000);
+  grpc::ClientContext ctx;
+  ctx.set_deadline(In(10'000));
+  v1::ResolveSectorResponse got;
+  const grpc::Status s = server.Stub()->ResolveSector(&ctx, r, &got);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
+  EXPECT_THAT(s.error_message(), HasSubstr("sector.aircraft 100 x options.samples 100000"));
+  EXPECT_THAT(s.error_message(), HasSubstr("--request-memory-mb"));
+  // The same sector at the file's samples fits and runs.
+  r.mutable_options()->clear_samples();
+  grpc::ClientContext ok_ctx;
+  ok_ctx.set_deadline(In(60'000));
+  const grpc::Status ok = server.Stub()->ResolveSector(&ok_ctx, r, &got);
+  EXPECT_TRUE(ok.ok()) << ok.error_message();
+}
+
 TEST(ServerSector, CliWithServerAnswersAsTheEmbeddedEngine) {
   ServerProcess server;
   ASSERT_TRUE(server.started()) << server.Log();
