@@ -70,8 +70,10 @@ Sector GenerateSector(const SectorGeneratorOptions& o) {
       const double ha = uniform(-std::numbers::pi, std::numbers::pi);
       const double sa = uniform(o.min_speed_mps, o.max_speed_mps);
       const double mx = uniform(-half, half) * 0.8, my = uniform(-half, half) * 0.8;
-      const double turn =
-          uniform(o.min_crossing_deg, 180.0) * kDeg * (uniform(0, 1) < 0.5 ? 1 : -1);
+      // One draw per statement: the order of evaluation of operands and
+      // arguments is unspecified, and the sector must not depend on the compiler.
+      const double crossing = uniform(o.min_crossing_deg, 180.0) * kDeg;
+      const double turn = uniform(0, 1) < 0.5 ? crossing : -crossing;
       const double hb = ha + turn, sb = uniform(o.min_speed_mps, o.max_speed_mps);
       const double miss = uniform(0, o.max_miss_fraction) * o.zone.horizontal_m;
       const double ma = uniform(0, 2 * std::numbers::pi);
@@ -91,9 +93,12 @@ Sector GenerateSector(const SectorGeneratorOptions& o) {
   }
   for (int i = 2 * seeded; i < o.aircraft; ++i) {
     for (int attempt = 0;; ++attempt) {
-      SectorAircraft a = Airliner(i, uniform(-half, half), uniform(-half, half), level(),
-                                  uniform(-std::numbers::pi, std::numbers::pi),
-                                  uniform(o.min_speed_mps, o.max_speed_mps));
+      const double x = uniform(-half, half);
+      const double y = uniform(-half, half);
+      const double z = level();
+      const double heading = uniform(-std::numbers::pi, std::numbers::pi);
+      const double speed = uniform(o.min_speed_mps, o.max_speed_mps);
+      SectorAircraft a = Airliner(i, x, y, z, heading, speed);
       if (attempt + 1 < kTries && !clear(a)) continue;
       s.aircraft.push_back(std::move(a));
       break;
