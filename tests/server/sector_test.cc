@@ -195,6 +195,10 @@ TEST(ServerSector, SectorOverTheRequestMemoryBudgetIsRefusedNamingTheFields) {
   ASSERT_TRUE(api::JsonToMessage(
                   ReadFile(SourceDir() + "/clients/scenarios/sector/sector-100.json"), &r)
                   .ok());
+  // Monte Carlo: R is the cost being admitted, and at the file's R the 100
+  // aircraft run in well under a second (EXACT takes seconds here, minutes
+  // under the sanitizers).
+  r.mutable_options()->set_pc_method(v1::PC_METHOD_MONTE_CARLO);
   r.mutable_options()->set_samples(100'000);
   grpc::ClientContext ctx;
   ctx.set_deadline(In(10'000));
@@ -203,12 +207,19 @@ TEST(ServerSector, SectorOverTheRequestMemoryBudgetIsRefusedNamingTheFields) {
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << s.error_message();
   EXPECT_THAT(s.error_message(), HasSubstr("sector.aircraft 100 x options.samples 100000"));
   EXPECT_THAT(s.error_message(), HasSubstr("--request-memory-mb"));
-  // The same sector at the file's samples fits and runs.
+  // The same sector at the file's samples fits and runs (detection: the
+  // admission is the same, and a resolve of 100 aircraft takes minutes under
+  // the sanitizers).
   r.mutable_options()->clear_samples();
+  v1::DetectSectorRequest d;
+  *d.mutable_sector() = r.sector();
+  *d.mutable_options() = r.options();
   grpc::ClientContext ok_ctx;
-  ok_ctx.set_deadline(In(60'000));
-  const grpc::Status ok = server.Stub()->ResolveSector(&ok_ctx, r, &got);
+  ok_ctx.set_deadline(In(120'000));
+  v1::DetectSectorResponse detected;
+  const grpc::Status ok = server.Stub()->DetectSector(&ok_ctx, d, &detected);
   EXPECT_TRUE(ok.ok()) << ok.error_message();
+  EXPECT_EQ(detected.detection().aircraft_size(), 100);
 }
 
 TEST(ServerSector, CliWithServerAnswersAsTheEmbeddedEngine) {
