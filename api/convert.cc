@@ -580,7 +580,7 @@ v1::PlanAssessment PlanToProto(const PlanEvaluation& plan, const Encounter& enco
       for (double e : plan.pc.pc_error_bound[b]) in->add_pc_error_bound(e);
     if (b < plan.pc.pc_pruned_weight.size())
       for (double w : plan.pc.pc_pruned_weight[b]) in->add_pc_pruned_weight(w);
-    if (b < plan.pc.screened_bound.size() && plan.pc.screened_bound[b] > 0)
+    if (b < plan.pc.screened.size() && plan.pc.screened[b])
       in->set_screened_pc_bound(plan.pc.screened_bound[b]);
     if (b < plan.pc.earliest_conflict_step.size())
       in->set_earliest_conflict_step(static_cast<uint32_t>(plan.pc.earliest_conflict_step[b]));

@@ -181,11 +181,13 @@ v1::IntruderPc ViewToProto(const PairView& v, const std::string& other_id, doubl
   out.set_intruder_id(other_id);
   for (double pc : v.pc) out.add_pc(pc);
   for (double u : v.pc_upper_bound) out.add_pc_upper_bound(u);
+  for (double e : v.pc_error_bound) out.add_pc_error_bound(e);
+  for (double w : v.pc_pruned_weight) out.add_pc_pruned_weight(w);
   out.set_earliest_conflict_step(static_cast<uint32_t>(v.earliest_conflict_step));
   out.set_max_pc(v.max_pc);
   out.set_alert_level(AlertLevelToProto(v.alert.level));
   out.set_alert_time_s(v.alert.step * step_s);
-  if (v.screened_bound > 0) out.set_screened_pc_bound(v.screened_bound);
+  if (v.screened) out.set_screened_pc_bound(v.screened_bound);
   return out;
 }
 
@@ -247,6 +249,7 @@ v1::PlanAssessment ManeuverToProto(const Sector& sector, int i, const std::vecto
     e.intruders.push_back(std::move(other));
     eval.pc.pc.push_back(v.pc);
     if (!v.pc_upper_bound.empty()) eval.pc.pc_upper_bound.push_back(v.pc_upper_bound);
+    eval.pc.screened.push_back(v.screened);
     eval.pc.screened_bound.push_back(v.screened_bound);
     eval.pc.earliest_conflict_step.push_back(v.earliest_conflict_step);
     if (v.earliest_conflict_step != 0 &&

@@ -24,6 +24,7 @@
 #ifndef CDR_CORE_MOTION_REACH_H_
 #define CDR_CORE_MOTION_REACH_H_
 
+#include <limits>
 #include <vector>
 
 #include "core/common/linalg.h"
@@ -33,9 +34,15 @@
 namespace cdr {
 
 // One step's reach. Distances in metres (ENU), variance in the scaled frame.
+// The horizontal mean lies in two discs at once — around the start (every
+// direction) and ahead (the fan of headings the modes can turn through) —
+// so a bound may use whichever is farther from what it is compared with.
 struct StepReach {
   double x = 0.0, y = 0.0;      // centre of the disc holding the horizontal mean
   double radius = 0.0;          // its radius, m
+  // A second disc holding it (infinite radius: none).
+  double ahead_x = 0.0, ahead_y = 0.0;
+  double ahead_radius = std::numeric_limits<double>::infinity();
   double z_lo = 0.0, z_hi = 0.0;  // interval holding the vertical mean, m
   // >= the largest eigenvalue of Lambda P Lambda (P the position covariance).
   double variance = 0.0;
@@ -52,9 +59,16 @@ std::vector<StepReach> ReachOf(const Gaussian& start, const std::vector<ModeDyna
 // intruder's predicted mixture component).
 StepReach PointReach(const Gaussian& component, const Vector3d& scale);
 
-// A reach enclosing both `a` and `b`: a disc holding both discs, the union of
-// the altitude intervals, the larger variance (rounded outwards).
+// A reach enclosing both `a` and `b`: for each of the two discs one holding
+// both's, the union of the altitude intervals, the larger variance (rounded
+// outwards).
 StepReach Enclose(const StepReach& a, const StepReach& b);
+
+// A lower bound (m, >= 0) of the horizontal distance between any mean `a`
+// holds and any mean `b` holds: the largest gap between a disc of each.
+double HorizontalGap(const StepReach& a, const StepReach& b);
+// The same between the point (x, y) and the means `r` holds.
+double HorizontalGap(const StepReach& r, double x, double y);
 
 // An upper bound of the largest eigenvalue of the symmetric `m` (Gershgorin:
 // the largest row sum of absolute values; exact for a diagonal matrix).

@@ -268,9 +268,8 @@ double ExactPcEstimator::PrunedBound(const Block& block, const Vector3d& a,
   for (const PrunedPiece& piece : block.pruned) {
     const StepReach& r = piece.reach;
     // Scaled distance from the ownship's mean to the piece's cylinder.
-    const double horizontal =
-        std::max(0.0, std::hypot(a[0] - r.x * scale_[0], a[1] - r.y * scale_[1]) -
-                          r.radius * scale_[0]);
+    // (The zone's Lambda has one horizontal scale: scale_[0] == scale_[1].)
+    const double horizontal = HorizontalGap(r, a[0] / scale_[0], a[1] / scale_[1]) * scale_[0];
     const double vertical = std::max({0.0, r.z_lo * scale_[2] - a[2], a[2] - r.z_hi * scale_[2]});
     const double distance = std::hypot(horizontal, vertical) * (1.0 - 1e-12);
     const double sigma2 = r.variance + own_max_variance;

@@ -121,9 +121,12 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Build(const Encounter& enco
   MixturePredictionOptions prune;
   prune.merge_identical = true;
   prune.pruned_scale = ZoneScale(encounter.zone);
-  prune.max_components = std::max<std::size_t>(
-      1, options.exact_max_components /
-             (static_cast<std::size_t>(n) * std::max<std::size_t>(1, relevant.size())));
+  prune.max_components =
+      options.exact_components_per_intruder > 0
+          ? options.exact_components_per_intruder
+          : std::max<std::size_t>(
+                1, options.exact_max_components /
+                       (static_cast<std::size_t>(n) * std::max<std::size_t>(1, relevant.size())));
   ExactPcOptions exact;
   exact.threshold = options.pc_threshold;
   MonteCarloPcOptions mc;
@@ -235,9 +238,13 @@ absl::StatusOr<PlanEvaluation> PreparedEncounter::Evaluate(const std::vector<int
   out.cost = cost >= kInfiniteCost ? std::numeric_limits<double>::infinity() : FromCost(cost);
   const int b_count = pc.num_intruders();
   PcTable& t = out.pc;
+  t.screened.assign(b_count, false);
   t.screened_bound.assign(b_count, 0.0);
   for (int b = 0; b < b_count; ++b)
-    if (screen_->intruders[b].screened) t.screened_bound[b] = screen_->intruders[b].bound;
+    if (screen_->intruders[b].screened) {
+      t.screened[b] = true;
+      t.screened_bound[b] = screen_->intruders[b].bound;
+    }
   t.pc.assign(b_count, std::vector<double>(modes.size(), 0.0));
   t.earliest_conflict_step.assign(b_count, 0);
   const bool bounds = pc_method_ != PcMethod::kMonteCarlo;

@@ -68,6 +68,12 @@ struct ResolverOptions {
   // (~350 B a component: 2^19 is ~180 MB) and time whatever the horizon and
   // intruder count.
   std::size_t exact_max_components = std::size_t{1} << 19;
+  // kExact: when > 0, every relevant intruder keeps at most this many
+  // components per step instead of its share exact_max_components / (N * B).
+  // 0 (the default) derives the share per encounter. Sector mode sets it once
+  // per call, so that an aircraft is predicted once for every ownship that
+  // sees it; the caller then bounds the total (SectorPredictions).
+  std::size_t exact_components_per_intruder = 0;
   // Also search the cheapest safe plan for each first maneuver (the mode at
   // step 1; Resolution::maneuver_options). Off by default: the default
   // answer's latency is unchanged.
@@ -103,8 +109,10 @@ struct PcTable {
   // kExact: the mixture weight the component budget cut, [intruder][step - 1]
   // (part of pc_error_bound and pc_upper_bound).
   std::vector<std::vector<double>> pc_pruned_weight;
-  // Per intruder: the relevance screen's bound (over all steps and plans) of an
-  // intruder it screened, whose pc row is then 0; 0 for the others.
+  // Per intruder: whether the relevance screen removed it (its pc row is then
+  // 0), and its bound over all steps and plans then (0 for the others; a
+  // screened intruder's bound may underflow to 0 too).
+  std::vector<bool> screened;
   std::vector<double> screened_bound;
   std::vector<int> earliest_conflict_step;    // per intruder; 0 = none
   int earliest_conflict_step_any = 0;         // over all intruders; 0 = none

@@ -23,8 +23,7 @@ double ChiSquare6Tail(double x) {
 }  // namespace
 
 double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale) {
-  const double centre = std::hypot(own.x - intruder.x, own.y - intruder.y);
-  const double gap_h = std::max(0.0, centre * (1.0 - 1e-12) - own.radius - intruder.radius);
+  const double gap_h = HorizontalGap(own, intruder);
   const double gap_z = std::max({0.0, intruder.z_lo - own.z_hi, own.z_lo - intruder.z_hi});
   const double gh = gap_h * std::min(scale[0], scale[1]), gz = gap_z * scale[2];
   const double distance = std::sqrt(gh * gh + gz * gz) * (1.0 - 1e-12);

@@ -22,6 +22,9 @@ bool StepScreen::Negligible(int intruder, int step, const OwnshipPosition& own,
   StepReach point;
   point.x = own.mean[0];
   point.y = own.mean[1];
+  point.ahead_x = point.x;
+  point.ahead_y = point.y;
+  point.ahead_radius = 0.0;
   point.z_lo = point.z_hi = own.mean[2];
   point.variance = own_variance;
   return StepBound(point, row[step - 1], scale_) <= epsilon_;

@@ -27,6 +27,9 @@ PairView ViewOf(const PlanEvaluation& plan, int b, bool other_committed) {
   PairView v;
   v.pc = t.pc[b];
   if (!t.pc_upper_bound.empty()) v.pc_upper_bound = t.pc_upper_bound[b];
+  if (!t.pc_error_bound.empty()) v.pc_error_bound = t.pc_error_bound[b];
+  if (!t.pc_pruned_weight.empty()) v.pc_pruned_weight = t.pc_pruned_weight[b];
+  v.screened = t.screened[b];
   v.screened_bound = t.screened_bound[b];
   v.earliest_conflict_step = t.earliest_conflict_step[b];
   for (double p : v.pc) v.max_pc = std::max(v.max_pc, p);
@@ -43,7 +46,7 @@ absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOp
                                             SectorPredictions& predictions) {
   const absl::Time start = absl::Now();
   const int count = static_cast<int>(sector.aircraft.size());
-  const ResolverOptions resolver = EncounterOptions(options, count);
+  const ResolverOptions resolver = predictions.EncounterOptions(EncounterOptions(options, count));
   const int made = predictions.cache().made(), reused = predictions.cache().reused();
   // plans[i]: aircraft i's Detect (intruders: SectorSources, one per other aircraft).
   std::vector<PlanEvaluation> plans(count);
@@ -65,7 +68,7 @@ absl::StatusOr<SectorDetection> DetectPairs(const Sector& sector, const SectorOp
     if (!detection.ok()) return InSectorTerms(detection.status(), i, sources);
     out.intruders_screened += detection->intruders_screened;
     plans[i] = std::move(detection->current_plan);
-    for (double bound : plans[i].pc.screened_bound) screened[i].push_back(bound > 0.0);
+    screened[i] = plans[i].pc.screened;
     out.aircraft[i].track = plans[i].track;
     out.aircraft[i].plan_cost = plans[i].cost;
   }

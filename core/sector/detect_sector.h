@@ -26,7 +26,10 @@ namespace cdr {
 struct PairView {
   std::vector<double> pc;              // step 1..N
   std::vector<double> pc_upper_bound;  // where the method has one (PcTable), else empty
-  double screened_bound = 0.0;         // > 0: the relevance screen removed the other
+  std::vector<double> pc_error_bound;  // exact PC only (PcTable), else empty
+  std::vector<double> pc_pruned_weight;  // exact PC only (PcTable), else empty
+  bool screened = false;               // the relevance screen removed the other
+  double screened_bound = 0.0;         // its bound then (may underflow to 0)
   int earliest_conflict_step = 0;      // 0 = none
   double max_pc = 0.0;
   bool conflict = false;

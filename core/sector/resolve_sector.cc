@@ -37,10 +37,10 @@ absl::StatusOr<SectorResolution> ResolveSector(const Sector& sector, const Secto
   const absl::Time start = absl::Now();
   CDR_RETURN_IF_ERROR(ValidateSector(sector, options));
   const int count = static_cast<int>(sector.aircraft.size());
-  const ResolverOptions resolver = EncounterOptions(options, count);
   SectorResolution out;
   std::vector<bool> committed(count, false);
-  SectorPredictions predictions(sector, resolver);
+  SectorPredictions predictions(sector, EncounterOptions(options, count));
+  const ResolverOptions resolver = predictions.EncounterOptions(EncounterOptions(options, count));
   CDR_ASSIGN_OR_RETURN(out.before, DetectPairs(sector, options, committed, predictions));
   for (int i = 0; i < count; ++i) predictions.SetTrack(i, out.before.aircraft[i].track);
   out.aircraft.resize(count);

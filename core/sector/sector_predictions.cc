@@ -1,5 +1,6 @@
 #include "core/sector/sector_predictions.h"
 
+#include <algorithm>
 #include <utility>
 
 namespace cdr {
@@ -15,9 +16,28 @@ SectorPredictions::SectorPredictions(const Sector& sector, const ResolverOptions
     intent_pieces_.push_back(
         PiecesOf(IntentIntruder(a), sector.step_s, sector.horizon_steps, scale_));
   }
+  // Which intents matter to someone: the same verdicts For() gives the
+  // intent slots (a screened pair costs two reach comparisons).
+  const int n = sector.horizon_steps;
+  for (size_t j = 0; j < count; ++j) {
+    bool relevant = false;
+    for (size_t k = 0; k < count && !relevant; ++k)
+      relevant = k != j && !ScreenPieces(own_reach_[k], intent_pieces_[j], n, scale_, epsilon_)
+                                .screened;
+    relevant_intents_ += relevant;
+  }
   plan_pieces_.resize(count);
   tracks_.resize(count);
   track_version_.assign(count, 0);
+}
+
+ResolverOptions SectorPredictions::EncounterOptions(const ResolverOptions& options) const {
+  ResolverOptions o = options;
+  if (o.pc_method == PcMethod::kExact && o.exact_components_per_intruder == 0)
+    o.exact_components_per_intruder = std::max<std::size_t>(
+        1, o.exact_max_components / (static_cast<std::size_t>(std::max(sector_.horizon_steps, 1)) *
+                                     static_cast<std::size_t>(std::max(relevant_intents_, 1))));
+  return o;
 }
 
 void SectorPredictions::SetTrack(int j, std::vector<Gaussian> track) {

@@ -25,6 +25,17 @@ class SectorPredictions {
   // REQUIRES: `sector` valid (ValidateSector); it must outlive this object.
   SectorPredictions(const Sector& sector, const ResolverOptions& options);
 
+  // `options` as every encounter of this call must use them: for the exact PC
+  // one component budget per aircraft for the whole call,
+  // exact_max_components / (N * A), A the aircraft whose intent some other
+  // aircraft's reach does not screen out (at least 1). Each aircraft's intent
+  // is then predicted once, whichever ownship sees it, and the call holds at
+  // most exact_max_components components of intent predictions, as one
+  // single-ownship request does.
+  ResolverOptions EncounterOptions(const ResolverOptions& options) const;
+  // A: the aircraft whose intent view is relevant to at least one other.
+  int relevant_intents() const { return relevant_intents_; }
+
   // Aircraft j's prediction along its plan (steps 0..N), as the plan view
   // sees it; empty until set. Setting it makes its plan-view predictions anew.
   void SetTrack(int j, std::vector<Gaussian> track);
@@ -42,6 +53,7 @@ class SectorPredictions {
   const Sector& sector_;
   Vector3d scale_;
   double epsilon_ = 0;
+  int relevant_intents_ = 0;
   std::vector<std::vector<StepReach>> own_reach_;  // as an ownship
   std::vector<IntruderPieces> intent_pieces_;
   std::vector<std::unique_ptr<IntruderPieces>> plan_pieces_;  // null until needed

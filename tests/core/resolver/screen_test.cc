@@ -98,7 +98,8 @@ void ExpectSameAnswer(const Resolution& screened, const Resolution& full, PcMeth
     EXPECT_EQ(s.alerts.overall.step, f.alerts.overall.step);
     for (size_t b = 0; b < s.pc.pc.size(); ++b) {
       EXPECT_EQ(s.alerts.intruders[b].level, f.alerts.intruders[b].level);
-      if (s.pc.screened_bound[b] == 0.0) {
+      if (!s.pc.screened[b]) {
+        EXPECT_EQ(s.pc.screened_bound[b], 0.0);
         // Kept: bit-identical PC (the same draws, the same mixture).
         EXPECT_EQ(s.pc.pc[b], f.pc.pc[b]) << "intruder " << b;
         continue;
@@ -158,7 +159,7 @@ TEST_P(ScreenNeverChangesTheAnswer, OnRandomEncountersWithManyIntruders) {
     screened_total += screened->intruders_screened;
     // Just outside the margin: screened; just inside: kept.
     for (size_t b = 0; b < e.intruders.size(); ++b) {
-      const bool out = screened->current_plan.pc.screened_bound[b] > 0;
+      const bool out = screened->current_plan.pc.screened[b];
       if (e.intruders[b].id[0] == 'E') EXPECT_TRUE(out) << e.intruders[b].id;
       if (e.intruders[b].id[0] == 'I') EXPECT_FALSE(out) << e.intruders[b].id;
     }

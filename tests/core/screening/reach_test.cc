@@ -1,9 +1,11 @@
 // ReachOf against the Kalman prediction along explicit mode sequences: every
 // sequence's mean lies in the step's cylinder and its scaled position
-// covariance below the variance bound; straight flight meets the bounds.
+// covariance below the variance bound; the hardest turns and straight flight
+// meet the bounds.
 #include "core/motion/reach.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -77,6 +79,9 @@ TEST(Reach, CoversEverySequenceOfTheModes) {
         const StepReach& r = reach[n - 1];
         EXPECT_LE(std::hypot(g.mean[kX] - r.x, g.mean[kY] - r.y), r.radius * (1 + 1e-9) + 1e-6)
             << "trial " << trial << " step " << n;
+        EXPECT_LE(std::hypot(g.mean[kX] - r.ahead_x, g.mean[kY] - r.ahead_y),
+                  r.ahead_radius * (1 + 1e-9) + 1e-6)
+            << "trial " << trial << " step " << n << " (disc ahead)";
         EXPECT_GE(g.mean[kZ], r.z_lo - 1e-6);
         EXPECT_LE(g.mean[kZ], r.z_hi + 1e-6);
         const Matrix3d s =
@@ -87,10 +92,13 @@ TEST(Reach, CoversEverySequenceOfTheModes) {
   }
 }
 
-// Straight flight with an exact start position and velocity reaches the
-// radius n T |v| and the variance bound exactly: the bound is not slack where
-// the ownship can fly straight.
-TEST(Reach, StraightFlightMeetsTheBounds) {
+// An exact start under straight flight and turns of +-2 deg/s: straight
+// flight reaches the edge of the disc around the start (radius n T |v|); the
+// disc ahead is centred on the straight-flight mean (the reference that gives
+// the smallest disc) and the hardest turns come within 20 % of its edge (the
+// fan of headings: far smaller than n T |v|); the variance bound is exact
+// along straight flight.
+TEST(Reach, TurnsMeetTheDiscAndStraightFlightTheVariance) {
   const Vector3d scale(1 / 5000.0, 1 / 5000.0, 1 / 1000.0);
   Gaussian start;
   start.mean = StateVector(100, 200, -300, 50, 3000);
@@ -100,14 +108,70 @@ TEST(Reach, StraightFlightMeetsTheBounds) {
       DiscretizeModes({{"CV", 0.0, 0.0}, {"L", 2.0, 0.0}, {"R", -2.0, 0.0}}, 5.0, noise);
   const std::vector<StepReach> reach = ReachOf(start, dynamics, 10, scale);
   ASSERT_EQ(reach.size(), 10u);
-  Gaussian g = start;
+  Gaussian straight = start, left = start, right = start;
   for (int n = 1; n <= 10; ++n) {
-    g = Propagate(g, dynamics[0]);
-    const double moved = std::hypot(g.mean[kX] - start.mean[kX], g.mean[kY] - start.mean[kY]);
-    EXPECT_NEAR(reach[n - 1].radius, moved, 1e-6 * moved);
-    const Matrix3d s = scale.asDiagonal() * PositionCovarianceOf(g.covariance) * scale.asDiagonal();
-    EXPECT_NEAR(reach[n - 1].variance, LargestEigenvalue(s), 1e-6 * LargestEigenvalue(s));
+    straight = Propagate(straight, dynamics[0]);
+    left = Propagate(left, dynamics[1]);
+    right = Propagate(right, dynamics[2]);
+    const StepReach& r = reach[n - 1];
+    const double moved = std::hypot(straight.mean[kX] - start.mean[kX],
+                                    straight.mean[kY] - start.mean[kY]);
+    EXPECT_NEAR(r.radius, moved, 1e-6 * moved);
+    EXPECT_NEAR(r.ahead_x, straight.mean[kX], 1e-6);
+    EXPECT_NEAR(r.ahead_y, straight.mean[kY], 1e-6);
+    // Up to 60 degrees of turn the disc ahead is the smaller (beyond, the
+    // chord bound 2 sin(a / 2) <= a it rests on loses to the disc around).
+    if (n <= 6) EXPECT_LT(r.ahead_radius, 0.6 * r.radius) << "step " << n;
+    for (const Gaussian* g : {&left, &right}) {
+      const double d = std::hypot(g->mean[kX] - r.ahead_x, g->mean[kY] - r.ahead_y);
+      EXPECT_LE(d, r.ahead_radius) << "step " << n;
+      EXPECT_GE(d, 0.8 * r.ahead_radius) << "step " << n;
+    }
+    const Matrix3d s =
+        scale.asDiagonal() * PositionCovarianceOf(straight.covariance) * scale.asDiagonal();
+    EXPECT_NEAR(r.variance, LargestEigenvalue(s), 1e-6 * LargestEigenvalue(s));
   }
+}
+
+// HorizontalGap never exceeds the distance between two means the reaches
+// hold: random pairs of discs, points drawn in both discs of each reach.
+TEST(Reach, HorizontalGapIsBelowTheDistanceOfAnyHeldMeans) {
+  std::mt19937_64 rng(11);
+  auto point_in_both = [&](const StepReach& r, double* x, double* y) {
+    for (int tries = 0; tries < 1000; ++tries) {
+      const double a = Uniform(rng, 0, 6.2832), d = r.radius * std::sqrt(Uniform(rng, 0, 1));
+      *x = r.x + d * std::cos(a);
+      *y = r.y + d * std::sin(a);
+      if (std::hypot(*x - r.ahead_x, *y - r.ahead_y) <= r.ahead_radius) return true;
+    }
+    return false;
+  };
+  int checked = 0, ahead_decided = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    StepReach r[2];
+    for (StepReach& s : r) {
+      s.x = Uniform(rng, -2e4, 2e4);
+      s.y = Uniform(rng, -2e4, 2e4);
+      s.radius = Uniform(rng, 0, 1.5e4);
+      const double a = Uniform(rng, 0, 6.2832), d = Uniform(rng, 0, 1) * s.radius;
+      s.ahead_x = s.x + d * std::cos(a);
+      s.ahead_y = s.y + d * std::sin(a);
+      s.ahead_radius = Uniform(rng, 0.1, 1.0) * s.radius;
+    }
+    const double gap = HorizontalGap(r[0], r[1]);
+    StepReach around[2] = {r[0], r[1]};
+    for (StepReach& s : around) s.ahead_radius = std::numeric_limits<double>::infinity();
+    ahead_decided += gap > HorizontalGap(around[0], around[1]);
+    for (int k = 0; k < 20; ++k) {
+      double x0, y0, x1, y1;
+      if (!point_in_both(r[0], &x0, &y0) || !point_in_both(r[1], &x1, &y1)) continue;
+      ++checked;
+      ASSERT_LE(gap, std::hypot(x0 - x1, y0 - y1)) << "trial " << trial;
+      ASSERT_LE(HorizontalGap(r[0], x1, y1), std::hypot(x0 - x1, y0 - y1)) << "trial " << trial;
+    }
+  }
+  EXPECT_GT(checked, 10000);
+  EXPECT_GT(ahead_decided, 100);  // the disc ahead is what makes the gap larger
 }
 
 TEST(Reach, OtherDynamicsGiveNoBound) {

@@ -86,7 +86,8 @@ TEST(RelevanceScreen, FarIsScreenedNearIsNot) {
   // Above the ownship, beyond every climb and the vertical tail: screened
   // although horizontally on top of it.
   EXPECT_TRUE(ScreenOf(EncounterAt(0.0, 0.0, 30e3)).screened);
-  EXPECT_FALSE(ScreenOf(EncounterAt(0.0, 0.0, 1500.0)).screened);
+  // 1100 m above (the zone is 1000 m high, z std devs 20 and 30 m): kept.
+  EXPECT_FALSE(ScreenOf(EncounterAt(0.0, 0.0, 1100.0)).screened);
   // epsilon 0 screens nothing.
   EXPECT_FALSE(ScreenOf(EncounterAt(150e3, 0.0), 0.0).screened);
 }

@@ -57,7 +57,7 @@ std::vector<std::vector<int>> AllSequences(int modes, int steps) {
 }
 
 TEST(StepScreen, NegligibleChecksHaveAPcBelowEpsilon) {
-  for (double y : {5000.0, 7000.0, 9000.0}) {
+  for (double y : {3000.0, 4000.0, 5000.0}) {
     SCOPED_TRACE(::testing::Message() << "intruder abeam at " << y << " m");
     const int steps = 6;
     const Encounter e = Abeam(y, steps);
@@ -109,8 +109,9 @@ TEST(StepScreen, NegligibleChecksHaveAPcBelowEpsilon) {
   }
 }
 
-// Enclose holds both reaches: random points of either disc (and its altitude
-// interval) lie in the enclosure, whose variance is the larger.
+// Enclose holds both reaches: random points of either disc, around and ahead
+// (and its altitude interval), lie in the enclosure, whose variance is the
+// larger.
 TEST(StepScreen, EncloseHoldsBothReaches) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -124,6 +125,11 @@ TEST(StepScreen, EncloseHoldsBothReaches) {
       r->z_lo = 3000 + 500 * u(rng);
       r->z_hi = r->z_lo + 300 * std::abs(u(rng));
       r->variance = std::abs(u(rng));
+      if (trial % 3 != 0) {  // a disc ahead too (else none: infinite)
+        r->ahead_x = r->x + size * u(rng);
+        r->ahead_y = r->y + size * u(rng);
+        r->ahead_radius = trial % 5 == 0 ? 0.0 : size * std::abs(u(rng));
+      }
     }
     const StepReach c = Enclose(a, b);
     EXPECT_EQ(c.variance, std::max(a.variance, b.variance));
@@ -135,6 +141,14 @@ TEST(StepScreen, EncloseHoldsBothReaches) {
         const double px = r->x + r->radius * std::cos(angle);
         const double py = r->y + r->radius * std::sin(angle);
         EXPECT_LE(std::hypot(px - c.x, py - c.y), c.radius) << "trial " << trial;
+        if (!std::isfinite(a.ahead_radius) || !std::isfinite(b.ahead_radius)) {
+          EXPECT_FALSE(std::isfinite(c.ahead_radius));
+          continue;
+        }
+        const double qx = r->ahead_x + r->ahead_radius * std::cos(angle);
+        const double qy = r->ahead_y + r->ahead_radius * std::sin(angle);
+        EXPECT_LE(std::hypot(qx - c.ahead_x, qy - c.ahead_y), c.ahead_radius)
+            << "trial " << trial << " (disc ahead)";
       }
   }
 }

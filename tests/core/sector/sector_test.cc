@@ -416,7 +416,10 @@ TEST(ResolveSector, SameInputSameAnswer) {
 void ExpectSameView(const PairView& a, const PairView& b, const std::string& what) {
   EXPECT_EQ(a.pc, b.pc) << what;
   EXPECT_EQ(a.pc_upper_bound, b.pc_upper_bound) << what;
+  EXPECT_EQ(a.screened, b.screened) << what;
   EXPECT_EQ(a.screened_bound, b.screened_bound) << what;
+  EXPECT_EQ(a.pc_error_bound, b.pc_error_bound) << what;
+  EXPECT_EQ(a.pc_pruned_weight, b.pc_pruned_weight) << what;
   EXPECT_EQ(a.earliest_conflict_step, b.earliest_conflict_step) << what;
   EXPECT_EQ(a.conflict, b.conflict) << what;
   EXPECT_EQ(a.alert.level, b.alert.level) << what;
