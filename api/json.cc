@@ -1,11 +1,9 @@
 #include "api/json.h"
 
-#include <fstream>
-#include <sstream>
-
 #include <google/protobuf/util/json_util.h>
 
 #include "absl/strings/str_cat.h"
+#include "core/common/text_file.h"
 
 namespace cdr::api {
 
@@ -34,21 +32,17 @@ absl::StatusOr<v1::DetectRequest> ParseDetectRequestJson(const std::string& json
   return request;
 }
 
-absl::StatusOr<std::string> ReadTextFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return absl::NotFoundError(absl::StrCat(path, ": cannot read"));
-  return text.str();
+absl::Status LoadJsonFile(const std::string& path, google::protobuf::Message* message) {
+  absl::StatusOr<std::string> text = ReadTextFile(path);
+  if (!text.ok()) return text.status();
+  if (absl::Status s = JsonToMessage(*text, message); !s.ok())
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", s.message()));
+  return absl::OkStatus();
 }
 
 absl::StatusOr<v1::ResolveRequest> LoadResolveRequestFile(const std::string& path) {
-  auto text = ReadTextFile(path);
-  if (!text.ok()) return text.status();
-  auto request = ParseResolveRequestJson(*text);
-  if (!request.ok())
-    return absl::InvalidArgumentError(absl::StrCat(path, ": ", request.status().message()));
+  v1::ResolveRequest request;
+  if (absl::Status s = LoadJsonFile(path, &request); !s.ok()) return s;
   return request;
 }
 

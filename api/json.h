@@ -25,13 +25,14 @@ absl::Status JsonToMessage(const std::string& json, google::protobuf::Message* m
 absl::StatusOr<v1::ResolveRequest> ParseResolveRequestJson(const std::string& json);
 absl::StatusOr<v1::DetectRequest> ParseDetectRequestJson(const std::string& json);
 
-// The whole content of the file at `path`.
-// Errors: kNotFound naming the path when it cannot be opened or read.
-absl::StatusOr<std::string> ReadTextFile(const std::string& path);
+// The one request-file loader: the file at `path` (cdr::ReadTextFile) parsed
+// into `message` as JsonToMessage does. Errors: kNotFound for an unreadable
+// file; kInvalidArgument "PATH: request JSON: ..." for bad JSON (the parser's
+// message names the field).
+absl::Status LoadJsonFile(const std::string& path, google::protobuf::Message* message);
 
 // A request file (a ResolveRequest in protobuf's JSON mapping; it serves
-// Detect too). Errors: kNotFound for an unreadable file, kInvalidArgument
-// prefixed with the path for bad JSON.
+// Detect too). Errors: as LoadJsonFile.
 absl::StatusOr<v1::ResolveRequest> LoadResolveRequestFile(const std::string& path);
 
 // The JSON mapping of `message`: lowerCamelCase keys, every primitive field

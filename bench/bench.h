@@ -64,7 +64,7 @@ struct ScalingOptions {
   std::string intruders = "1,2,4,8,16,32,64";
   std::string horizons = "10,20,40";
   std::string modes = "5,3d";     // 5: the paper's horizontal modes; 3d: COMBINED_3D
-  std::string methods = "mc,exact";
+  std::string methods = "monte-carlo,exact";  // --pc-method
   // spread: the table; far: the screen's check; cold: cold against warm draws;
   // worst: the search's worst case (no safe maneuver, late conflicts).
   std::string families = "spread,far,cold,worst";

@@ -3,10 +3,8 @@
 // the paper's figures beside ours.
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include "api/convert.h"
 #include "api/json.h"
@@ -38,14 +36,6 @@ struct Cell {
   double spent_s = 0;
 };
 
-std::optional<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) return std::nullopt;
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 std::string PathString(const std::vector<int>& modes) {
   std::string s;
   // One character per step: 0-9, then a-z for modes 10-35 (combined sets).
@@ -68,15 +58,9 @@ int RunTable(const TableOptions& options) {
   std::vector<Scenario> scenarios;
   for (const PaperRow& row : kScenarios) {
     const std::string path = options.scenario_dir + "/" + row.file;
-    const auto text = ReadFile(path);
-    if (!text) {
-      std::fprintf(stderr, "cdr-bench: cannot read %s\n", path.c_str());
-      return 2;
-    }
-    auto request = api::ParseResolveRequestJson(*text);
+    auto request = api::LoadResolveRequestFile(path);
     if (!request.ok()) {
-      std::fprintf(stderr, "cdr-bench: %s: %s\n", path.c_str(),
-                   std::string(request.status().message()).c_str());
+      std::fprintf(stderr, "cdr-bench: %s\n", std::string(request.status().message()).c_str());
       return 2;
     }
     auto encounter = api::EncounterFromProto(request->encounter());

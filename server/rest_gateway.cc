@@ -13,6 +13,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "api/json.h"
+#include "core/common/json_text.h"
 
 namespace cdr::server {
 
@@ -76,26 +77,6 @@ class BlockingRunner {
 
 namespace {
 
-std::string JsonEscape(const std::string& s) {
-  std::string out;
-  for (char c : s) {
-    switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20) {
-          char buf[8];
-          std::snprintf(buf, sizeof buf, "\\u%04x", c);
-          out += buf;
-        } else {
-          out += c;
-        }
-    }
-  }
-  return out;
-}
-
 HttpResponse Json(int status, std::string body, const std::string& request_id) {
   HttpResponse r;
   r.status = status;
@@ -107,7 +88,7 @@ HttpResponse Json(int status, std::string body, const std::string& request_id) {
 HttpResponse Error(const absl::Status& s, const std::string& request_id) {
   HttpResponse r = Json(HttpStatusFor(s.code()),
                         "{\"code\": \"" + absl::StatusCodeToString(s.code()) +
-                            "\", \"message\": \"" + JsonEscape(std::string(s.message())) + "\"}\n",
+                            "\", \"message\": " + JsonQuote(s.message()) + "}\n",
                         request_id);
   if (s.code() == absl::StatusCode::kResourceExhausted ||
       s.code() == absl::StatusCode::kUnavailable)

@@ -5,10 +5,7 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
+#include "core/common/text_file.h"
 
 namespace cdr::server {
 namespace {
@@ -31,12 +28,9 @@ absl::Status Bad(const std::string& flag, const std::string& file, const std::st
 }
 
 absl::StatusOr<std::string> ReadPem(const std::string& flag, const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return Bad(flag, file, std::string("cannot read (") + std::strerror(errno) + ")");
-  std::ostringstream s;
-  s << in.rdbuf();
-  if (in.bad()) return Bad(flag, file, "read error");
-  return s.str();
+  absl::StatusOr<std::string> pem = ReadTextFile(file);
+  if (!pem.ok()) return absl::InvalidArgumentError("--" + flag + " " + std::string(pem.status().message()));
+  return pem;
 }
 
 Bio MemBio(const std::string& pem) {

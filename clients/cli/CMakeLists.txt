@@ -14,4 +14,4 @@ cdr_cc_library(NAME cli_remote
 add_executable(cdr-cli main.cc picture_output.cc picture_output.h sector_commands.cc
                sector_commands.h)
 target_link_libraries(cdr-cli PRIVATE cdr::version cdr::cli_report cdr::cli_remote cdr::api cdr::plot
-                      CLI11::CLI11)
+                      cdr::flags CLI11::CLI11)

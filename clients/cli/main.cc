@@ -7,11 +7,16 @@
 //                             [--seed N] [--samples R] [--json]
 //                             [--pc-method ...] [--confidence-level L]
 //                             [--maneuver-options] [--svg OUT.svg] [--png OUT.png]
+//                             [--server HOST:PORT [--timeout-s S] [--tls-ca CA.pem ...]]
 //   cdr-cli detect-sector  SECTOR.json [--json] [--svg OUT.svg] [--seed N] [--samples R]
 //                                      [--pc-method ...] [--server HOST:PORT]
 //   cdr-cli resolve-sector SECTOR.json [... as detect-sector] [--max-rounds K]
 //   cdr-cli generate-sector [--seed N] [--aircraft A] [--conflicts K] [--side-km S]
 //                           [--step-s T] [--horizon-steps N] [--out FILE]
+//
+// The connection flags fall back to CDR_SERVER, CDR_TLS_CA, CDR_TLS_CERT and
+// CDR_TLS_KEY (the flag dialect of docs/operations.md#flag-dialect; `--timeout`
+// is a deprecated spelling of --timeout-s).
 //
 // FILE is a ResolveRequest (or DetectRequest: same fields) in protobuf's JSON
 // mapping; a SECTOR file is a ResolveSectorRequest (clients/scenarios/sector/).
@@ -42,8 +47,12 @@
 #include "clients/cli/remote.h"
 #include "clients/cli/report.h"
 #include "clients/cli/sector_commands.h"
+#include "clients/flags/deprecated_flags.h"
+#include "clients/flags/env_fallback.h"
 
 namespace {
+
+using cdr::flags::WithEnv;
 
 constexpr int kExitOk = 0;
 constexpr int kExitError = 1;
@@ -93,24 +102,16 @@ int Fail(int code, const std::string& message) {
   return code;
 }
 
-// Bad input (kInvalidArgument) exits 2, anything else 1.
+// Bad input (kInvalidArgument, or kNotFound: a file that cannot be read) exits 2,
+// anything else 1.
 int FailStatus(const absl::Status& s) {
-  return Fail(s.code() == absl::StatusCode::kInvalidArgument ? kExitBadInput : kExitError,
-              std::string(s.message()));
+  const bool bad_input = s.code() == absl::StatusCode::kInvalidArgument ||
+                         s.code() == absl::StatusCode::kNotFound;
+  return Fail(bad_input ? kExitBadInput : kExitError, std::string(s.message()));
 }
 
 absl::Status InFile(const std::string& file, const absl::Status& s) {
   return absl::Status(s.code(), file + ": " + std::string(s.message()));
-}
-
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return absl::InvalidArgumentError(path + ": cannot read (" + std::strerror(errno) + ")");
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) return absl::InvalidArgumentError(path + ": read error");
-  return text.str();
 }
 
 void ApplyFlags(const Flags& f, cdr::v1::Options* options) {
@@ -124,10 +125,8 @@ void ApplyFlags(const Flags& f, cdr::v1::Options* options) {
 
 template <typename Request>
 absl::StatusOr<Request> LoadRequest(const Flags& f) {
-  const absl::StatusOr<std::string> text = ReadFile(f.file);
-  if (!text.ok()) return text.status();
   Request request;
-  if (absl::Status s = cdr::api::JsonToMessage(*text, &request); !s.ok()) return InFile(f.file, s);
+  if (absl::Status s = cdr::api::LoadJsonFile(f.file, &request); !s.ok()) return s;
   ApplyFlags(f, request.mutable_options());
   // The level belongs to the confidence bound alone: elsewhere it would be ignored.
   if (f.confidence_level &&
@@ -187,19 +186,24 @@ void AddCommonFlags(CLI::App* cmd, Flags& f) {
   cmd->add_option("--confidence-level", f.confidence_level,
                   "with --pc-method confidence (or a file that sets it): the bound's level in "
                   "(0, 1) (default 0.95); an error with any other method");
-  cmd->add_option("--server", f.server,
-                  "HOST:PORT of a cdr-server: send the request over gRPC instead of running "
-                  "the embedded engine (same output)");
-  cmd->add_option("--timeout", f.timeout_s, "with --server: the call's deadline in seconds")
-      ->check(CLI::PositiveNumber);
-  cmd->add_option("--tls-ca", f.tls.ca_file,
-                  "with --server: TLS, trusting this PEM CA for the server's certificate");
-  cmd->add_option("--tls-cert", f.tls.cert_file,
-                  "with --server: TLS client certificate (PEM) for a mutual-TLS server");
-  cmd->add_option("--tls-key", f.tls.key_file, "with --server: the PEM private key of --tls-cert");
+  WithEnv(cmd->add_option("--server", f.server,
+                          "HOST:PORT of a cdr-server: send the request over gRPC instead of "
+                          "running the embedded engine (same output)"));
+  cmd->add_option("--timeout-s", f.timeout_s, "with --server: the call's deadline, seconds")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  WithEnv(cmd->add_option("--tls-ca", f.tls.ca_file,
+                          "with --server: TLS, trusting this PEM CA for the server's certificate"));
+  WithEnv(cmd->add_option("--tls-cert", f.tls.cert_file,
+                          "with --server: TLS client certificate (PEM) for a mutual-TLS server"));
+  WithEnv(cmd->add_option("--tls-key", f.tls.key_file,
+                          "with --server: the PEM private key of --tls-cert"));
 }
 
 int Main(int argc, char** argv) {
+  cdr::flags::RewrittenArgv args(argc, argv, {{"--timeout", "--timeout-s"}}, "cdr-cli");
+  argc = args.argc();
+  argv = args.argv();
   CLI::App app{"cdr-cli: probabilistic conflict detection and resolution"};
   app.set_version_flag("--version", "cdr-cli " CDR_VERSION, "print \"cdr-cli VERSION\" and exit");
   app.require_subcommand(1);
@@ -229,13 +233,16 @@ int Main(int argc, char** argv) {
     cmd->add_option("--samples", sf.samples, "Monte Carlo samples R per PC (overrides the file)");
     cmd->add_option("--pc-method", sector_pc_method, "PC estimator (overrides the file)")
         ->check(CLI::IsMember(Keys(PcMethods())));
-    cmd->add_option("--server", sf.server,
-                    "HOST:PORT of a cdr-server: send the request over gRPC (same output)");
-    cmd->add_option("--timeout", sf.timeout_s, "with --server: the call's deadline in seconds")
-        ->check(CLI::PositiveNumber);
-    cmd->add_option("--tls-ca", sf.tls.ca_file, "with --server: TLS, trusting this PEM CA");
-    cmd->add_option("--tls-cert", sf.tls.cert_file, "with --server: TLS client certificate (PEM)");
-    cmd->add_option("--tls-key", sf.tls.key_file, "with --server: the PEM key of --tls-cert");
+    WithEnv(cmd->add_option("--server", sf.server,
+                            "HOST:PORT of a cdr-server: send the request over gRPC (same output)"));
+    cmd->add_option("--timeout-s", sf.timeout_s, "with --server: the call's deadline, seconds")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
+    WithEnv(cmd->add_option("--tls-ca", sf.tls.ca_file, "with --server: TLS, trusting this PEM CA"));
+    WithEnv(cmd->add_option("--tls-cert", sf.tls.cert_file,
+                            "with --server: TLS client certificate (PEM)"));
+    WithEnv(cmd->add_option("--tls-key", sf.tls.key_file,
+                            "with --server: the PEM key of --tls-cert"));
   };
   CLI::App* detect_sector =
       app.add_subcommand("detect-sector", "sector mode: the pair PC of every pair of aircraft");

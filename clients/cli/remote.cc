@@ -2,26 +2,19 @@
 
 #include <grpcpp/grpcpp.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 #include <tuple>
 
 #include "cdr/v1/cdr.grpc.pb.h"
+#include "core/common/text_file.h"
 
 namespace cdr::cli {
 namespace {
 
 absl::StatusOr<std::string> ReadPem(const std::string& flag, const std::string& path) {
   if (path.empty()) return std::string();
-  std::ifstream in(path, std::ios::binary);
-  if (!in)
-    return absl::InvalidArgumentError("--" + flag + " " + path + ": cannot read (" +
-                                      std::strerror(errno) + ")");
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+  absl::StatusOr<std::string> pem = ReadTextFile(path);
+  if (!pem.ok()) return absl::InvalidArgumentError("--" + flag + " " + std::string(pem.status().message()));
+  return pem;
 }
 
 template <typename Response, typename Request, typename Method>

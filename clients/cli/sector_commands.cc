@@ -18,11 +18,8 @@ namespace cdr::cli {
 namespace {
 
 absl::StatusOr<v1::ResolveSectorRequest> LoadSector(const SectorFlags& f) {
-  absl::StatusOr<std::string> text = api::ReadTextFile(f.file);
-  if (!text.ok()) return absl::InvalidArgumentError(std::string(text.status().message()));
   v1::ResolveSectorRequest r;
-  if (absl::Status s = api::JsonToMessage(*text, &r); !s.ok())
-    return absl::InvalidArgumentError(absl::StrCat(f.file, ": ", s.message()));
+  if (absl::Status s = api::LoadJsonFile(f.file, &r); !s.ok()) return s;
   v1::Options* o = r.mutable_options();
   if (f.seed) o->set_seed(*f.seed);
   if (f.samples) o->set_samples(*f.samples);

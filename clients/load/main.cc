@@ -1,9 +1,9 @@
 // cdr-load: a load generator for cdr-server (cdr.v1.ConflictResolutionService/Resolve)
 // on gRPC's asynchronous API (CompletionQueue).
 //
-//   cdr-load [--target ADDR[,ADDR...]] [--concurrency C | --rate R]
-//            [--duration-s S] [--requests N] [--scenarios a.json,b.json,...]
-//            [--deadline-ms MS] [--service-config JSON|FILE]
+//   cdr-load [--server ADDR[,ADDR...]] [--concurrency C | --rate R]
+//            [--duration-s S] [--requests N] [--scenario FILE]...
+//            [--deadline-s S] [--service-config JSON|FILE]
 //            [--tls-ca CA.pem [--tls-cert C.pem --tls-key K.pem]]
 //            [--capacity-first [--capacity-duration-s S]] [--server-pid PID] [--json]
 //
@@ -76,7 +76,11 @@
 #include "api/json.h"
 #include "cdr/v1/cdr.grpc.pb.h"
 #include "clients/cli/remote.h"
+#include "clients/flags/deprecated_flags.h"
+#include "clients/flags/env_fallback.h"
 #include "clients/load/histogram.h"
+#include "core/common/json_text.h"
+#include "core/common/text_file.h"
 
 #ifndef CDR_SOURCE_DIR
 #define CDR_SOURCE_DIR "."
@@ -94,13 +98,14 @@ constexpr int kExitUsage = 2;
 const char* const kPaperScenarios[] = {"h1-1", "h1-2", "h2-1", "h2-2", "v-1", "v-2"};
 
 struct Flags {
-  std::string target = "127.0.0.1:50051";
+  std::string target = "127.0.0.1:50051";  // --server
   int concurrency = 8;
   double rate = 0;  // requests/s; > 0 = open loop
   double duration_s = 0;  // 0 = not given
   int64_t requests = 0;   // 0 = no count bound
-  std::string scenarios;  // empty = the six paper scenarios
-  int deadline_ms = 1000;
+  std::vector<std::string> scenarios;  // empty = the six paper scenarios
+  double deadline_s = 1;
+  int deadline_ms = 1000;  // deadline_s, rounded up to whole ms
   int connections_per_target = 1;
   int threads = 1;  // completion-queue threads
   double connect_timeout_s = 5;
@@ -146,12 +151,8 @@ std::string DefaultScenarioDir() {
 absl::StatusOr<std::vector<v1::ResolveRequest>> LoadScenarios(const std::vector<std::string>& files) {
   std::vector<v1::ResolveRequest> out;
   for (const std::string& f : files) {
-    std::ifstream in(f);
-    if (!in) return absl::NotFoundError("cannot read scenario file " + f);
-    std::ostringstream s;
-    s << in.rdbuf();
-    absl::StatusOr<v1::ResolveRequest> r = api::ParseResolveRequestJson(s.str());
-    if (!r.ok()) return absl::InvalidArgumentError(f + ": " + std::string(r.status().message()));
+    absl::StatusOr<v1::ResolveRequest> r = api::LoadResolveRequestFile(f);
+    if (!r.ok()) return r.status();
     out.push_back(*std::move(r));
   }
   return out;
@@ -405,8 +406,8 @@ class LoadRun {
     o += "},\"targets\":[";
     const std::vector<uint64_t> by_target = ByTarget(r);
     for (size_t i = 0; i < targets_.size(); ++i) {
-      o += absl::StrFormat("%s{\"target\":\"%s\",\"answered\":%d}", i ? "," : "", targets_[i],
-                           by_target[i]);
+      o += absl::StrFormat("%s{\"target\":%s,\"answered\":%d}", i ? "," : "",
+                           JsonQuote(targets_[i]), by_target[i]);
     }
     o += "]";
     return o;
@@ -572,6 +573,18 @@ class LoadRun {
 };
 
 int Main(int argc, char** argv) {
+  flags::RewrittenArgv args(
+      argc, argv,
+      {{"--target", "--server"},
+       {"--scenarios", "--scenario",
+        [](const std::string& v) { return flags::RepeatFlag("--scenario", v); }},
+       {"--deadline-ms", "--deadline-s",
+        [](const std::string& v) {
+          return std::vector<std::string>{"--deadline-s", flags::MillisecondsToSeconds(v)};
+        }}},
+      "cdr-load");
+  argc = args.argc();
+  argv = args.argv();
   Flags f;
   CLI::App app{
       "cdr-load: load generator for cdr-server (cdr.v1.ConflictResolutionService/Resolve,\n"
@@ -585,10 +598,10 @@ int Main(int argc, char** argv) {
       "finished, 1 when a target does not connect, 2 on bad usage or a bad scenario file.",
       "cdr-load"};
   app.set_version_flag("--version", "cdr-load " CDR_VERSION, "print \"cdr-load VERSION\" and exit");
-  app.add_option("--target", f.target,
+  flags::WithEnv(app.add_option("--server", f.target,
                  "server address(es): HOST:PORT, or a comma-separated list with client-side\n"
                  "round-robin, optionally with a scheme: ipv4:127.0.0.1:50051,127.0.0.1:50052\n"
-                 "(one connection per address; requests spread round-robin across them)")
+                 "(one connection per address; requests spread round-robin across them)"))
       ->capture_default_str();
   app.add_option("--concurrency,-c", f.concurrency,
                  "closed loop: callers, each with one request in flight")
@@ -602,12 +615,12 @@ int Main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--requests,-n", f.requests, "stop after sending this many requests")
       ->check(CLI::Range(int64_t{1}, int64_t{1} << 50));
-  app.add_option("--scenarios", f.scenarios,
-                 "comma-separated ResolveRequest JSON files, sent round-robin (parsed once);\n"
+  app.add_option("--scenario", f.scenarios,
+                 "ResolveRequest JSON file (repeatable), sent round-robin (parsed once);\n"
                  "default: the six paper scenarios h1-1 h1-2 h2-1 h2-2 v-1 v-2 in\n"
                  "clients/scenarios/paper/ (relative to the working folder, else the source tree)");
-  app.add_option("--deadline-ms", f.deadline_ms, "deadline of each call, ms")
-      ->check(CLI::Range(1, 86'400'000))
+  app.add_option("--deadline-s", f.deadline_s, "deadline of each call, seconds")
+      ->check(CLI::Range(0.001, 86'400.0))
       ->capture_default_str();
   app.add_option("--connections-per-target", f.connections_per_target,
                  "channels (HTTP/2 connections) per target address")
@@ -626,9 +639,11 @@ int Main(int argc, char** argv) {
                  "\"cdr.v1.ConflictResolutionService\"}],\n"
                  "\"retryPolicy\":{\"maxAttempts\":5,\"initialBackoff\":\"0.1s\",\"maxBackoff\":\"1s\",\n"
                  "\"backoffMultiplier\":2,\"retryableStatusCodes\":[\"UNAVAILABLE\"]}}]}");
-  app.add_option("--tls-ca", f.tls.ca_file, "TLS: PEM CA that signed the server's certificate");
-  app.add_option("--tls-cert", f.tls.cert_file, "TLS: PEM client certificate (mutual TLS)");
-  app.add_option("--tls-key", f.tls.key_file, "TLS: PEM private key of --tls-cert");
+  flags::WithEnv(
+      app.add_option("--tls-ca", f.tls.ca_file, "TLS: PEM CA that signed the server's certificate"));
+  flags::WithEnv(
+      app.add_option("--tls-cert", f.tls.cert_file, "TLS: PEM client certificate (mutual TLS)"));
+  flags::WithEnv(app.add_option("--tls-key", f.tls.key_file, "TLS: PEM private key of --tls-cert"));
   app.add_flag("--capacity-first", f.capacity_first,
                "with --rate: first a closed-loop phase of --concurrency callers for\n"
                "--capacity-duration-s (the capacity: its OK/s), then the open loop; prints both\n"
@@ -647,30 +662,25 @@ int Main(int argc, char** argv) {
     return app.exit(e) == 0 ? kExitOk : kExitUsage;
   }
   if (f.duration_s <= 0 && f.requests <= 0) f.duration_s = 10;
+  f.deadline_ms = static_cast<int>(std::ceil(f.deadline_s * 1000 - 1e-9));
   if (f.capacity_first && f.rate <= 0)
     return Fail(kExitUsage, "--capacity-first needs --rate (the open loop measured against it)");
 
   const std::vector<std::string> targets = SplitTargets(f.target);
-  if (targets.empty()) return Fail(kExitUsage, "--target: no address in '" + f.target + "'");
-  std::vector<std::string> files;
-  if (f.scenarios.empty()) {
+  if (targets.empty()) return Fail(kExitUsage, "--server: no address in '" + f.target + "'");
+  std::vector<std::string> files = f.scenarios;
+  if (files.empty()) {
     const std::string dir = DefaultScenarioDir();
     for (const char* n : kPaperScenarios) files.push_back(dir + "/" + n + ".json");
-  } else {
-    for (absl::string_view p : absl::StrSplit(f.scenarios, ',', absl::SkipWhitespace()))
-      files.emplace_back(p);
   }
-  if (files.empty()) return Fail(kExitUsage, "--scenarios: no file");
   absl::StatusOr<std::vector<v1::ResolveRequest>> requests = LoadScenarios(files);
   if (!requests.ok()) return Fail(kExitUsage, std::string(requests.status().message()));
 
   std::string service_config = f.service_config;
   if (!service_config.empty() && service_config.front() != '{') {
-    std::ifstream in(service_config);
-    if (!in) return Fail(kExitUsage, "--service-config: cannot read " + service_config);
-    std::ostringstream s;
-    s << in.rdbuf();
-    service_config = s.str();
+    absl::StatusOr<std::string> text = ReadTextFile(service_config);
+    if (!text.ok()) return Fail(kExitUsage, "--service-config: " + std::string(text.status().message()));
+    service_config = *std::move(text);
   }
   if (!service_config.empty()) {
     google::protobuf::Struct parsed;

@@ -7,10 +7,8 @@
 // success; 2 bad usage or bad input; 1 any other error (a file that cannot
 // be written, rsvg-convert missing or failing for --png).
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <iterator>
-#include <sstream>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -18,6 +16,7 @@
 #include "clients/plot/bench_chart.h"
 #include "clients/plot/bench_json.h"
 #include "clients/plot/png.h"
+#include "core/common/text_file.h"
 
 namespace {
 
@@ -32,11 +31,9 @@ int BenchChart(const std::string& input, const std::string& svg_path,
   if (input == "-") {
     text.assign(std::istreambuf_iterator<char>(std::cin), {});
   } else {
-    std::ifstream in(input, std::ios::binary);
-    if (!in) return Fail(2, input + ": cannot read");
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
+    absl::StatusOr<std::string> file = cdr::ReadTextFile(input);
+    if (!file.ok()) return Fail(2, std::string(file.status().message()));
+    text = *std::move(file);
   }
   const auto rows = cdr::plot::ParseBenchJson(text);
   if (!rows.ok()) return Fail(2, input + ": " + std::string(rows.status().message()));

@@ -8,7 +8,7 @@ cdr_cc_library(NAME sim_report
 
 add_executable(cdr-sim main.cc)
 target_compile_definitions(cdr-sim PRIVATE CDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(cdr-sim PRIVATE cdr::version cdr::sim_report cdr::simulation cdr::api CLI11::CLI11
+target_link_libraries(cdr-sim PRIVATE cdr::version cdr::sim_report cdr::simulation cdr::api cdr::flags CLI11::CLI11
   absl::status absl::statusor absl::strings Threads::Threads)
 
 # --svg: a picture of a closed-loop run (clients/sim/picture.h). clients/

@@ -5,12 +5,12 @@
 //   cdr-sim [--scenario FILE]... [--runs 5000] [--threads 0] [--seed 0]
 //           [--estimates truth|imm] [--resolution on,off,clairvoyant|both]
 //           [--pc-method monte-carlo,exact] [--replan on|off] [--truth-noise-scale 1]
-//           [--markdown PATH] [--json PATH] [--svg DIR] [--trace-run R]
+//           [--json] [--markdown-out FILE] [--json-out FILE] [--svg-dir DIR] [--trace-run R]
 //
 // Default scenarios: clients/scenarios/paper/{h1-1,h1-2,h2-1,h2-2,v-1,v-2}.json.
 // Every resolver (the engine with each PC method, the clairvoyant resolver,
 // none) flies the same runs; the report compares their losses run by run.
-// The markdown table goes to stdout unless --markdown or --json is "-".
+// The markdown table goes to stdout, or with --json the JSON report instead.
 // Exit codes: 0 success; 2 bad usage or bad input; 1 any other error.
 #include <algorithm>
 #include <chrono>
@@ -31,6 +31,7 @@
 #include "absl/strings/str_cat.h"
 #include "api/convert.h"
 #include "api/json.h"
+#include "clients/flags/deprecated_flags.h"
 #include "clients/sim/report.h"
 #include "clients/sim/trace_report.h"
 #include "core/simulation/batch.h"
@@ -55,7 +56,8 @@ struct Flags {
   uint64_t seed = 0;
   std::string estimates = "truth";
   std::vector<std::string> resolution = {"both"};
-  std::string markdown, json, svg;
+  std::string markdown, json, svg;  // --markdown-out, --json-out, --svg-dir
+  bool json_stdout = false;          // --json
   std::optional<int> samples;
   std::vector<std::string> pc_methods = {"monte-carlo"};
   std::optional<int> trace_run;
@@ -77,18 +79,8 @@ struct Scenario {
   cdr::ResolverOptions options;
 };
 
-absl::StatusOr<std::string> ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return absl::NotFoundError(absl::StrCat(path, ": cannot open"));
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 absl::StatusOr<Scenario> LoadScenario(const std::string& path) {
-  absl::StatusOr<std::string> text = ReadFile(path);
-  if (!text.ok()) return text.status();
-  auto request = cdr::api::ParseResolveRequestJson(*text);
+  auto request = cdr::api::LoadResolveRequestFile(path);
   if (!request.ok()) return request.status();
   auto encounter = cdr::api::EncounterFromProto(request->encounter());
   if (!encounter.ok()) return encounter.status();
@@ -143,6 +135,25 @@ int Fail(int code, const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  cdr::flags::RewrittenArgv args(
+      argc, argv,
+      {{"--json", "--json-out",
+        [](const std::string& v) {
+          return v == "-" ? std::vector<std::string>{"--json"}
+                          : std::vector<std::string>{"--json-out", v};
+        },
+        /*same_name_switch=*/true},
+       {"--markdown", "--markdown-out",
+        [](const std::string& v) {
+          return v == "-" ? std::vector<std::string>{}  // stdout: the default
+                          : std::vector<std::string>{"--markdown-out", v};
+        }},
+       {"--svg", "--svg-dir"},
+       {"--measurement-sd-xy", "--measurement-sd-xy-m"},
+       {"--measurement-sd-z", "--measurement-sd-z-m"}},
+      "cdr-sim");
+  argc = args.argc();
+  argv = args.argv();
   Flags f;
   CLI::App app{"cdr-sim: closed-loop validation of the conflict resolver"};
   app.set_version_flag("--version", "cdr-sim " CDR_VERSION, "print \"cdr-sim VERSION\" and exit");
@@ -160,9 +171,10 @@ int main(int argc, char** argv) {
                  "clairvoyant (the cheapest plan whose true separation holds, knowing the truth)")
       ->delimiter(',')
       ->check(CLI::IsMember({"on", "off", "both", "clairvoyant"}));
-  app.add_option("--markdown", f.markdown, "write the markdown table to PATH (- = stdout)");
-  app.add_option("--json", f.json, "write the JSON report to PATH (- = stdout)");
-  app.add_option("--svg", f.svg,
+  app.add_flag("--json", f.json_stdout, "print the JSON report on stdout instead of the markdown");
+  app.add_option("--markdown-out", f.markdown, "also write the markdown table to FILE");
+  app.add_option("--json-out", f.json, "also write the JSON report to FILE");
+  app.add_option("--svg-dir", f.svg,
                  "write DIR/<stem>.svg per scenario (and .png when rsvg-convert is on PATH): the "
                  "first run of up to 50 with an alert, its first alert and the paths flown");
   app.add_option("--samples", f.samples, "override the scenario's Monte Carlo samples R")
@@ -202,10 +214,10 @@ int main(int argc, char** argv) {
   app.add_option("--max-steps", f.max_steps, "most steps per run")->check(CLI::PositiveNumber);
   app.add_option("--substeps", f.substeps, "true-separation samples per step")
       ->check(CLI::PositiveNumber);
-  app.add_option("--measurement-sd-xy", f.measurement_sd_xy_m,
+  app.add_option("--measurement-sd-xy-m", f.measurement_sd_xy_m,
                  "imm: position measurement sd per horizontal axis (m)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--measurement-sd-z", f.measurement_sd_z_m,
+  app.add_option("--measurement-sd-z-m", f.measurement_sd_z_m,
                  "imm: vertical position measurement sd (m)")
       ->check(CLI::PositiveNumber);
   try {
@@ -218,12 +230,12 @@ int main(int argc, char** argv) {
     for (const char* stem : {"h1-1", "h1-2", "h2-1", "h2-2", "v-1", "v-2"})
       f.scenarios.push_back(absl::StrCat(CDR_SOURCE_DIR, "/clients/scenarios/paper/", stem, ".json"));
 #ifndef CDR_SIM_WITH_PLOT
-  if (!f.svg.empty()) return Fail(kExitBadInput, "--svg: built without cdr::plot");
+  if (!f.svg.empty()) return Fail(kExitBadInput, "--svg-dir: built without cdr::plot");
 #else
   if (!f.svg.empty()) {
     std::error_code ec;
     std::filesystem::create_directories(f.svg, ec);
-    if (ec) return Fail(kExitBadInput, absl::StrCat("--svg ", f.svg, ": ", ec.message()));
+    if (ec) return Fail(kExitBadInput, absl::StrCat("--svg-dir ", f.svg, ": ", ec.message()));
   }
 #endif
 
@@ -331,7 +343,7 @@ int main(int argc, char** argv) {
         if (record.loss_of_separation) row.los_runs.push_back(record.run);
       result.rows.push_back(std::move(row));
     }
-    o.resolution = cdr::simulation::ResolutionMode::kEngine;  // --svg draws the engine's runs
+    o.resolution = cdr::simulation::ResolutionMode::kEngine;  // --svg-dir draws the engine's runs
     o.resolver = first;
     if (f.trace_run) continue;
     result.wall_time_s = SecondsSince(scenario_start);
@@ -351,7 +363,7 @@ int main(int argc, char** argv) {
       if (drawn.ok())
         std::cerr << "cdr-sim: wrote " << stem << ".svg (run " << drawn->run << ")\n";
       else if (drawn.status().code() == absl::StatusCode::kNotFound)  // no alert: no picture
-        std::cerr << "cdr-sim: --svg " << result.name << ": " << drawn.status().message() << "\n";
+        std::cerr << "cdr-sim: --svg-dir " << result.name << ": " << drawn.status().message() << "\n";
       else
         return Fail(kExitError, absl::StrCat(s.file, ": --svg: ", drawn.status().message()));
     }
@@ -368,6 +380,7 @@ int main(int argc, char** argv) {
   if (!f.json.empty())
     if (absl::Status s = WriteOutput(f.json, cdr::sim::ToJson(report)); !s.ok())
       return Fail(kExitError, std::string(s.message()));
-  if (f.markdown != "-" && f.json != "-") std::cout << markdown;
+  if (f.json_stdout) std::cout << cdr::sim::ToJson(report);
+  else if (f.markdown != "-" && f.json != "-") std::cout << markdown;
   return kExitOk;
 }

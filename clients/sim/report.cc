@@ -7,6 +7,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
+#include "core/common/json_text.h"
 #include "core/search/search.h"
 
 namespace cdr::sim {
@@ -75,15 +76,6 @@ std::string JsonNumber(double v) {
   return absl::StrFormat("%.6g", v);
 }
 
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    out += c;
-  }
-  return out + "\"";
-}
-
 std::string RunList(const std::vector<int>& runs) {
   return absl::StrCat("[", absl::StrJoin(runs, ", "), "]");
 }
@@ -102,7 +94,7 @@ std::string SummaryJson(const ResolverRow& row) {
     std::vector<std::string> terms;
     for (Termination t : kSearchTerminations)
       terms.push_back(
-          absl::StrCat(JsonString(TerminationName(t)), ": ", r.resolutions[static_cast<int>(t)]));
+          absl::StrCat(JsonQuote(TerminationName(t)), ": ", r.resolutions[static_cast<int>(t)]));
     f.push_back(absl::StrCat("\"runs_alerted\": ", r.runs_alerted));
     f.push_back(absl::StrCat("\"alerts\": ", r.alerts));
     f.push_back(absl::StrCat("\"resolutions\": {", absl::StrJoin(terms, ", "), "}"));
@@ -242,19 +234,19 @@ std::string ToMarkdown(const Report& report) {
 std::string ToJson(const Report& report) {
   std::vector<std::string> scenarios;
   for (const ScenarioResult& s : report.scenarios) {
-    std::vector<std::string> f = {absl::StrCat("\"name\": ", JsonString(s.name)),
-                                  absl::StrCat("\"file\": ", JsonString(s.file))};
+    std::vector<std::string> f = {absl::StrCat("\"name\": ", JsonQuote(s.name)),
+                                  absl::StrCat("\"file\": ", JsonQuote(s.file))};
     std::vector<std::string> on, beyond, ratios;
     const ResolverRow* clairvoyant = s.Find(simulation::ResolutionMode::kClairvoyant);
     for (const ResolverRow& row : s.rows) {
       if (row.resolution != simulation::ResolutionMode::kEngine) continue;
-      on.push_back(absl::StrCat(JsonString(row.pc_method), ": ", SummaryJson(row)));
+      on.push_back(absl::StrCat(JsonQuote(row.pc_method), ": ", SummaryJson(row)));
       const std::optional<double> ratio = RiskRatio(s, row.pc_method);
       ratios.push_back(
-          absl::StrCat(JsonString(row.pc_method), ": ", ratio ? JsonNumber(*ratio) : "null"));
+          absl::StrCat(JsonQuote(row.pc_method), ": ", ratio ? JsonNumber(*ratio) : "null"));
       if (clairvoyant) {
         const std::vector<int> runs = RunsBeyond(row.los_runs, clairvoyant->los_runs);
-        beyond.push_back(absl::StrCat(JsonString(row.pc_method), ": {\"count\": ", runs.size(),
+        beyond.push_back(absl::StrCat(JsonQuote(row.pc_method), ": {\"count\": ", runs.size(),
                                       ", \"runs\": ", RunList(runs), "}"));
       }
     }
@@ -271,15 +263,15 @@ std::string ToJson(const Report& report) {
     scenarios.push_back(absl::StrCat("    {", absl::StrJoin(f, ", "), "}"));
   }
   std::vector<std::string> methods;
-  for (const std::string& m : report.pc_methods) methods.push_back(JsonString(m));
+  for (const std::string& m : report.pc_methods) methods.push_back(JsonQuote(m));
   return absl::StrCat(
       "{\n  \"runs\": ", report.runs, ",\n  \"seed\": ", report.seed,
       ",\n  \"replan\": ", report.replan ? "true" : "false",
       ",\n  \"truth_noise_scale\": ", JsonNumber(report.truth_noise_scale),
-      ",\n  \"estimates\": ", JsonString(report.estimates),
+      ",\n  \"estimates\": ", JsonQuote(report.estimates),
       ",\n  \"measurement_sd_xy_m\": ", JsonNumber(report.measurement_sd_xy_m),
       ",\n  \"measurement_sd_z_m\": ", JsonNumber(report.measurement_sd_z_m),
-      ",\n  \"algorithm\": ", JsonString(report.algorithm), ",\n  \"samples\": ", report.samples,
+      ",\n  \"algorithm\": ", JsonQuote(report.algorithm), ",\n  \"samples\": ", report.samples,
       ",\n  \"pc_threshold\": ", JsonNumber(report.pc_threshold),
       ",\n  \"pc_methods\": [", absl::StrJoin(methods, ", "), "]",
       ",\n  \"confidence_level\": ", JsonNumber(report.confidence_level),

@@ -12,6 +12,7 @@
 
 #include "api/engine.h"
 #include "api/json.h"
+#include "core/common/text_file.h"
 #include "tests/testing/status_matchers.h"
 
 namespace cdr {
@@ -43,7 +44,7 @@ TEST_P(GeodeticScenario, IsWhatTheToolWritesFromTheOriginal) {
               "answers.' " + CDR_SCENARIO_DIR "/paper/" + name,
           &code);
   ASSERT_EQ(code, 0);
-  auto checked_in = api::ReadTextFile(std::string(CDR_SCENARIO_DIR) + "/paper-geodetic/" + name);
+  auto checked_in = cdr::ReadTextFile(std::string(CDR_SCENARIO_DIR) + "/paper-geodetic/" + name);
   ASSERT_THAT(checked_in, IsOk());
   EXPECT_EQ(*checked_in, written) << "run scripts/make_geodetic_scenarios.sh";
 }
