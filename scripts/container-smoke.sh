@@ -278,7 +278,7 @@ $got"
   echo "  $name: REST /v1/resolve $termination; cdr-cli --server (host and image) as the embedded engine"
 
   # A short load run: every call answered OK.
-  "$load" --target "127.0.0.1:$grpc" "${cli_tls[@]}" -c 4 -d 3 --json > "$tmp/$name-load.json" \
+  "$load" --server "127.0.0.1:$grpc" "${cli_tls[@]}" -c 4 -d 3 --json > "$tmp/$name-load.json" \
     || fail "$name: cdr-load"
   /usr/bin/python3 - "$tmp/$name-load.json" "$name" <<'PY' || fail "$name: cdr-load calls failed"
 import json, sys

@@ -25,13 +25,20 @@ import sys
 PROGRAMS = [
     ("cdr-cli", "detect", "clients/cli/cdr-cli"),
     ("cdr-cli", "resolve", "clients/cli/cdr-cli"),
+    ("cdr-cli", "detect-sector", "clients/cli/cdr-cli"),
+    ("cdr-cli", "resolve-sector", "clients/cli/cdr-cli"),
+    ("cdr-cli", "generate-sector", "clients/cli/cdr-cli"),
     ("cdr-server", None, "server/cdr-server"),
     ("cdr-load", None, "clients/load/cdr-load"),
     ("cdr-sim", None, "clients/sim/cdr-sim"),
     ("cdr-bench", "table", "bench/cdr-bench"),
     ("cdr-bench", "micro", "bench/cdr-bench"),
     ("cdr-bench", "pc-methods", "bench/cdr-bench"),
+    ("cdr-bench", "exact-worst", "bench/cdr-bench"),
+    ("cdr-bench", "scaling", "bench/cdr-bench"),
+    ("cdr-bench", "sector", "bench/cdr-bench"),
     ("cdr-plot", "bench-chart", "clients/plot/cdr-plot"),
+    ("cdr-geodetic", None, "clients/geodetic/cdr-geodetic"),
 ]
 BEGIN = "<!-- flag-table"
 END = "<!-- /flag-table -->"
@@ -73,7 +80,13 @@ def parse_cli11(text):
         if re.match(r"^\S", line):
             break  # the next section (Subcommands:)
         m = re.match(r"^  (-\w,)?(--[\w-]+)(.*)$", line)
+        env = None
         if m:
+            # "(Env:NAME)" follows the value spec, before the help.
+            em = re.search(r" \(Env:(\w+)\)", m.group(3))
+            if em:
+                env = em.group(1)
+                m = re.match(r"^  (-\w,)?(--[\w-]+)(.*)$", line.replace(em.group(0), ""))
             # " TYPE[:CHECK][=DEFAULT]", then two or more spaces and the help
             # (or the help on the next lines when the first column is full).
             mm = re.match(r"^( [^ ].*?)?(?:\s{2,}(.*))?$", m.group(3))
@@ -81,14 +94,9 @@ def parse_cli11(text):
             help_text = (mm.group(2) or "").strip()
             default = spec.rsplit("=", 1)[1] if "=" in spec else None
             short = (m.group(1) or "").rstrip(",")
-            flags.append([m.group(2) + value_of(spec), short, None, default, help_text])
+            flags.append([m.group(2) + value_of(spec), short, env, default, help_text])
         elif flags:
             flags[-1][4] = (flags[-1][4] + " " + line.strip()).strip()
-    for f in flags:
-        em = re.search(r"\s*\(Env:(\w+)\)", f[4])
-        if em:
-            f[2] = em.group(1)
-            f[4] = f[4].replace(em.group(0), "").strip()
     return [tuple(f) for f in flags if f[0] not in ("--help", "--version")]
 
 

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Regenerates docs/pictures/ from a build: one picture per paper scenario
 # (cdr-cli resolve --svg, paper Figs. 2-4 style), one picture of a closed-loop
-# run per paper scenario (cdr-sim --svg: the first alert of the first run that
+# run per paper scenario (cdr-sim --svg-dir: the first alert of the first run that
 # alerts, and the paths flown; sim-<stem>.svg) and the chart of cdr-bench's
 # Table IV (cdr-bench table --json | cdr-plot bench-chart). PNG copies too
 # when rsvg-convert (Debian package librsvg2-bin) is on PATH; the build never
@@ -37,7 +37,7 @@ done
 sim_dir=$(mktemp -d)
 table=$(mktemp)
 trap 'rm -rf "$sim_dir" "$table"' EXIT
-"$sim" --runs 3 --resolution on --svg "$sim_dir" >/dev/null 2>"$sim_dir/log" ||
+"$sim" --runs 3 --resolution on --svg-dir "$sim_dir" >/dev/null 2>"$sim_dir/log" ||
   { cat "$sim_dir/log" >&2; exit 1; }
 for f in "$sim_dir"/*.svg; do
   name=$(basename "$f" .svg)

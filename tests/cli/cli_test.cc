@@ -165,7 +165,7 @@ TEST_F(CliEndToEnd, HumanReportShowsOutcomeTablesAndDiagnostics) {
 
 // (With a live server: tests/server/cli_server_test.cc.)
 TEST_F(CliEndToEnd, ServerFlagWithNoServerListeningExitsOne) {
-  const CliRun r = Cli("resolve " + GoodRequestFile() + " --server 127.0.0.1:1 --timeout 5");
+  const CliRun r = Cli("resolve " + GoodRequestFile() + " --server 127.0.0.1:1 --timeout-s 5");
   EXPECT_EQ(r.exit_code, 1);
   EXPECT_THAT(r.err, HasSubstr("server 127.0.0.1:1"));
   EXPECT_THAT(r.out, IsEmpty());

@@ -90,9 +90,9 @@ TEST(LoadOverload, BurstOfTenTimesThePoolCapacityForTenSecondsStaysBounded) {
   double peak = -1;
   {
     RssSampler rss(server.pid());
-    r = RunLoad("--target " + server.grpc_address() + " --concurrency " +
-                    std::to_string(kCallers) + " --duration-s 10 --deadline-ms " +
-                    std::to_string(kBurstDeadlineMs) + " --scenarios " + scenario,
+    r = RunLoad("--server " + server.grpc_address() + " --concurrency " +
+                    std::to_string(kCallers) + " --duration-s 10 --deadline-s " +
+                    std::to_string(kBurstDeadlineMs / 1000.0) + " --scenario " + scenario,
                 40);
     peak = rss.peak_mib();
   }
@@ -133,8 +133,8 @@ TEST(LoadRestart, ServerKilledAndRestartedUnderLoadRecoversWithARetryPolicy) {
   const int port = first->grpc_port();
   const std::string address = first->grpc_address();
   auto load = std::async(std::launch::async, [&] {
-    return RunLoad("--target " + address + " --concurrency 4 --duration-s 6 --deadline-ms " +
-                       std::to_string(kDeadlineMs) + " --service-config '" + kRetryUnavailable +
+    return RunLoad("--server " + address + " --concurrency 4 --duration-s 6 --deadline-s " +
+                       std::to_string(kDeadlineMs / 1000.0) + " --service-config '" + kRetryUnavailable +
                        "'",
                    30);
   });
@@ -173,7 +173,7 @@ TEST(LoadTls, MutualTlsRunAnswersEveryCall) {
                         "--tls-client-ca=" + pki.Cert("ca")});
   ASSERT_TRUE(server.started()) << server.Log();
   const std::string tls = " --tls-ca " + pki.Cert("ca");
-  const LoadResult r = RunLoad("--target " + server.grpc_address() +
+  const LoadResult r = RunLoad("--server " + server.grpc_address() +
                                " --concurrency 2 --requests 60" + tls + " --tls-cert " +
                                pki.Cert("client") + " --tls-key " + pki.Key("client"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
@@ -181,7 +181,7 @@ TEST(LoadTls, MutualTlsRunAnswersEveryCall) {
   EXPECT_EQ(r.At("status", "OK"), 60) << r.out;
   // Without a client certificate cdr-load cannot connect (exit 1).
   const LoadResult refused =
-      RunLoad("--target " + server.grpc_address() + " --requests 1 --connect-timeout-s 2" + tls);
+      RunLoad("--server " + server.grpc_address() + " --requests 1 --connect-timeout-s 2" + tls);
   EXPECT_EQ(refused.exit_code, 1) << refused.out;
 }
 

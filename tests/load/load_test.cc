@@ -56,7 +56,7 @@ TEST(LoadClosedLoop, OneServerForTwoSecondsAnswersEveryCallOk) {
   ServerProcess server;
   ASSERT_TRUE(server.started()) << server.Log();
   const LoadResult r =
-      RunLoad("--target " + server.grpc_address() + " --concurrency 4 --duration-s 2");
+      RunLoad("--server " + server.grpc_address() + " --concurrency 4 --duration-s 2");
   ExpectAllOk(r);
   EXPECT_EQ(r.json.fields().at("mode").string_value(), "closed");
   EXPECT_GT(r.Number("throughput_rps"), 0);
@@ -76,7 +76,7 @@ TEST(LoadScaleOut, RoundRobinOverTwoServersGivesEachAtLeastThirtyPercent) {
   const double before_a = ResolveRequestsTotal(a), before_b = ResolveRequestsTotal(b);
   ASSERT_GE(before_a, 0);
   ASSERT_GE(before_b, 0);
-  const LoadResult r = RunLoad("--target ipv4:127.0.0.1:" + std::to_string(a.grpc_port()) +
+  const LoadResult r = RunLoad("--server ipv4:127.0.0.1:" + std::to_string(a.grpc_port()) +
                                ",127.0.0.1:" + std::to_string(b.grpc_port()) +
                                " --concurrency 8 --requests 600 --duration-s 10");
   ExpectAllOk(r);
@@ -107,9 +107,9 @@ std::string MonteCarloCopy(const std::string& name) {
 TEST(LoadOpenLoop, TwoHundredPerSecondForOneAndAHalfSecondsSendsAboutThreeHundred) {
   ServerProcess server;
   ASSERT_TRUE(server.started()) << server.Log();
-  const LoadResult r = RunLoad("--target " + server.grpc_address() +
-                               " --rate 200 --duration-s 1.5 --scenarios " +
-                               MonteCarloCopy("h1-1") + "," + MonteCarloCopy("v-2"));
+  const LoadResult r = RunLoad("--server " + server.grpc_address() +
+                               " --rate 200 --duration-s 1.5 --scenario " +
+                               MonteCarloCopy("h1-1") + " --scenario " + MonteCarloCopy("v-2"));
   ExpectAllOk(r);
   EXPECT_EQ(r.json.fields().at("mode").string_value(), "open");
   EXPECT_NEAR(r.Number("sent"), 300, 0.15 * 300) << r.out;
@@ -124,9 +124,9 @@ TEST(LoadGoodput, CapacityFirstRunsBothPhasesAndReportsTheGoodputAndTheServersTh
   ServerProcess server;
   ASSERT_TRUE(server.started()) << server.Log();
   const LoadResult r = RunLoad(
-      "--target " + server.grpc_address() + " --capacity-first --concurrency 2 " +
+      "--server " + server.grpc_address() + " --capacity-first --concurrency 2 " +
       "--capacity-duration-s 1 --rate 50 --duration-s 1 --server-pid " +
-      std::to_string(server.pid()) + " --scenarios " + MonteCarloCopy("h1-1"));
+      std::to_string(server.pid()) + " --scenario " + MonteCarloCopy("h1-1"));
   ASSERT_EQ(r.exit_code, 0) << r.out;
   ASSERT_TRUE(r.parsed) << r.out;
   // The open loop at the top level, as without --capacity-first.
@@ -153,13 +153,13 @@ TEST(LoadGoodput, CapacityFirstRunsBothPhasesAndReportsTheGoodputAndTheServersTh
 }
 
 TEST(LoadUsage, CapacityFirstWithoutARateExitsTwo) {
-  const LoadResult r = RunLoad("--target 127.0.0.1:1 --capacity-first");
+  const LoadResult r = RunLoad("--server 127.0.0.1:1 --capacity-first");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
 }
 
 TEST(LoadUsage, UnreadableScenarioFileExitsTwoBeforeConnecting) {
-  const LoadResult r = RunLoad("--target 127.0.0.1:1 --scenarios /nonexistent/x.json");
+  const LoadResult r = RunLoad("--server 127.0.0.1:1 --scenario /nonexistent/x.json");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_TRUE(r.out.empty()) << r.out;
 }

@@ -23,7 +23,7 @@ TEST(LoadSoak, SixtySecondsAtTwiceCapacityAnswersEveryCallAndRssLevelsOff) {
   ServerProcess server({"--metrics-port=0"});
   ASSERT_TRUE(server.started()) << server.Log();
   const LoadResult capacity =
-      RunLoad("--target " + server.grpc_address() + " --concurrency 8 --duration-s 3", 30);
+      RunLoad("--server " + server.grpc_address() + " --concurrency 8 --duration-s 3", 30);
   ASSERT_EQ(capacity.exit_code, 0) << capacity.out;
   const double ok_per_s = capacity.Number("ok_rps");
   ASSERT_GT(ok_per_s, 0) << capacity.out;
@@ -38,7 +38,7 @@ TEST(LoadSoak, SixtySecondsAtTwiceCapacityAnswersEveryCallAndRssLevelsOff) {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
   });
-  const LoadResult soak = RunLoad("--target " + server.grpc_address() + " --rate " +
+  const LoadResult soak = RunLoad("--server " + server.grpc_address() + " --rate " +
                                       std::to_string(rate) + " --duration-s " +
                                       std::to_string(kSoakSeconds),
                                   kSoakSeconds + 60);

@@ -92,7 +92,7 @@ TEST(ServerTls, MutualTlsServesAClientWithACertificateFromTheClientCa) {
 
   // cdr-cli --server with its TLS flags prints the same report.
   const std::string cli = std::string(CDR_CLI_PATH) + " resolve " + ScenarioPath("h1-1") +
-                          " --json --server " + server.grpc_address() + " --timeout 10" +
+                          " --json --server " + server.grpc_address() + " --timeout-s 10" +
                           " --tls-ca " + pki.Cert("ca") + " --tls-cert " + pki.Cert("client") +
                           " --tls-key " + pki.Key("client") + " 2>&1";
   FILE* p = ::popen(cli.c_str(), "r");

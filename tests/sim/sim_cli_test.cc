@@ -54,7 +54,7 @@ std::string Scenario(const std::string& stem) {
 TEST(SimCli, PrintsTheTableAndWritesJson) {
   const std::string json = TempPath(".json");
   const SimRun r = Sim("--scenario " + Scenario("h2-1") + " --scenario " + Scenario("v-1") +
-                    " --runs 4 --threads 2 --seed 3 --json " + json);
+                    " --runs 4 --threads 2 --seed 3 --json-out " + json);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_THAT(r.out, HasSubstr("| H2:1 | on | 4 |"));
   EXPECT_THAT(r.out, HasSubstr("| V:1 | off | 4 |"));
@@ -70,7 +70,7 @@ TEST(SimCli, PrintsTheTableAndWritesJson) {
 TEST(SimCli, SameSeedSameTableWhateverTheThreads) {
   auto table = [](const std::string& threads) {
     const SimRun r = Sim("--scenario " + Scenario("h1-1") + " --runs 6 --estimates imm --seed 5 "
-                      "--resolution on --json - --threads " + threads);
+                      "--resolution on --json --threads " + threads);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     // Drop the wall times and the thread count, the only figures that may differ.
     static const std::regex volatile_fields(R"re("(\w*time_s|threads)": [-+.e0-9]+)re");
@@ -87,7 +87,7 @@ TEST(SimCli, SameSeedSameTableWhateverTheThreads) {
 TEST(SimCli, PcMethodConfidenceChangesTheEnginesAnswers) {
   auto run = [](const std::string& method) {
     const SimRun r = Sim("--scenario " + Scenario("h2-1") +
-                         " --runs 1 --threads 1 --seed 0 --resolution on --json - --pc-method " +
+                         " --runs 1 --threads 1 --seed 0 --resolution on --json --pc-method " +
                          method);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.out;
@@ -114,7 +114,7 @@ TEST(SimCli, PcMethodConfidenceChangesTheEnginesAnswers) {
 TEST(SimCli, PcMethodsAndTheClairvoyantFlyTheSameRuns) {
   auto run = [](const std::string& flags) {
     const SimRun r = Sim("--scenario " + Scenario("h1-1") +
-                         " --runs 4 --threads 2 --seed 0 --json - " + flags);
+                         " --runs 4 --threads 2 --seed 0 --json " + flags);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return r.out;
   };

@@ -1,4 +1,4 @@
-// cdr-sim --svg end to end on every paper scenario: the real binary writes
+// cdr-sim --svg-dir end to end on every paper scenario: the real binary writes
 // DIR/<stem>.svg, the test parses it and counts what a picture of a
 // closed-loop run must have, from the scenario file's own structure (N steps,
 // B intruders): the dashed current plan, the thick resolved path with labels
@@ -85,7 +85,7 @@ TEST_P(SimSvg, DrawsTheFirstAlertAndThePathsFlown) {
   ASSERT_GT(intruders, 0);
 
   std::string err;
-  ASSERT_EQ(Sim("--scenario '" + scenario + "' --runs 3 --resolution on --svg '" + dir_ + "/pics'",
+  ASSERT_EQ(Sim("--scenario '" + scenario + "' --runs 3 --resolution on --svg-dir '" + dir_ + "/pics'",
                 &err),
             0)
       << err;
@@ -171,8 +171,8 @@ INSTANTIATE_TEST_SUITE_P(Paper, SimSvg,
 
 TEST_F(SimSvgRun, UnwritableDirectoryExitsTwoBeforeRunning) {
   std::string err;
-  EXPECT_EQ(Sim("--runs 1 --svg /dev/null/pictures", &err), 2);
-  EXPECT_THAT(err, HasSubstr("--svg /dev/null/pictures"));
+  EXPECT_EQ(Sim("--runs 1 --svg-dir /dev/null/pictures", &err), 2);
+  EXPECT_THAT(err, HasSubstr("--svg-dir /dev/null/pictures"));
   EXPECT_THAT(err, ::testing::Not(HasSubstr("done in")));
 }
 
