@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   argc = args.argc();
   argv = args.argv();
   CLI::App app{"cdr-bench: search and PC timings (medians of interleaved repeats)"};
+  app.option_defaults()->always_capture_default();  // --help prints every default
   app.set_version_flag("--version", "cdr-bench " CDR_VERSION,
                        "print \"cdr-bench VERSION\" and exit");
   app.require_subcommand(0, 1);

@@ -205,6 +205,7 @@ int Main(int argc, char** argv) {
   argc = args.argc();
   argv = args.argv();
   CLI::App app{"cdr-cli: probabilistic conflict detection and resolution"};
+  app.option_defaults()->always_capture_default();  // --help prints every default
   app.set_version_flag("--version", "cdr-cli " CDR_VERSION, "print \"cdr-cli VERSION\" and exit");
   app.require_subcommand(1);
   Flags f;

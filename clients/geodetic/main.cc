@@ -68,6 +68,7 @@ int Fail(const std::string& message) {
 
 int main(int argc, char** argv) {
   CLI::App app("cdr-geodetic: the geodetic form of an ENU request file (JSON to stdout)");
+  app.option_defaults()->always_capture_default();  // --help prints every default
   std::string reference_text, file, note;
   app.add_option("--reference", reference_text, "LAT,LON,ALT_FT: the ENU origin on WGS-84")
       ->required();

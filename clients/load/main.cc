@@ -597,6 +597,7 @@ int Main(int argc, char** argv) {
       "counts by gRPC status code, terminations and calls per target; exit 0 when the run\n"
       "finished, 1 when a target does not connect, 2 on bad usage or a bad scenario file.",
       "cdr-load"};
+  app.option_defaults()->always_capture_default();  // --help prints every default
   app.set_version_flag("--version", "cdr-load " CDR_VERSION, "print \"cdr-load VERSION\" and exit");
   flags::WithEnv(app.add_option("--server", f.target,
                  "server address(es): HOST:PORT, or a comma-separated list with client-side\n"

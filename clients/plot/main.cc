@@ -60,6 +60,7 @@ int BenchChart(const std::string& input, const std::string& svg_path,
 
 int main(int argc, char** argv) {
   CLI::App app{"cdr-plot: charts of cdr-bench output"};
+  app.option_defaults()->always_capture_default();  // --help prints every default
   app.set_version_flag("--version", "cdr-plot " CDR_VERSION, "print \"cdr-plot VERSION\" and exit");
   app.require_subcommand(1);
   std::string input, svg, png;

@@ -156,6 +156,7 @@ int main(int argc, char** argv) {
   argv = args.argv();
   Flags f;
   CLI::App app{"cdr-sim: closed-loop validation of the conflict resolver"};
+  app.option_defaults()->always_capture_default();  // --help prints every default
   app.set_version_flag("--version", "cdr-sim " CDR_VERSION, "print \"cdr-sim VERSION\" and exit");
   app.add_option("--scenario", f.scenarios,
                  "request file (repeatable; default the six paper scenarios)");
