@@ -21,7 +21,7 @@ done
 
 packages=(cmake ninja-build g++ pkg-config
   libgrpc++-dev libgrpc-dev protobuf-compiler-grpc libprotobuf-dev protobuf-compiler
-  libabsl-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev libcli11-dev
+  libabsl-dev libeigen3-dev libgtest-dev libgmock-dev libcli11-dev
   libboost-dev  # Boost.Beast + Asio, header-only: the HTTP server (server/http_server)
   prometheus-cpp-dev
   libgeographiclib-dev  # GeographicLib: the geodetic form of a request (api/geodetic)
@@ -32,6 +32,7 @@ packages=(cmake ninja-build g++ pkg-config
   python3-grpcio python3-protobuf  # clients/python (/usr/bin/python3)
   python3-venv python3-setuptools python3-wheel  # the Python client's pip-install test
   librsvg2-bin  # rsvg-convert: --png of cdr-cli / cdr-sim (and their tests)
+  clang-format  # scripts/format.sh --check (the CI's format stage)
   openssl)  # throwaway certificates for the TLS tests
 missing=()
 for p in "${packages[@]}"; do

@@ -62,8 +62,9 @@ std::vector<std::string> RewriteDeprecated(const std::vector<std::string>& args,
       out.push_back(arg);  // not an old spelling, or one missing its value: the parser says so
       continue;
     }
-    std::vector<std::string> replacement =
-        rename->convert ? rename->convert(value) : std::vector<std::string>{rename->new_name, value};
+    std::vector<std::string> replacement = rename->convert
+                                               ? rename->convert(value)
+                                               : std::vector<std::string>{rename->new_name, value};
     if (consumed_next) ++i;
     out.insert(out.end(), replacement.begin(), replacement.end());
     bool seen = false;
@@ -77,8 +78,8 @@ std::vector<std::string> RewriteDeprecated(const std::vector<std::string>& args,
   return out;
 }
 
-RewrittenArgv::RewrittenArgv(int argc, const char* const* argv,
-                             const std::vector<Rename>& renames, const std::string& program) {
+RewrittenArgv::RewrittenArgv(int argc, const char* const* argv, const std::vector<Rename>& renames,
+                             const std::string& program) {
   std::vector<std::string> in(argv + 1, argv + argc);
   std::vector<std::string> warnings;
   args_ = RewriteDeprecated(in, renames, program, &warnings);

@@ -20,9 +20,13 @@ const std::vector<Rename>& Renames() {
       {"--scenarios", "--scenario",
        [](const std::string& v) { return RepeatFlag("--scenario", v); }},
       {"--deadline-ms", "--deadline-s",
-       [](const std::string& v) { return Args{"--deadline-s", MillisecondsToSeconds(v)}; }},
+       [](const std::string& v) {
+         return Args{"--deadline-s", MillisecondsToSeconds(v)};
+       }},
       {"--json", "--json-out",
-       [](const std::string& v) { return v == "-" ? Args{"--json"} : Args{"--json-out", v}; },
+       [](const std::string& v) {
+         return v == "-" ? Args{"--json"} : Args{"--json-out", v};
+       },
        /*same_name_switch=*/true},
   };
   return *r;
