@@ -252,10 +252,11 @@ def soname_packages(sonames):
 # In every Debian image (dependencies of essential packages).
 BASE_IMAGE_PACKAGES = {"libc6", "libgcc-s1"}
 # Packages only the tests (or the Python client, which the image does not ship) need.
-TEST_ONLY = {"libgtest-dev", "libgmock-dev", "libbenchmark-dev", "prometheus", "python3-yaml",
+TEST_ONLY = {"libgtest-dev", "libgmock-dev", "prometheus", "python3-yaml",
              "python3-grpcio", "python3-protobuf", "openssl", "libcurl4-openssl-dev", "curl",
              # the Python client's pip-install test; rsvg-convert for --png (not in the image)
-             "python3-venv", "python3-setuptools", "python3-wheel", "librsvg2-bin"}
+             "python3-venv", "python3-setuptools", "python3-wheel", "librsvg2-bin",
+             "clang-format"}  # scripts/format.sh --check (a CI stage, not the image)
 
 
 def check_dockerfile(src, binaries):

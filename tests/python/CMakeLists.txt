@@ -16,7 +16,7 @@ if(NOT CDR_PYTHON_TEST_PYTHON OR NOT _cdr_python_grpc EQUAL 0)
 endif()
 
 set(_cdr_python_env
-  "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;PYTHONDONTWRITEBYTECODE=1;CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR};CDR_SERVER=$<TARGET_FILE:cdr-server>;CDR_CLI=$<TARGET_FILE:cdr-cli>;CDR_VERSION=${PROJECT_VERSION}")
+  "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;PYTHONDONTWRITEBYTECODE=1;CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR};CDR_SERVER_PATH=$<TARGET_FILE:cdr-server>;CDR_CLI=$<TARGET_FILE:cdr-cli>;CDR_VERSION=${PROJECT_VERSION}")
 foreach(_module client_test example_test readme_test pip_install_test healthcheck_test)
   add_test(NAME Python.${_module}
     COMMAND ${CDR_PYTHON_TEST_PYTHON} -m unittest -v ${_module}

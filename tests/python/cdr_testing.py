@@ -14,7 +14,7 @@ import time
 
 SOURCE_DIR = os.environ["CDR_SOURCE_DIR"]
 BINARY_DIR = os.environ["CDR_BINARY_DIR"]
-SERVER = os.environ["CDR_SERVER"]
+SERVER = os.environ["CDR_SERVER_PATH"]  # not CDR_SERVER: that is the clients' --server fallback
 CLI = os.environ["CDR_CLI"]
 PYTHON = "/usr/bin/python3"
 PAPER_SCENARIOS = ["h1-1", "h1-2", "h2-1", "h2-2", "unavoidable", "v-1", "v-2"]
