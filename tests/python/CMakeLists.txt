@@ -17,7 +17,7 @@ endif()
 
 set(_cdr_python_env
   "PYTHONPATH=${PROJECT_BINARY_DIR}/clients/python;PYTHONDONTWRITEBYTECODE=1;CDR_SOURCE_DIR=${PROJECT_SOURCE_DIR};CDR_BINARY_DIR=${PROJECT_BINARY_DIR};CDR_SERVER=$<TARGET_FILE:cdr-server>;CDR_CLI=$<TARGET_FILE:cdr-cli>;CDR_VERSION=${PROJECT_VERSION}")
-foreach(_module client_test example_test readme_test pip_install_test healthcheck_test)
+foreach(_module client_test sector_client_test example_test readme_test pip_install_test healthcheck_test)
   add_test(NAME Python.${_module}
     COMMAND ${CDR_PYTHON_TEST_PYTHON} -m unittest -v ${_module}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

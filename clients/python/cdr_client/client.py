@@ -9,8 +9,9 @@ import grpc
 from cdr.v1 import cdr_pb2, cdr_pb2_grpc
 
 from .errors import CdrError
-from .requests import EncounterLike, OptionsLike, build_request
+from .requests import EncounterLike, OptionsLike, SectorLike, build_request, build_sector_request
 from .results import Detection, Resolution
+from .sector_results import DetectSectorResult, ResolveSectorResult
 
 
 class Client:
@@ -61,6 +62,34 @@ class Client:
         """Conflict detection on the current plan (Detect); arguments as resolve()."""
         request = build_request(encounter, options, cdr_pb2.DetectRequest)
         return Detection.from_proto(self._call(self._stub.Detect, request, timeout))
+
+    def detect_sector(self, sector: SectorLike, *, timeout: float | None = None,
+                      options: OptionsLike = None) -> DetectSectorResult:
+        """The pair PC of every pair of a sector's aircraft along their plans (DetectSector).
+
+        `sector`: see cdr_client.SectorLike (message, dict, or sector file path, as
+        `cdr-cli detect-sector` reads it; a file's max_rounds is ignored here).
+        `options` and `timeout` as in resolve(). Raises CdrError on failure, e.g.
+        INVALID_ARGUMENT naming the field for a duplicate id or too many aircraft.
+        """
+        full = build_sector_request(sector, options)
+        request = cdr_pb2.DetectSectorRequest(sector=full.sector, options=full.options)
+        return DetectSectorResult.from_proto(self._call(self._stub.DetectSector, request, timeout))
+
+    def resolve_sector(self, sector: SectorLike, *, timeout: float | None = None,
+                       options: OptionsLike = None,
+                       max_rounds: int | None = None) -> ResolveSectorResult:
+        """Plans for the maneuverable aircraft in conflict such that every pair of returned
+        plans is conflict-free (ResolveSector; docs/design.md#sector-mode).
+
+        Arguments as detect_sector(); `max_rounds` replaces the request's rounds of
+        "resolve, detect again" (None = the request's, default 3 on the server).
+        Aircraft left in conflict are an outcome (`unresolved`, `settled == False`),
+        not an error. Raises CdrError on failure.
+        """
+        request = build_sector_request(sector, options, max_rounds)
+        return ResolveSectorResult.from_proto(
+            self._call(self._stub.ResolveSector, request, timeout))
 
     def stream(self, encounters: Iterable[EncounterLike], *, timeout: float | None = None,
                options: OptionsLike = None) -> Iterator[Resolution]:
