@@ -6,7 +6,7 @@
 if(NOT CDR_BUILD_LOAD)
   return()
 endif()
-add_executable(cdr-load main.cc histogram.h)
+add_executable(cdr-load main.cc histogram.h workload.cc workload.h)
 target_compile_definitions(cdr-load PRIVATE CDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cdr-load PRIVATE cdr::version cdr::api cdr::proto cdr::cli_remote gRPC::grpc++ CLI11::CLI11
   absl::status absl::statusor absl::strings absl::str_format absl::synchronization Threads::Threads)

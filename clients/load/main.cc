@@ -1,8 +1,10 @@
-// cdr-load: a load generator for cdr-server (cdr.v1.ConflictResolutionService/Resolve)
-// on gRPC's asynchronous API (CompletionQueue).
+// cdr-load: a load generator for cdr-server (cdr.v1.ConflictResolutionService/Resolve,
+// or in sector mode ResolveSector / DetectSector) on gRPC's asynchronous API
+// (CompletionQueue).
 //
 //   cdr-load [--target ADDR[,ADDR...]] [--concurrency C | --rate R]
 //            [--duration-s S] [--requests N] [--scenarios a.json,b.json,...]
+//            [--sector SECTOR.json [--sector-rpc resolve|detect]]
 //            [--deadline-ms MS] [--service-config JSON|FILE]
 //            [--tls-ca CA.pem [--tls-cert C.pem --tls-key K.pem]]
 //            [--capacity-first [--capacity-duration-s S]] [--server-pid PID] [--json]
@@ -16,7 +18,11 @@
 // given) and/or --requests, whichever comes first; each call has a deadline.
 // Requests cycle round-robin through the scenario files (parsed once at
 // start) and round-robin through the targets (one channel, i.e. one HTTP/2
-// connection, per target and --connections-per-target).
+// connection, per target and --connections-per-target). --sector (repeatable)
+// sends sector files instead (ResolveSectorRequest JSON): ResolveSector, or
+// DetectSector with --sector-rpc detect; the report counts their outcomes
+// (SETTLED / UNRESOLVED, CONFLICT / NO_CONFLICT) where Resolve's counts its
+// terminations.
 //
 // --capacity-first (with --rate) runs a closed-loop phase first (--concurrency
 // callers: the capacity), then the open loop, and prints both and the goodput,
@@ -66,7 +72,6 @@
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
-#include <grpcpp/support/proto_buffer_reader.h>
 
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
@@ -77,6 +82,7 @@
 #include "cdr/v1/cdr.grpc.pb.h"
 #include "clients/cli/remote.h"
 #include "clients/load/histogram.h"
+#include "clients/load/workload.h"
 
 #ifndef CDR_SOURCE_DIR
 #define CDR_SOURCE_DIR "."
@@ -100,6 +106,8 @@ struct Flags {
   double duration_s = 0;  // 0 = not given
   int64_t requests = 0;   // 0 = no count bound
   std::string scenarios;  // empty = the six paper scenarios
+  std::vector<std::string> sectors;  // sector files: sector mode
+  std::string sector_rpc = "resolve";
   int deadline_ms = 1000;
   int connections_per_target = 1;
   int threads = 1;  // completion-queue threads
@@ -143,20 +151,6 @@ std::string DefaultScenarioDir() {
   return std::string(CDR_SOURCE_DIR) + "/clients/scenarios/paper";
 }
 
-absl::StatusOr<std::vector<v1::ResolveRequest>> LoadScenarios(const std::vector<std::string>& files) {
-  std::vector<v1::ResolveRequest> out;
-  for (const std::string& f : files) {
-    std::ifstream in(f);
-    if (!in) return absl::NotFoundError("cannot read scenario file " + f);
-    std::ostringstream s;
-    s << in.rdbuf();
-    absl::StatusOr<v1::ResolveRequest> r = api::ParseResolveRequestJson(s.str());
-    if (!r.ok()) return absl::InvalidArgumentError(f + ": " + std::string(r.status().message()));
-    out.push_back(*std::move(r));
-  }
-  return out;
-}
-
 // What one phase of a run is: closed loop (rate 0, `concurrency` callers)
 // or open loop (`rate` requests/s), bounded by `duration_s` and/or `requests`.
 struct Phase {
@@ -183,7 +177,7 @@ struct Stats {
   LatencyHistogram latency;
   LatencyHistogram ok_latency;  // the OK calls only
   std::map<int, uint64_t> by_code;
-  std::map<int, uint64_t> by_termination;
+  std::map<std::string, uint64_t> by_outcome;  // the OK answers, Workload::outcome
   std::vector<uint64_t> by_channel;
   uint64_t answered = 0;
   Clock::time_point last_answer{};
@@ -241,19 +235,14 @@ struct PhaseResult {
 
 class LoadRun {
  public:
-  LoadRun(const Flags& flags, std::vector<std::string> targets,
-          std::vector<v1::ResolveRequest> requests,
+  LoadRun(const Flags& flags, std::vector<std::string> targets, Workload workload,
           std::shared_ptr<grpc::ChannelCredentials> credentials, std::string service_config)
       : flags_(flags),
         targets_(std::move(targets)),
-        scenarios_(requests.size()),
+        workload_(std::move(workload)),
+        scenarios_(workload_.requests.size()),
         credentials_(std::move(credentials)),
-        service_config_(std::move(service_config)) {
-    for (const v1::ResolveRequest& r : requests) {
-      grpc::Slice slice(r.SerializeAsString());
-      requests_.emplace_back(&slice, 1);
-    }
-  }
+        service_config_(std::move(service_config)) {}
 
   // Creates one channel per target and connection; false (and a message) if
   // one does not connect within the timeout.
@@ -345,7 +334,7 @@ class LoadRun {
       r.all.latency.Merge(s.latency);
       r.all.ok_latency.Merge(s.ok_latency);
       for (auto [k, v] : s.by_code) r.all.by_code[k] += v;
-      for (auto [k, v] : s.by_termination) r.all.by_termination[k] += v;
+      for (const auto& [k, v] : s.by_outcome) r.all.by_outcome[k] += v;
       for (size_t i = 0; i < s.by_channel.size(); ++i) r.all.by_channel[i] += s.by_channel[i];
       r.all.answered += s.answered;
       r.all.last_answer = std::max(r.all.last_answer, s.last_answer);
@@ -369,7 +358,8 @@ class LoadRun {
     const Stats& all = r.all;
     const Phase& ph = r.phase;
     std::string o;
-    o += absl::StrFormat("\"mode\":\"%s\",", ph.open_loop() ? "open" : "closed");
+    o += absl::StrFormat("\"mode\":\"%s\",\"rpc\":\"%s\",", ph.open_loop() ? "open" : "closed",
+                         workload_.rpc);
     o += absl::StrFormat("\"concurrency\":%d,\"rate\":%g,", ph.open_loop() ? 0 : ph.concurrency,
                          ph.open_loop() ? ph.rate : 0.0);
     o += absl::StrFormat("\"duration_s\":%g,\"requests_limit\":%d,\"deadline_ms\":%d,",
@@ -396,10 +386,10 @@ class LoadRun {
       o += absl::StrFormat("%s\"%s\":%d", first ? "" : ",", CodeName(k), v);
       first = false;
     }
-    o += "},\"terminations\":{";
+    o += absl::StrFormat("},\"%s\":{", workload_.outcome_label);
     first = true;
-    for (auto [k, v] : all.by_termination) {
-      o += absl::StrFormat("%s\"%s\":%d", first ? "" : ",", TermName(k), v);
+    for (const auto& [k, v] : all.by_outcome) {
+      o += absl::StrFormat("%s\"%s\":%d", first ? "" : ",", k, v);
       first = false;
     }
     o += "},\"targets\":[";
@@ -415,7 +405,8 @@ class LoadRun {
   void PrintText(const PhaseResult& r) const {
     const Stats& all = r.all;
     const Phase& ph = r.phase;
-    std::printf("cdr-load: %s, %zu scenario(s), %zu target(s), deadline %d ms\n",
+    std::printf("cdr-load: %s, %s, %zu file(s), %zu target(s), deadline %d ms\n",
+                workload_.rpc.c_str(),
                 ph.open_loop() ? absl::StrFormat("open loop at %g requests/s", ph.rate).c_str()
                                : absl::StrFormat("closed loop, concurrency %d", ph.concurrency).c_str(),
                 scenarios_, targets_.size(), flags_.deadline_ms);
@@ -435,9 +426,9 @@ class LoadRun {
     std::printf("status:     ");
     for (auto [k, v] : all.by_code)
       std::printf(" %s %llu", CodeName(k).c_str(), static_cast<unsigned long long>(v));
-    std::printf("\nterminations:");
-    for (auto [k, v] : all.by_termination)
-      std::printf(" %s %llu", TermName(k).c_str(), static_cast<unsigned long long>(v));
+    std::printf("\n%-12s", (workload_.outcome_label + ":").c_str());
+    for (const auto& [k, v] : all.by_outcome)
+      std::printf(" %s %llu", k.c_str(), static_cast<unsigned long long>(v));
     std::printf("\ntargets:    ");
     const std::vector<uint64_t> by_target = ByTarget(r);
     for (size_t i = 0; i < targets_.size(); ++i)
@@ -452,9 +443,6 @@ class LoadRun {
   static double Ms(uint64_t us) { return us / 1000.0; }
   static std::string CodeName(int c) {
     return absl::StatusCodeToString(static_cast<absl::StatusCode>(c));
-  }
-  static std::string TermName(int t) {
-    return v1::Termination_Name(static_cast<v1::Termination>(t));
   }
   std::vector<uint64_t> ByTarget(const PhaseResult& r) const {
     std::vector<uint64_t> by_target(targets_.size(), 0);
@@ -478,12 +466,12 @@ class LoadRun {
     call->start = start;
     // Channel n mod C; scenario (n / C) mod S, so every channel cycles through every scenario.
     call->channel = static_cast<size_t>(n % stubs_.size());
-    const size_t scenario = static_cast<size_t>((n / stubs_.size()) % requests_.size());
+    const size_t scenario = static_cast<size_t>((n / stubs_.size()) % scenarios_);
     call->context.set_deadline(std::chrono::system_clock::now() +
                                std::chrono::milliseconds(flags_.deadline_ms));
     inflight_.fetch_add(1);
-    call->reader = stubs_[call->channel]->PrepareUnaryCall(&call->context, kResolveMethod,
-                                                           requests_[scenario],
+    call->reader = stubs_[call->channel]->PrepareUnaryCall(&call->context, workload_.method,
+                                                           workload_.requests[scenario],
                                                            cqs_[cq_index].get());
     call->reader->StartCall();
     call->reader->Finish(&call->response, &call->status, call);
@@ -518,10 +506,7 @@ class LoadRun {
     ++st.by_code[code];
     if (code == 0) {
       st.ok_latency.Record(us);
-      v1::ResolveResponse response;
-      grpc::ProtoBufferReader reader(&call->response);
-      response.ParseFromZeroCopyStream(&reader);
-      ++st.by_termination[static_cast<int>(response.termination())];
+      ++st.by_outcome[workload_.outcome(call->response)];
     }
     ++st.by_channel[call->channel];
     ++st.answered;
@@ -551,11 +536,10 @@ class LoadRun {
     }
   }
 
-  const std::string kResolveMethod = "/cdr.v1.ConflictResolutionService/Resolve";
   const Flags flags_;
   const std::vector<std::string> targets_;
+  const Workload workload_;  // the requests, serialised once
   const size_t scenarios_;
-  std::vector<grpc::ByteBuffer> requests_;  // serialised once
   const std::shared_ptr<grpc::ChannelCredentials> credentials_;
   const std::string service_config_;
   std::vector<std::shared_ptr<grpc::Channel>> channels_;
@@ -575,7 +559,7 @@ int Main(int argc, char** argv) {
   Flags f;
   CLI::App app{
       "cdr-load: load generator for cdr-server (cdr.v1.ConflictResolutionService/Resolve,\n"
-      "async gRPC).\n"
+      "or ResolveSector / DetectSector with --sector; async gRPC).\n"
       "Closed loop by default (--concurrency callers, each sends its next request when the\n"
       "previous is answered); --rate R switches to open loop (a fixed schedule of R requests/s,\n"
       "latency measured from each scheduled send time: no coordinated omission).\n"
@@ -606,6 +590,16 @@ int Main(int argc, char** argv) {
                  "comma-separated ResolveRequest JSON files, sent round-robin (parsed once);\n"
                  "default: the six paper scenarios h1-1 h1-2 h2-1 h2-2 v-1 v-2 in\n"
                  "clients/scenarios/paper/ (relative to the working folder, else the source tree)");
+  app.add_option("--sector", f.sectors,
+                 "sector mode: sector files (ResolveSectorRequest JSON, e.g.\n"
+                 "clients/scenarios/sector/sector-50.json; repeatable or comma-separated), sent\n"
+                 "round-robin as ResolveSector (or DetectSector, --sector-rpc) instead of Resolve")
+      ->delimiter(',')
+      ->excludes("--scenarios");
+  app.add_option("--sector-rpc", f.sector_rpc,
+                 "with --sector: resolve (ResolveSector) or detect (DetectSector)")
+      ->check(CLI::IsMember({"resolve", "detect"}))
+      ->capture_default_str();
   app.add_option("--deadline-ms", f.deadline_ms, "deadline of each call, ms")
       ->check(CLI::Range(1, 86'400'000))
       ->capture_default_str();
@@ -652,17 +646,23 @@ int Main(int argc, char** argv) {
 
   const std::vector<std::string> targets = SplitTargets(f.target);
   if (targets.empty()) return Fail(kExitUsage, "--target: no address in '" + f.target + "'");
-  std::vector<std::string> files;
-  if (f.scenarios.empty()) {
+  std::vector<std::string> files = f.sectors;
+  if (f.sector_rpc != "resolve" && files.empty())
+    return Fail(kExitUsage, "--sector-rpc needs --sector (the sector files)");
+  if (!f.sectors.empty()) {
+    // sector mode: the files as given
+  } else if (f.scenarios.empty()) {
     const std::string dir = DefaultScenarioDir();
     for (const char* n : kPaperScenarios) files.push_back(dir + "/" + n + ".json");
   } else {
     for (absl::string_view p : absl::StrSplit(f.scenarios, ',', absl::SkipWhitespace()))
       files.emplace_back(p);
+    if (files.empty()) return Fail(kExitUsage, "--scenarios: no file");
   }
-  if (files.empty()) return Fail(kExitUsage, "--scenarios: no file");
-  absl::StatusOr<std::vector<v1::ResolveRequest>> requests = LoadScenarios(files);
-  if (!requests.ok()) return Fail(kExitUsage, std::string(requests.status().message()));
+  absl::StatusOr<Workload> workload = f.sectors.empty()
+                                          ? ResolveWorkload(files)
+                                          : SectorWorkload(files, f.sector_rpc == "detect");
+  if (!workload.ok()) return Fail(kExitUsage, std::string(workload.status().message()));
 
   std::string service_config = f.service_config;
   if (!service_config.empty() && service_config.front() != '{') {
@@ -681,7 +681,7 @@ int Main(int argc, char** argv) {
       cli::ChannelCredentialsFor(f.tls);
   if (!credentials.ok()) return Fail(kExitUsage, std::string(credentials.status().message()));
 
-  LoadRun run(f, targets, *std::move(requests), *std::move(credentials), std::move(service_config));
+  LoadRun run(f, targets, *std::move(workload), *std::move(credentials), std::move(service_config));
   std::string error;
   if (!run.Connect(&error)) return Fail(kExitConnect, error);
   Phase open;

@@ -18,6 +18,17 @@ target_compile_definitions(load_test PRIVATE
   CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
 add_dependencies(load_test cdr-server cdr-load)
 
+# cdr-load --sector: bounded by request counts and long deadlines, no rate
+# asserts, so not LABELS capacity.
+cdr_cc_test(NAME load_sector_test
+  SRCS sector_load_test.cc
+  DEPS cdr::api cdr::proto cdr_server_test_http cdr::testing)
+target_compile_definitions(load_sector_test PRIVATE
+  CDR_SERVER_PATH="$<TARGET_FILE:cdr-server>"
+  CDR_LOAD_PATH="$<TARGET_FILE:cdr-load>"
+  CDR_SOURCE_DIR_FALLBACK="${PROJECT_SOURCE_DIR}")
+add_dependencies(load_sector_test cdr-server cdr-load)
+
 # The 60 s soak at twice capacity: LABELS soak, its own CI stage (.ci/run);
 # the quick run and the ASan stage leave it out.
 cdr_cc_test(NAME load_soak_test
