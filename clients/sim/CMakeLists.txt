@@ -6,7 +6,7 @@ cdr_cc_library(NAME sim_report
   HDRS report.h trace_report.h
   DEPS cdr::simulation absl::strings absl::str_format)
 
-add_executable(cdr-sim main.cc)
+add_executable(cdr-sim main.cc sector_sim.cc sector_sim.h)
 target_compile_definitions(cdr-sim PRIVATE CDR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cdr-sim PRIVATE cdr::version cdr::sim_report cdr::simulation cdr::api CLI11::CLI11
   absl::status absl::statusor absl::strings Threads::Threads)

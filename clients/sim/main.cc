@@ -6,11 +6,14 @@
 //           [--estimates truth|imm] [--resolution on,off,clairvoyant|both]
 //           [--pc-method monte-carlo,exact] [--replan on|off] [--truth-noise-scale 1]
 //           [--markdown PATH] [--json PATH] [--svg DIR] [--trace-run R]
+//   cdr-sim --sector FILE | --sector-aircraft N [--sector-conflicts K] [...as above]
 //
 // Default scenarios: clients/scenarios/paper/{h1-1,h1-2,h2-1,h2-2,v-1,v-2}.json.
 // Every resolver (the engine with each PC method, the clairvoyant resolver,
 // none) flies the same runs; the report compares their losses run by run.
 // The markdown table goes to stdout unless --markdown or --json is "-".
+// Sector mode (clients/sim/sector_sim.h): a sector file or a generated sector,
+// every aircraft flown, ResolveSector each step, losses counted per pair.
 // Exit codes: 0 success; 2 bad usage or bad input; 1 any other error.
 #include <algorithm>
 #include <chrono>
@@ -32,6 +35,7 @@
 #include "api/convert.h"
 #include "api/json.h"
 #include "clients/sim/report.h"
+#include "clients/sim/sector_sim.h"
 #include "clients/sim/trace_report.h"
 #include "core/simulation/batch.h"
 #ifdef CDR_SIM_WITH_PLOT
@@ -208,11 +212,24 @@ int main(int argc, char** argv) {
   app.add_option("--measurement-sd-z", f.measurement_sd_z_m,
                  "imm: vertical position measurement sd (m)")
       ->check(CLI::PositiveNumber);
+  cdr::sim::SectorSimFlags sector;
+  cdr::sim::AddSectorFlags(app, &sector);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (sector.active()) {
+    auto wanted_mode = [&](const char* r) {
+      for (const std::string& x : f.resolution)
+        if (x == r || x == "both") return true;
+      return false;
+    };
+    return cdr::sim::RunSectorSim(
+        sector, {f.runs, f.threads, f.seed, wanted_mode("on"), wanted_mode("off"),
+                 f.pc_methods.front(), f.samples, f.confidence_level, f.max_pc_checks,
+                 f.max_steps, f.substeps, f.truth_noise_scale, f.markdown, f.json});
   }
   if (f.scenarios.empty())
     for (const char* stem : {"h1-1", "h1-2", "h2-1", "h2-2", "v-1", "v-2"})

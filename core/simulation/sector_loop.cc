@@ -30,6 +30,11 @@ Vector3d Normals3(CounterRng& rng) {
   return n;
 }
 
+// A pair is a loss strictly inside the zone: aircraft flying exactly the
+// separation minimum (adjacent flight levels 1000 ft apart against a 1000 ft
+// zone) sit on its boundary, up to rounding of their altitudes.
+constexpr double kLossBelow = 1.0 - 1e-9;
+
 double TransitionCost(const SectorAircraft& a, int from, int to) {
   return a.transition_cost[static_cast<size_t>(from) * a.modes.size() + to];
 }
@@ -139,7 +144,7 @@ absl::StatusOr<SectorRunRecord> SimulateSectorRun(const Sector& sector,
       for (size_t j = i + 1; j < n; ++j) {
         const double s = ScaledSeparation(at[i], at[j], sector.zone);
         min_separation = std::min(min_separation, s);
-        if (s <= 1.0) lost[i * n + j] = true;
+        if (s < kLossBelow) lost[i * n + j] = true;
       }
   };
   {

@@ -11,8 +11,10 @@
 // by initial_mode_probabilities (or its filter's weights), then switching by
 // its pi every step, with the intent's q (scaled). Both go through
 // TruthDynamics at S sub-steps per step; a pair whose true
-// ||Lambda rho|| (eq. 1) is <= 1 at some sub-step is a loss of separation
-// (LoS) of that pair, counted once per run.
+// ||Lambda rho|| (eq. 1) is below 1 at some sub-step (strictly inside the
+// zone, by more than 1e-9: two aircraft on adjacent flight levels exactly
+// one vertical radius apart fly the separation minimum, not a loss) is a
+// loss of separation (LoS) of that pair, counted once per run.
 //
 // At each step k = 0 .. max_steps - 1, resolution on: the sector as the
 // station sees it — each aircraft's estimate mean = truth + an error drawn

@@ -17,3 +17,10 @@ if(TARGET cdr::sim_picture)
   target_compile_definitions(sim_svg_test PRIVATE CDR_SIM_PATH="$<TARGET_FILE:cdr-sim>")
   add_dependencies(sim_svg_test cdr-sim)
 endif()
+
+# cdr-sim --sector / --sector-aircraft end to end on a small generated sector.
+cdr_cc_test(NAME sim_sector_cli_test
+  SRCS sim_sector_cli_test.cc
+  DEPS cdr::testing protobuf::libprotobuf)
+target_compile_definitions(sim_sector_cli_test PRIVATE CDR_SIM_PATH="$<TARGET_FILE:cdr-sim>")
+add_dependencies(sim_sector_cli_test cdr-sim)
