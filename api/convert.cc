@@ -453,6 +453,14 @@ absl::StatusOr<Encounter> EncounterFromProto(const v1::Encounter& proto,
     e.zone.horizontal_m = zone.has_horizontal_m() ? zone.horizontal_m() : kDefaultZoneHorizontalM;
     e.zone.vertical_m = zone.has_vertical_m() ? zone.vertical_m() : kDefaultZoneVerticalM;
   }
+  switch (zone.shape()) {
+    case v1::ZONE_SHAPE_UNSPECIFIED:
+    case v1::ZONE_SHAPE_ELLIPSOID: e.zone.shape = ZoneShape::kEllipsoid; break;
+    case v1::ZONE_SHAPE_CYLINDER: e.zone.shape = ZoneShape::kCylinder; break;
+    default:
+      return Invalid("encounter.zone.shape",
+                     absl::StrCat("unknown zone shape ", static_cast<int>(zone.shape())));
+  }
   e.step_s = proto.has_step_s() ? proto.step_s() : kDefaultStepS;
   if (proto.has_horizon_steps()) {
     // Checked here because the default plan is allocated per step.

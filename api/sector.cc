@@ -420,6 +420,7 @@ v1::Sector SectorToProto(const Sector& sector) {
   v1::Sector out;
   out.mutable_zone()->set_horizontal_m(sector.zone.horizontal_m);
   out.mutable_zone()->set_vertical_m(sector.zone.vertical_m);
+  if (sector.zone.shape == ZoneShape::kCylinder) out.mutable_zone()->set_shape(v1::ZONE_SHAPE_CYLINDER);
   out.set_step_s(sector.step_s);
   out.set_horizon_steps(static_cast<uint32_t>(sector.horizon_steps));
   for (const SectorAircraft& a : sector.aircraft) {

@@ -96,11 +96,27 @@ struct Intruder {
   std::vector<std::vector<PredictedComponent>> predicted;
 };
 
-// Ellipsoidal protected zone ||Lambda rho|| <= 1, Lambda = diag(1/l_xy, 1/l_xy, 1/l_z) (eq. 1).
+// The protected zone's shape in the Lambda-scaled frame, Lambda = diag(1/l_xy,
+// 1/l_xy, 1/l_z): the paper's ellipsoid ||Lambda rho|| <= 1 (eq. 1), or a
+// DO-365-style cylinder |rho_xy| <= l_xy and |rho_z| <= l_z (a disc of radius
+// l_xy times a slab of half-height l_z; it contains the ellipsoid and lies in
+// the ball of radius sqrt(2) of the scaled frame).
+enum class ZoneShape { kEllipsoid, kCylinder };
+
+// The protected zone: radii l_xy (horizontal) and l_z (vertical) and a shape.
 struct ProtectedZone {
   double horizontal_m = 5000.0;
   double vertical_m = 1000.0;
+  ZoneShape shape = ZoneShape::kEllipsoid;
 };
+
+// The radius of the ball around the origin of the Lambda-scaled frame that
+// holds the zone: 1 for the ellipsoid, sqrt(2) for the cylinder. Screens that
+// bound the distance to the zone use it (a cylinder screened against its
+// circumscribed ball stays rigorous).
+inline double ZoneOuterRadius(ZoneShape shape) {
+  return shape == ZoneShape::kCylinder ? 1.4142135623730951 : 1.0;
+}
 
 struct Encounter {
   Ownship ownship;

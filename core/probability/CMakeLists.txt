@@ -1,6 +1,6 @@
 cdr_cc_library(NAME probability
-  SRCS monte_carlo_pc.cc pc_kernel.cc gaussian_ball.cc ball_batch.cc component_tree.cc exact_pc.cc binomial_bound.cc
-  HDRS pc_estimator.h monte_carlo_pc.h pc_kernel.h gaussian_ball.h ball_batch.h component_tree.h internal/ball_common.h exact_pc.h binomial_bound.h composite_pc.h
+  SRCS monte_carlo_pc.cc pc_kernel.cc gaussian_ball.cc ball_batch.cc component_tree.cc exact_pc.cc exact_cylinder_pc.cc gaussian_cylinder.cc binomial_bound.cc
+  HDRS pc_estimator.h monte_carlo_pc.h pc_kernel.h gaussian_ball.h ball_batch.h component_tree.h internal/ball_common.h exact_pc.h exact_cylinder_pc.h gaussian_cylinder.h binomial_bound.h composite_pc.h
   DEPS cdr::model cdr::prediction cdr::random absl::status absl::statusor)
 # The kernel is built without FMA contraction so that its AVX2 and baseline
 # clones give bit-identical counts (responses do not depend on the CPU).

@@ -58,14 +58,18 @@ absl::StatusOr<std::unique_ptr<ExactPcEstimator>> ExactPcEstimator::Create(
       for (const MixtureComponent& c : mix.components)
         if (!(c.weight >= 0.0))
           return absl::InvalidArgumentError(absl::StrCat("intruder ", b, ": negative weight"));
-      e->blocks_.push_back({ComponentTree(mix, e->scale_, options.leaf_size),
-                            std::max(0.0, mix.discarded_weight), mix.pruned});
+      if (zone.shape == ZoneShape::kEllipsoid)
+        e->blocks_.push_back({ComponentTree(mix, e->scale_, options.leaf_size),
+                              std::max(0.0, mix.discarded_weight), mix.pruned});
     }
   }
+  if (zone.shape == ZoneShape::kCylinder)
+    e->cylinder_ = std::make_shared<const ExactCylinderPc>(mixtures, e->scale_, steps, options);
   return e;
 }
 
 int ExactPcEstimator::components(int intruder, int step) const {
+  if (cylinder_) return cylinder_->components(intruder, step);
   return static_cast<int>(BlockAt(intruder, step).tree.size());
 }
 
@@ -285,6 +289,7 @@ double ExactPcEstimator::PrunedBound(const Block& block, const Vector3d& a,
 
 PcResult ExactPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,
                                     double stop_above_pc) const {
+  if (cylinder_) return cylinder_->Evaluate(intruder, step, own, stop_above_pc, options_);
   const Block& block = BlockAt(intruder, step);
   const ComponentTree& tree = block.tree;
   const double delta = options_.threshold;

@@ -24,6 +24,7 @@
 // pruned: a cylinder holding its means, a variance bound), the half-space
 // bound of that piece at the ownship — the whole weight only where the
 // prediction did not say where it is.
+// A cylinder zone is served by exact_cylinder_pc.h (same contract).
 #ifndef CDR_CORE_PROBABILITY_EXACT_PC_H_
 #define CDR_CORE_PROBABILITY_EXACT_PC_H_
 
@@ -33,6 +34,7 @@
 #include "absl/status/statusor.h"
 #include "core/prediction/mixture_prediction.h"
 #include "core/probability/component_tree.h"
+#include "core/probability/exact_cylinder_pc.h"
 #include "core/probability/gaussian_ball.h"
 #include "core/probability/pc_estimator.h"
 
@@ -95,6 +97,9 @@ class ExactPcEstimator final : public PcEstimator {
     return blocks_[static_cast<std::size_t>(intruder) * steps_ + (step - 1)];
   }
   int num_intruders_ = 0, steps_ = 0;
+  // The cylinder zone's estimator (exact_cylinder_pc.h); null for the
+  // ellipsoid, which the members here serve.
+  std::shared_ptr<const ExactCylinderPc> cylinder_;
   Vector3d scale_;
   ExactPcOptions options_;
   std::vector<Block> blocks_;

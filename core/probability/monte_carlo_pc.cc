@@ -32,6 +32,7 @@ absl::StatusOr<std::unique_ptr<MonteCarloPcEstimator>> MonteCarloPcEstimator::Cr
   e->samples_ = clouds.empty() ? 0 : clouds[0].samples;
   e->padded_ = (static_cast<std::size_t>(e->samples_) + 15) / 16 * 16;
   e->scale_ = Vector3d(1.0 / zone.horizontal_m, 1.0 / zone.horizontal_m, 1.0 / zone.vertical_m);
+  e->cylinder_ = zone.shape == ZoneShape::kCylinder;
   e->threshold_ = options.threshold;
   e->threshold_hits_ = static_cast<int>(std::ceil(options.threshold * e->samples_));
   while (e->threshold_hits_ > 0 &&
@@ -147,17 +148,21 @@ int MonteCarloPcEstimator::CountHitsAt(int intruder, int step, const OwnshipPosi
   const double l10 = scale_[1] * f(1, 0), l11 = scale_[1] * f(1, 1);
   const double l20 = scale_[2] * f(2, 0), l21 = scale_[2] * f(2, 1), l22 = scale_[2] * f(2, 2);
   // No hit is possible when the ball of radius 1 + ||L||_F max||u|| around c
-  // misses the samples' bounding box (||L u|| <= ||L||_F ||u||). The margin
-  // covers float rounding in the kernel.
+  // misses the samples' bounding box (||L u|| <= ||L||_F ||u||); for the
+  // cylinder, when the disc of that radius misses the box's horizontal
+  // extent or the slab its vertical one. The margin covers float rounding in
+  // the kernel.
   const double norm_l = std::sqrt(l00 * l00 + l10 * l10 + l11 * l11 + l20 * l20 + l21 * l21 + l22 * l22);
   const double reach = 1.0 + norm_l * block.max_normal_norm + 1e-3;
   const double g0 = std::max({block.box_min[0] - c0, c0 - block.box_max[0], 0.0});
   const double g1 = std::max({block.box_min[1] - c1, c1 - block.box_max[1], 0.0});
   const double g2 = std::max({block.box_min[2] - c2, c2 - block.box_max[2], 0.0});
-  if (g0 * g0 + g1 * g1 + g2 * g2 > reach * reach) return 0;
+  if (cylinder_ ? g0 * g0 + g1 * g1 > reach * reach || g2 > reach
+                : g0 * g0 + g1 * g1 + g2 * g2 > reach * reach)
+    return 0;
 
   // Only the slab |c_a - b_a| <= 1 + sum_k |L_ak| max|u_k| along the
-  // grouping axis a can hit: a run of whole bins, widened to 16-sample
+  // grouping axis a can hit (both shapes lie in |rho_a| <= 1): a run of whole bins, widened to 16-sample
   // groups (the extra samples are counted exactly).
   const int a = block.axis;
   const double ca = a == 0 ? c0 : a == 1 ? c1 : c2;
@@ -182,7 +187,7 @@ int MonteCarloPcEstimator::CountHitsAt(int intruder, int step, const OwnshipPosi
                           static_cast<float>(l10), static_cast<float>(l11),
                           static_cast<float>(l20), static_cast<float>(l21),
                           static_cast<float>(l22)};
-  return CountHits(in, o, stop_at);
+  return cylinder_ ? CountHitsCylinder(in, o, stop_at) : CountHits(in, o, stop_at);
 }
 
 PcResult MonteCarloPcEstimator::Evaluate(int intruder, int step, const OwnshipPosition& own,

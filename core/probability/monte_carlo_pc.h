@@ -1,7 +1,9 @@
 // Monte Carlo PC (Table I), exact in distribution: R intruder position samples
 // per step (prediction/intruder_samples.h) against the ownship Gaussian drawn
 // from fixed standard normals keyed by (intruder, step, sample). The estimate
-// is hits / R; conflict when it reaches the threshold delta (eq. 14).
+// is hits / R; conflict when it reaches the threshold delta (eq. 14). A hit is
+// a difference inside the zone's shape (the ellipsoid or the cylinder,
+// encounter.h) in the Lambda-scaled frame.
 // Cost per Evaluate: one pass over the samples that can hit — the samples of an
 // (intruder, step) are grouped in slabs along their widest axis, so the pass
 // covers only the slabs within reach of the ownship — or O(1) when a
@@ -82,6 +84,7 @@ class MonteCarloPcEstimator final : public PcEstimator {
   int num_intruders_ = 0, steps_ = 0, samples_ = 0;
   std::size_t padded_ = 0;  // samples rounded up to a multiple of 16
   Vector3d scale_;          // diagonal of Lambda
+  bool cylinder_ = false;   // the zone's shape: the cylinder, else the ellipsoid
   double threshold_ = 1e-3;
   double confidence_level_ = 0.0;
   int threshold_hits_ = 1;  // smallest hit count k with k / R >= threshold

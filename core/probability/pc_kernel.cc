@@ -3,9 +3,21 @@
 #include "core/common/cpu_dispatch.h"
 
 namespace cdr {
+namespace {
 
-CDR_TARGET_CLONES
-int CountHits(const PcKernelInput& in, const PcKernelOwnship& o, int stop_at) {
+// The hit test of each zone shape on the scaled difference (dx, dy, dz).
+struct InBall {
+  static bool Hit(float dx, float dy, float dz) { return dx * dx + dy * dy + dz * dz <= 1.0f; }
+};
+struct InCylinder {
+  static bool Hit(float dx, float dy, float dz) {
+    return (dx * dx + dy * dy <= 1.0f) & (dz * dz <= 1.0f);
+  }
+};
+
+template <typename Zone>
+inline __attribute__((always_inline)) int Count(const PcKernelInput& in,
+                                                const PcKernelOwnship& o, int stop_at) {
   const float* __restrict bx = in.bx;
   const float* __restrict by = in.by;
   const float* __restrict bz = in.bz;
@@ -21,11 +33,23 @@ int CountHits(const PcKernelInput& in, const PcKernelOwnship& o, int stop_at) {
       const float dx = (o.cx - bx[r]) + o.l00 * u0[r];
       const float dy = (o.cy - by[r]) + (o.l10 * u0[r] + o.l11 * u1[r]);
       const float dz = (o.cz - bz[r]) + (o.l20 * u0[r] + o.l21 * u1[r] + o.l22 * u2[r]);
-      chunk_hits += (dx * dx + dy * dy + dz * dz <= 1.0f) ? 1 : 0;
+      chunk_hits += Zone::Hit(dx, dy, dz) ? 1 : 0;
     }
     hits += chunk_hits;
   }
   return hits;
+}
+
+}  // namespace
+
+CDR_TARGET_CLONES
+int CountHits(const PcKernelInput& in, const PcKernelOwnship& o, int stop_at) {
+  return Count<InBall>(in, o, stop_at);
+}
+
+CDR_TARGET_CLONES
+int CountHitsCylinder(const PcKernelInput& in, const PcKernelOwnship& o, int stop_at) {
+  return Count<InCylinder>(in, o, stop_at);
 }
 
 }  // namespace cdr

@@ -1,5 +1,6 @@
 // The Monte Carlo hit count of Table I for one (intruder, step), in the
-// Lambda-scaled frame: counts r with ||c + L u_r - b_r|| <= 1, where c is the
+// Lambda-scaled frame: counts r with ||c + L u_r - b_r|| <= 1 (the ellipsoid;
+// CountHitsCylinder: the cylinder), where c is the
 // ownship mean, L the lower factor of its covariance (both scaled by Lambda),
 // u_r fixed standard normals and b_r the intruder samples. Structure of
 // arrays, no allocation, vectorised (AVX-512 or AVX2 clone where the CPU has it; no FMA contraction, so
@@ -32,6 +33,10 @@ struct PcKernelOwnship {
 // stops (returns early) once it reaches `stop_at` (checked every 128 samples),
 // so a result >= stop_at means "at least that many".
 int CountHits(const PcKernelInput& in, const PcKernelOwnship& own, int stop_at);
+
+// The same count for the cylinder zone: samples with dx^2 + dy^2 <= 1 and
+// dz^2 <= 1 (same layout, order, stopping and rounding as CountHits).
+int CountHitsCylinder(const PcKernelInput& in, const PcKernelOwnship& own, int stop_at);
 
 }  // namespace cdr
 

@@ -76,9 +76,10 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Create(const Encounter& enc
   if (shared.screen != nullptr && shared.screen->intruders.size() != encounter.intruders.size())
     return absl::InvalidArgumentError("shared prediction: the screen has another intruder count");
   const PredictionCache::Context context{
-      encounter.zone.horizontal_m, encounter.zone.vertical_m, encounter.step_s,
-      encounter.horizon_steps,     options.pc_method,         options.samples,
-      options.pc_threshold,        options.confidence_level,  options.seed};
+      encounter.zone.horizontal_m, encounter.zone.vertical_m, encounter.zone.shape,
+      encounter.step_s,            encounter.horizon_steps,   options.pc_method,
+      options.samples,             options.pc_threshold,      options.confidence_level,
+      options.seed};
   if (!shared.cache->context_) shared.cache->context_ = context;
   if (!(*shared.cache->context_ == context))
     return absl::InvalidArgumentError(
@@ -207,7 +208,8 @@ absl::StatusOr<PreparedEncounter> PreparedEncounter::Build(const Encounter& enco
     std::vector<std::vector<StepReach>> reach;
     for (int b : relevant) reach.push_back(screen->intruders[b].reach);
     p.step_screen_ =
-        std::make_shared<const StepScreen>(std::move(reach), ZoneScale(encounter.zone), epsilon);
+        std::make_shared<const StepScreen>(std::move(reach), ZoneScale(encounter.zone),
+                                           encounter.zone.shape, epsilon);
   }
   p.clouds_ = std::move(clouds);
   p.all_pc_ = screen->screened == 0 ? p.pc_

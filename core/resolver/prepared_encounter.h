@@ -139,6 +139,7 @@ class PredictionCache {
   friend class PreparedEncounter;
   struct Context {
     double zone_horizontal_m = 0, zone_vertical_m = 0;
+    ZoneShape zone_shape = ZoneShape::kEllipsoid;
     double step_s = 0;
     int horizon = 0;
     PcMethod method = PcMethod::kMonteCarlo;

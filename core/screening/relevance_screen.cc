@@ -22,13 +22,20 @@ double ChiSquare6Tail(double x) {
 
 }  // namespace
 
-double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale) {
+double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale,
+                 ZoneShape shape) {
   const double centre = std::hypot(own.x - intruder.x, own.y - intruder.y);
   const double gap_h = std::max(0.0, centre * (1.0 - 1e-12) - own.radius - intruder.radius);
   const double gap_z = std::max({0.0, intruder.z_lo - own.z_hi, own.z_lo - intruder.z_hi});
   const double gh = gap_h * std::min(scale[0], scale[1]), gz = gap_z * scale[2];
-  const double distance = std::sqrt(gh * gh + gz * gz) * (1.0 - 1e-12);
-  const double t = distance - 1.0 - kScreenMargin;
+  // The ellipsoid needs the deviation to close the distance to the unit ball;
+  // the cylinder needs it to close the horizontal gap to the disc and the
+  // vertical gap to the slab, both at once.
+  const double t =
+      shape == ZoneShape::kCylinder
+          ? std::hypot(std::max(0.0, gh - 1.0 - kScreenMargin),
+                       std::max(0.0, gz - 1.0 - kScreenMargin)) * (1.0 - 1e-12)
+          : std::sqrt(gh * gh + gz * gz) * (1.0 - 1e-12) - 1.0 - kScreenMargin;
   const double variance = own.variance + intruder.variance;
   if (!(t > 0.0) || !std::isfinite(t)) return 1.0;
   if (!(variance > 0.0)) return std::numeric_limits<double>::min();  // no spread: no reach
@@ -81,7 +88,7 @@ IntruderPieces PiecesOf(const Intruder& intruder, double step_s, int steps,
 }
 
 IntruderScreen ScreenPieces(const std::vector<StepReach>& own, const IntruderPieces& pieces,
-                            int steps, const Vector3d& scale, double epsilon) {
+                            int steps, const Vector3d& scale, ZoneShape shape, double epsilon) {
   IntruderScreen s;
   s.step_bound.assign(static_cast<std::size_t>(steps), 0.0);
   const bool bounded = static_cast<int>(own.size()) == steps && pieces.bounded;
@@ -94,7 +101,7 @@ IntruderScreen ScreenPieces(const std::vector<StepReach>& own, const IntruderPie
       const std::vector<StepReach>& at = pieces.steps[n - 1];
       every_step = every_step && !at.empty();
       for (size_t k = 0; k < at.size(); ++k) {
-        s.step_bound[n - 1] = std::max(s.step_bound[n - 1], StepBound(own[n - 1], at[k], scale));
+        s.step_bound[n - 1] = std::max(s.step_bound[n - 1], StepBound(own[n - 1], at[k], scale, shape));
         s.reach[n - 1] = k ? Enclose(s.reach[n - 1], at[k]) : at[k];
       }
     }
@@ -117,7 +124,7 @@ RelevanceScreen ScreenIntruders(const Encounter& encounter,
   for (size_t b = 0; b < encounter.intruders.size(); ++b) {
     IntruderScreen s = ScreenPieces(
         own, PiecesOf(encounter.intruders[b], encounter.step_s, steps, scale), steps, scale,
-        epsilon);
+        encounter.zone.shape, epsilon);
     if (s.screened) ++out.screened;
     else out.relevant.push_back(static_cast<int>(b));
     out.intruders.push_back(std::move(s));

@@ -14,6 +14,10 @@
 // so a conflict ||Lambda(x_A - x_B)|| <= 1 needs
 //   sigma_A ||u|| + sigma_B ||z|| >= D_n - 1, hence (Cauchy-Schwarz)
 //   chi^2_6 >= t^2 / (sigma_A^2 + sigma_B^2),  t = D_n - 1 - margin,
+// For the cylinder zone (encounter.h) a conflict needs the deviation to close
+// the horizontal gap H_n to the unit disc and the vertical gap Z_n to the
+// slab at once: t = ||((H_n - 1 - margin)+, (Z_n - 1 - margin)+)||, which is
+// at least the distance to the cylinder's circumscribed ball (radius sqrt(2)).
 // with probability at most Q_6(t^2 / sigma^2) = e^{-x/2} (1 + x/2 + x^2/8),
 // x = t^2 / sigma^2. Over the intruder's components (weights summing to 1) the
 // step's bound is the largest. It bounds
@@ -71,7 +75,8 @@ inline constexpr double kScreenMargin = 1e-3;
 
 // The bound of one step from the two reaches (ownship and one intruder piece):
 // Q_6(t^2 / (var_a + var_b)), 1 when t <= 0.
-double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale);
+double StepBound(const StepReach& own, const StepReach& intruder, const Vector3d& scale,
+                 ZoneShape shape);
 
 // Screens every intruder of a valid encounter (core/validation) against the
 // ownship flying any sequence of its modes (`ownship_dynamics`, the trellis
@@ -97,7 +102,7 @@ struct IntruderPieces {
 IntruderPieces PiecesOf(const Intruder& intruder, double step_s, int steps, const Vector3d& scale);
 // One intruder's verdict from the two reaches.
 IntruderScreen ScreenPieces(const std::vector<StepReach>& own, const IntruderPieces& pieces,
-                            int steps, const Vector3d& scale, double epsilon);
+                            int steps, const Vector3d& scale, ZoneShape shape, double epsilon);
 // The diagonal of Lambda of a zone.
 Vector3d ZoneScale(const ProtectedZone& zone);
 

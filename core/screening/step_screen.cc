@@ -7,8 +7,8 @@
 namespace cdr {
 
 StepScreen::StepScreen(std::vector<std::vector<StepReach>> reach, const Vector3d& scale,
-                       double epsilon)
-    : reach_(std::move(reach)), scale_(scale), epsilon_(epsilon) {}
+                       ZoneShape shape, double epsilon)
+    : reach_(std::move(reach)), scale_(scale), shape_(shape), epsilon_(epsilon) {}
 
 double StepScreen::OwnVariance(const OwnshipPosition& own) const {
   const Matrix3d f = scale_.asDiagonal() * own.factor;
@@ -24,7 +24,7 @@ bool StepScreen::Negligible(int intruder, int step, const OwnshipPosition& own,
   point.y = own.mean[1];
   point.z_lo = point.z_hi = own.mean[2];
   point.variance = own_variance;
-  return StepBound(point, row[step - 1], scale_) <= epsilon_;
+  return StepBound(point, row[step - 1], scale_, shape_) <= epsilon_;
 }
 
 }  // namespace cdr

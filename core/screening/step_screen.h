@@ -21,7 +21,9 @@ class StepScreen {
   // `reach[b][n - 1]` holds intruder b's reach at step n (b in the search's
   // intruder order); an empty row means nothing is known (never negligible).
   // `scale` is the diagonal of Lambda; epsilon in [0, 1).
-  StepScreen(std::vector<std::vector<StepReach>> reach, const Vector3d& scale, double epsilon);
+  // `shape` is the zone's (the bound differs for the cylinder).
+  StepScreen(std::vector<std::vector<StepReach>> reach, const Vector3d& scale, ZoneShape shape,
+             double epsilon);
 
   // An upper bound of the largest eigenvalue of Lambda P Lambda for the
   // ownship position covariance P = factor factor' (one per prefix, shared by
@@ -36,6 +38,7 @@ class StepScreen {
  private:
   std::vector<std::vector<StepReach>> reach_;
   Vector3d scale_;
+  ZoneShape shape_;
   double epsilon_;
 };
 

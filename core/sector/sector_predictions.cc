@@ -47,7 +47,7 @@ SharedPrediction SectorPredictions::For(int k, const std::vector<EncounterSource
   for (size_t b = 0; b < sources.size(); ++b) {
     const EncounterSource& s = sources[b];
     IntruderScreen verdict = ScreenPieces(own_reach_[k], Pieces(s.aircraft, s.view), steps,
-                                          scale_, epsilon_);
+                                          scale_, sector_.zone.shape, epsilon_);
     if (verdict.screened) ++screen->screened;
     else screen->relevant.push_back(static_cast<int>(b));
     screen->intruders.push_back(std::move(verdict));

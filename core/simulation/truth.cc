@@ -1,6 +1,7 @@
 #include "core/simulation/truth.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace cdr::simulation {
 
@@ -41,6 +42,8 @@ std::vector<double> Row(const std::vector<double>& matrix, int m, int i) {
 double ScaledSeparation(const Vector3d& a, const Vector3d& b, const ProtectedZone& zone) {
   const Vector3d d = a - b;
   const double h = zone.horizontal_m, v = zone.vertical_m;
+  if (zone.shape == ZoneShape::kCylinder)
+    return std::max(std::hypot(d[0], d[1]) / h, std::abs(d[2]) / v);
   return std::sqrt((d[0] * d[0] + d[1] * d[1]) / (h * h) + d[2] * d[2] / (v * v));
 }
 
@@ -48,9 +51,21 @@ bool SeparationOpening(const Vector5d& a, double a_vertical_rate_mps, const Vect
                        double b_vertical_rate_mps, const ProtectedZone& zone) {
   const double h2 = zone.horizontal_m * zone.horizontal_m;
   const double v2 = zone.vertical_m * zone.vertical_m;
-  const double rate = ((a[kX] - b[kX]) * (a[kVx] - b[kVx]) + (a[kY] - b[kY]) * (a[kVy] - b[kVy])) / h2 +
-                      (a[kZ] - b[kZ]) * (a_vertical_rate_mps - b_vertical_rate_mps) / v2;
-  return rate > 0.0;
+  // Half the rates of the squared scaled horizontal and vertical separations.
+  const double horizontal =
+      ((a[kX] - b[kX]) * (a[kVx] - b[kVx]) + (a[kY] - b[kY]) * (a[kVy] - b[kVy])) / h2;
+  const double vertical = (a[kZ] - b[kZ]) * (a_vertical_rate_mps - b_vertical_rate_mps) / v2;
+  if (zone.shape == ZoneShape::kCylinder) {
+    // The larger of the two parts sets the separation; on a tie, the one
+    // that grows faster.
+    const double gh = (std::pow(a[kX] - b[kX], 2) + std::pow(a[kY] - b[kY], 2)) / h2;
+    const double gz = std::pow(a[kZ] - b[kZ], 2) / v2;
+    const double rate = gh > gz   ? horizontal
+                        : gz > gh ? vertical
+                                  : std::max(horizontal, vertical);
+    return rate > 0.0;
+  }
+  return horizontal + vertical > 0.0;
 }
 
 }  // namespace cdr::simulation

@@ -54,11 +54,15 @@ int SampleCategory(const std::vector<double>& probabilities, double u);
 // Row i of a row-major M x M matrix.
 std::vector<double> Row(const std::vector<double>& matrix, int m, int i);
 
-// ||Lambda rho|| with rho = a - b (eq. 1): <= 1 is inside the protected zone.
+// The zone's gauge of rho = a - b: ||Lambda rho|| for the ellipsoid (eq. 1),
+// max(|rho_xy| / l_xy, |rho_z| / l_z) for the cylinder; <= 1 is inside the
+// protected zone (a loss of separation).
 double ScaledSeparation(const Vector3d& a, const Vector3d& b, const ProtectedZone& zone);
 
-// True when ||Lambda rho|| is increasing: rho' Lambda^2 rho_dot > 0, with the
-// velocities (vx, vy) of the states and the modes' vertical rates.
+// True when that gauge is increasing, with the velocities (vx, vy) of the
+// states and the modes' vertical rates: rho' Lambda^2 rho_dot > 0 for the
+// ellipsoid; for the cylinder the rate of its larger part (horizontal or
+// vertical; on a tie the faster-growing one).
 bool SeparationOpening(const Vector5d& a, double a_vertical_rate_mps, const Vector5d& b,
                        double b_vertical_rate_mps, const ProtectedZone& zone);
 

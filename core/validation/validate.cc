@@ -268,6 +268,9 @@ absl::Status ValidateEncounter(const Encounter& e, const EncounterCaps& caps) {
       return Invalid(name, absl::StrCat(ExactNumber(radius), " m is not in [", ExactNumber(kMinZoneRadiusM),
                                         ", ", ExactNumber(kMaxZoneRadiusM), "] m (the caps)"));
   }
+  if (e.zone.shape != ZoneShape::kEllipsoid && e.zone.shape != ZoneShape::kCylinder)
+    return Invalid("encounter.zone.shape",
+                   absl::StrCat("unknown zone shape ", static_cast<int>(e.zone.shape)));
   CDR_RETURN_IF_ERROR(ValidateOwnship(e.ownship, e.horizon_steps, caps));
   if (static_cast<int>(e.intruders.size()) > caps.max_intruders)
     return Invalid("encounter.intruders", absl::StrCat(e.intruders.size(), " intruders exceed the cap of ",

@@ -5,3 +5,5 @@ cdr_cc_test(NAME core_exact_pc_test
   DEPS cdr::probability cdr::prediction cdr::random cdr::testing)
 cdr_cc_test(NAME core_exact_resolver_test SRCS exact_resolver_test.cc
   DEPS cdr::api cdr::resolver cdr::testing)
+cdr_cc_test(NAME core_cylinder_pc_test SRCS cylinder_pc_test.cc
+  DEPS cdr::probability cdr::prediction cdr::motion cdr::random cdr::testing)

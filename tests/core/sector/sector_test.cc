@@ -511,7 +511,8 @@ TEST(SectorPredictions, ScreenPiecesAreScreenIntruders) {
   int screened = 0;
   for (size_t b = 0; b < e.intruders.size(); ++b) {
     const IntruderScreen one = ScreenPieces(
-        own, PiecesOf(e.intruders[b], e.step_s, e.horizon_steps, scale), e.horizon_steps, scale, eps);
+        own, PiecesOf(e.intruders[b], e.step_s, e.horizon_steps, scale), e.horizon_steps, scale,
+        e.zone.shape, eps);
     EXPECT_EQ(one.screened, whole.intruders[b].screened) << b;
     EXPECT_EQ(one.step_bound, whole.intruders[b].step_bound) << b;
     EXPECT_EQ(one.reach.size(), whole.intruders[b].reach.size()) << b;
