@@ -88,6 +88,53 @@ TEST(SeparationPresets, AreSelectableByNameInJsonAndChangeTheAnswer) {
   EXPECT_LT(nmac->current_plan().intruders(0).pc_upper_bound(5), 1e-12);
 }
 
+TEST(ZoneShapes, TheCylinderIsSelectableByNameAndHoldsTheEllipsoid) {
+  v1::ResolveRequest request = SmallHeadOnRequest();
+  // 500 m above: the ellipsoid's horizontal radius there is 4.33 km, the
+  // cylinder's 5 km (level, the two shapes cut the same disc).
+  request.mutable_encounter()->mutable_intruders(0)->mutable_state()->mutable_mean()->set_z_m(500);
+  auto ellipsoid = ResolveRequestProto(request);
+  ASSERT_THAT(ellipsoid, IsOk());
+  std::string json = MessageToJson(request, false);
+  const std::string with_shape = json.substr(0, json.size() - 2) +
+                                 ", \"zone\": {\"shape\": \"ZONE_SHAPE_CYLINDER\"}}}";
+  auto parsed = ParseResolveRequestJson(with_shape);
+  ASSERT_THAT(parsed, IsOk());
+  EXPECT_EQ(parsed->encounter().zone().shape(), v1::ZONE_SHAPE_CYLINDER);
+  auto encounter = EncounterFromProto(parsed->encounter());
+  ASSERT_THAT(encounter, IsOk());
+  EXPECT_EQ(encounter->zone.shape, ZoneShape::kCylinder);
+  EXPECT_DOUBLE_EQ(encounter->zone.horizontal_m, 5000.0);
+  auto cylinder = ResolveRequestProto(*parsed);
+  ASSERT_THAT(cylinder, IsOk());
+  // The cylinder contains the ellipsoid: the current plan's PC can only grow
+  // (to the exact method's 1 % accuracy).
+  const double e = ellipsoid->current_plan().max_pc(), c = cylinder->current_plan().max_pc();
+  EXPECT_GT(e, 0.0);
+  EXPECT_GE(c, 0.98 * e);
+  EXPECT_NE(c, e);
+}
+
+TEST(ZoneShapes, PresetsStayEllipsoidsUnlessTheShapeIsSetAndUnknownShapesNameTheField) {
+  v1::Encounter e = SmallHeadOnRequest().encounter();
+  e.mutable_zone()->set_preset(v1::SEPARATION_PRESET_DO365_WELL_CLEAR);
+  auto plain = EncounterFromProto(e);
+  ASSERT_THAT(plain, IsOk());
+  EXPECT_EQ(plain->zone.shape, ZoneShape::kEllipsoid);
+  e.mutable_zone()->set_shape(v1::ZONE_SHAPE_CYLINDER);
+  auto daa = EncounterFromProto(e);
+  ASSERT_THAT(daa, IsOk());
+  EXPECT_EQ(daa->zone.shape, ZoneShape::kCylinder);
+  EXPECT_DOUBLE_EQ(daa->zone.horizontal_m, 4000 * 0.3048);
+  EXPECT_DOUBLE_EQ(daa->zone.vertical_m, 450 * 0.3048);
+  e.mutable_zone()->set_shape(v1::ZONE_SHAPE_ELLIPSOID);
+  EXPECT_EQ(EncounterFromProto(e)->zone.shape, ZoneShape::kEllipsoid);
+  e.mutable_zone()->set_shape(static_cast<v1::ZoneShape>(7));
+  EXPECT_THAT(EncounterFromProto(e),
+              StatusIs(absl::StatusCode::kInvalidArgument,
+                       HasSubstr("encounter.zone.shape: unknown zone shape 7")));
+}
+
 // ------------------------------------------------------------ alert levels
 
 TEST(AlertLevelsApi, EachIntruderAndPlanReportTheLevelOfItsPcTable) {

@@ -9,6 +9,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -61,9 +62,10 @@ double EdgeOf(const Encounter& e, const std::function<Intruder(double)>& make) {
 // screen's margin (edge + 0..200 m, ids "E.."), a third just inside (edge -
 // 0..2 km, "I.."), a third far (edge + 1..60 km, "F.."), at random bearings,
 // interleaved with the conflicting ones.
-Encounter ManyIntruders(std::mt19937_64& rng, int extra) {
+Encounter ManyIntruders(std::mt19937_64& rng, int extra, ZoneShape shape) {
   testing::RandomEncounterInfo info;
   Encounter e = testing::RandomConflictEncounter(rng, &info);
+  e.zone.shape = shape;
   std::vector<Intruder> all = e.intruders;
   for (int k = 0; k < extra; ++k) {
     const double bearing = Uniform(rng, -std::numbers::pi, std::numbers::pi);
@@ -120,18 +122,27 @@ void ExpectSameAnswer(const Resolution& screened, const Resolution& full, PcMeth
   EXPECT_LE(screened.stats.pc_checks, full.stats.pc_checks);
 }
 
-class ScreenNeverChangesTheAnswer : public ::testing::TestWithParam<PcMethod> {};
+// The method and the zone's shape (the cylinder is screened by its own gaps,
+// never closer than its circumscribed ball).
+class ScreenNeverChangesTheAnswer
+    : public ::testing::TestWithParam<std::tuple<PcMethod, ZoneShape>> {
+ protected:
+  PcMethod Method() const { return std::get<0>(GetParam()); }
+  ZoneShape Shape() const { return std::get<1>(GetParam()); }
+};
 
 TEST_P(ScreenNeverChangesTheAnswer, OnRandomEncountersWithManyIntruders) {
-  std::mt19937_64 rng(GetParam() == PcMethod::kExact ? 11 : 12);
+  std::mt19937_64 rng((Method() == PcMethod::kExact ? 11 : 12) +
+                      (Shape() == ZoneShape::kCylinder ? 100 : 0));
+  const int trials = Shape() == ZoneShape::kCylinder ? 12 : 24;
   int screened_total = 0;
   uint64_t step_screened_total = 0;
-  for (int trial = 0; trial < 24; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     SCOPED_TRACE(::testing::Message() << "trial " << trial);
-    const Encounter e = ManyIntruders(rng, 9);
+    const Encounter e = ManyIntruders(rng, 9, Shape());
     ResolverOptions on;
-    on.pc_method = GetParam();
-    if (GetParam() == PcMethod::kMonteCarloConfidence) on.samples = kConfidenceDefaultSamples;
+    on.pc_method = Method();
+    if (Method() == PcMethod::kMonteCarloConfidence) on.samples = kConfidenceDefaultSamples;
     on.seed = static_cast<uint64_t>(trial);
     on.limits.max_pc_checks = 200'000;
     ResolverOptions off = on;
@@ -146,14 +157,14 @@ TEST_P(ScreenNeverChangesTheAnswer, OnRandomEncountersWithManyIntruders) {
     ASSERT_TRUE(whole.ok()) << whole.status();
     EXPECT_EQ(full->intruders_screened, 0);
     EXPECT_EQ(full->stats.pc_checks_screened, 0u);
-    ExpectSameAnswer(*screened, *full, GetParam());
-    ExpectSameAnswer(*whole, *full, GetParam());
+    ExpectSameAnswer(*screened, *full, Method());
+    ExpectSameAnswer(*whole, *full, Method());
     // The step screen only replaces estimator calls: the search visits the
     // same checks (exact PC); Monte Carlo has no step screen.
     EXPECT_EQ(screened->stats.pc_checks + screened->stats.pc_checks_screened,
               whole->stats.pc_checks);
     EXPECT_EQ(whole->stats.pc_checks_screened, 0u);
-    if (GetParam() != PcMethod::kExact) EXPECT_EQ(screened->stats.pc_checks_screened, 0u);
+    if (Method() != PcMethod::kExact) EXPECT_EQ(screened->stats.pc_checks_screened, 0u);
     step_screened_total += screened->stats.pc_checks_screened;
     screened_total += screened->intruders_screened;
     // Just outside the margin: screened; just inside: kept.
@@ -163,13 +174,17 @@ TEST_P(ScreenNeverChangesTheAnswer, OnRandomEncountersWithManyIntruders) {
       if (e.intruders[b].id[0] == 'I') EXPECT_FALSE(out) << e.intruders[b].id;
     }
   }
-  EXPECT_GE(screened_total, 24 * 6);  // the edge and far ones at least
-  if (GetParam() == PcMethod::kExact) EXPECT_GT(step_screened_total, 0u);
+  EXPECT_GE(screened_total, trials * 6);  // the edge and far ones at least
+  if (Method() == PcMethod::kExact) EXPECT_GT(step_screened_total, 0u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Methods, ScreenNeverChangesTheAnswer,
-                         ::testing::Values(PcMethod::kMonteCarlo, PcMethod::kExact,
-                                           PcMethod::kMonteCarloConfidence));
+INSTANTIATE_TEST_SUITE_P(
+    Methods, ScreenNeverChangesTheAnswer,
+    ::testing::Values(std::tuple{PcMethod::kMonteCarlo, ZoneShape::kEllipsoid},
+                      std::tuple{PcMethod::kExact, ZoneShape::kEllipsoid},
+                      std::tuple{PcMethod::kMonteCarloConfidence, ZoneShape::kEllipsoid},
+                      std::tuple{PcMethod::kMonteCarlo, ZoneShape::kCylinder},
+                      std::tuple{PcMethod::kExact, ZoneShape::kCylinder}));
 
 // The confidence method screens as the others do once R can decide at all
 // (fewer samples are refused by ValidateOptions).

@@ -57,17 +57,20 @@ std::vector<std::vector<int>> AllSequences(int modes, int steps) {
 }
 
 TEST(StepScreen, NegligibleChecksHaveAPcBelowEpsilon) {
+  for (const ZoneShape shape : {ZoneShape::kEllipsoid, ZoneShape::kCylinder})
   for (double y : {5000.0, 7000.0, 9000.0}) {
-    SCOPED_TRACE(::testing::Message() << "intruder abeam at " << y << " m");
+    SCOPED_TRACE(::testing::Message() << "intruder abeam at " << y << " m, shape "
+                                      << static_cast<int>(shape));
     const int steps = 6;
-    const Encounter e = Abeam(y, steps);
+    Encounter e = Abeam(y, steps);
+    e.zone.shape = shape;
     const auto dynamics = DiscretizeModes(e.ownship.modes, e.step_s, e.ownship.noise);
     const RelevanceScreen relevance = ScreenIntruders(e, dynamics, kEpsilon);
     ASSERT_FALSE(relevance.intruders[0].screened);
     ASSERT_EQ(relevance.intruders[0].reach.size(), static_cast<size_t>(steps));
     const Vector3d scale(1.0 / e.zone.horizontal_m, 1.0 / e.zone.horizontal_m,
                          1.0 / e.zone.vertical_m);
-    const StepScreen screen({relevance.intruders[0].reach}, scale, kEpsilon);
+    const StepScreen screen({relevance.intruders[0].reach}, scale, shape, kEpsilon);
 
     MixturePredictionOptions merge;
     merge.merge_identical = true;

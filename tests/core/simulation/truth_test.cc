@@ -55,6 +55,32 @@ TEST(ScaledSeparation, IsTheEllipsoidNorm) {
   EXPECT_NEAR(ScaledSeparation({3000, 0, 800}, {0, 0, 0}, zone), 1.0, 1e-15);
 }
 
+TEST(ScaledSeparation, IsTheCylinderGaugeForTheCylinder) {
+  const ProtectedZone zone{5000, 1000, ZoneShape::kCylinder};
+  // Inside the cylinder but outside the ellipsoid: a loss of separation only
+  // for the cylinder.
+  EXPECT_DOUBLE_EQ(ScaledSeparation({3000, 3000, 900}, {0, 0, 0}, zone), 0.9);
+  EXPECT_GT(ScaledSeparation({3000, 3000, 900}, {0, 0, 0}, {5000, 1000}), 1.0);
+  EXPECT_DOUBLE_EQ(ScaledSeparation({3000, 4000, 0}, {0, 0, 0}, zone), 1.0);
+  EXPECT_DOUBLE_EQ(ScaledSeparation({100, 0, -1500}, {0, 0, 0}, zone), 1.5);
+  EXPECT_DOUBLE_EQ(ScaledSeparation({0, 6000, 200}, {0, 0, 0}, zone), 1.2);
+}
+
+TEST(SeparationOpening, FollowsTheCylindersLargerPart) {
+  const ProtectedZone zone{5000, 1000, ZoneShape::kCylinder};
+  // Horizontally far (gauge 2), closing; vertically opening fast: the
+  // horizontal part sets the separation, which is closing.
+  const Vector5d own = StateVector(0, 200, 0, 0, 0);
+  EXPECT_FALSE(SeparationOpening(own, 30, StateVector(10000, -200, 0, 0, -500), 0, zone));
+  // Slowly closing horizontally, opening vertically: the ellipsoid's rate is
+  // opening, the cylinder's (the horizontal part) closing.
+  const Vector5d slow = StateVector(10000, 199, 0, 0, -900);
+  EXPECT_TRUE(SeparationOpening(own, 30, slow, 0, ProtectedZone{5000, 1000}));
+  EXPECT_FALSE(SeparationOpening(own, 30, slow, 0, zone));
+  // Vertically far (gauge 2), opening: over although closing horizontally.
+  EXPECT_TRUE(SeparationOpening(own, 10, StateVector(2000, -200, 0, 0, -2000), 0, zone));
+}
+
 TEST(SeparationOpening, IsTheSignOfTheRangeRate) {
   const ProtectedZone zone{5000, 1000};
   const Vector5d own = StateVector(0, 200, 0, 0, 0);
