@@ -3,7 +3,9 @@
 // confidence bound (R = 10000, 95 %) and the certified exact PC — with the
 // decision, cost, PC checks, the cost of one full PC value (the current plan's
 // table per entry) and of one search check, and the times; medians of
-// interleaved runs, so every ratio is measured side by side.
+// interleaved runs, so every ratio is measured side by side. The DO-365
+// scenario runs twice: with its cylinder and with the ellipsoid of the same
+// radii.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -21,6 +23,8 @@ constexpr const char* kFiles[][2] = {
     {"H2:1", "h2-1.json"},   {"H2:2", "h2-2.json"},
     {"V:1", "v-1.json"},     {"V:2", "v-2.json"},
     {"unavoidable", "unavoidable.json"}, {"combined-3d", "../combined-3d.json"},
+    {"do365 cylinder", "../do365/head-on-cylinder.json"},
+    {"do365 ellipsoid", "../do365/head-on-cylinder.json"},  // the same, shape cleared
 };
 
 struct Method {
@@ -83,6 +87,7 @@ int RunPcMethods(const TableOptions& options) {
     Row row;
     row.id = f[0];
     row.encounter = *std::move(encounter);
+    if (row.id.ends_with(" ellipsoid")) row.encounter.zone.shape = ZoneShape::kEllipsoid;
     row.base = *std::move(base);
     rows.push_back(std::move(row));
   }

@@ -257,7 +257,8 @@ std::vector<LegendRow> LegendRows(const EncounterPicture& pic) {
                                  : "r " + Num(pic.zone.horizontal_m / 1000, 2) + " km";
     std::string at;
     for (const std::string& label : pic.zone_labels) at += ", " + label;
-    rows.push_back({LegendRow::kZone, kConflictColour, "protected zone " + size + at});
+    const std::string shape = pic.zone.shape == ZoneShape::kCylinder ? "cylinder " : "";
+    rows.push_back({LegendRow::kZone, kConflictColour, "protected zone " + shape + size + at});
   }
   return rows;
 }
@@ -340,10 +341,19 @@ std::string RenderSvg(const EncounterPicture& pic, const RenderOptions& options)
   w.Open("g", {{"class", "data"}, {"clip-path", "url(#plot-area)"}});
   for (const Vector3d& c : pic.zone_centres) {
     const Uv q = Project(c, pic.plane);
+    const double rx = pic.zone.horizontal_m * view.scale_x(), ry = ZoneHalfV(pic) * view.scale_y();
+    if (pic.zone.shape == ZoneShape::kCylinder && pic.plane == Plane::kVertical) {
+      // The cylinder's section: a rectangle.
+      w.Empty("rect", {{"class", "zone"}, {"x", Num(view.PixelX(q.u) - rx, 1)},
+                       {"y", Num(view.PixelY(q.v) - ry, 1)}, {"width", Num(2 * rx, 1)},
+                       {"height", Num(2 * ry, 1)},
+                       {"fill", kConflictColour}, {"fill-opacity", "0.05"},
+                       {"stroke", kConflictColour}, {"stroke-width", "1.5"},
+                       {"stroke-dasharray", "6 4"}});
+      continue;
+    }
     w.Empty("ellipse", {{"class", "zone"}, {"cx", Num(view.PixelX(q.u), 1)},
-                        {"cy", Num(view.PixelY(q.v), 1)},
-                        {"rx", Num(pic.zone.horizontal_m * view.scale_x(), 1)},
-                        {"ry", Num(ZoneHalfV(pic) * view.scale_y(), 1)},
+                        {"cy", Num(view.PixelY(q.v), 1)}, {"rx", Num(rx, 1)}, {"ry", Num(ry, 1)},
                         {"fill", kConflictColour}, {"fill-opacity", "0.05"},
                         {"stroke", kConflictColour}, {"stroke-width", "1.5"},
                         {"stroke-dasharray", "6 4"}});

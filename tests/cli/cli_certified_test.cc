@@ -68,6 +68,42 @@ TEST_P(CliCertified, DefaultAnswerIsBelowTheThresholdWithCertaintyForEverySeed) 
   }
 }
 
+// The DO-365 cylinder scenario: the cylinder conflicts earlier and harder
+// than the ellipsoid of the same radii (which it contains), and needs the
+// larger maneuver; both answers certified safe.
+TEST(CliDo365, TheCylinderScenarioConflictsMoreThanItsEllipsoid) {
+  const std::string file = SourceDir() + "/clients/scenarios/do365/head-on-cylinder.json";
+  auto request = api::LoadResolveRequestFile(file);
+  ASSERT_TRUE(request.ok()) << request.status().message();
+  ASSERT_EQ(request->encounter().zone().shape(), v1::ZONE_SHAPE_CYLINDER);
+  ASSERT_EQ(request->encounter().zone().preset(), v1::SEPARATION_PRESET_DO365_WELL_CLEAR);
+  v1::ResolveRequest plain = *request;
+  plain.mutable_encounter()->mutable_zone()->clear_shape();
+  char tmpl[] = "/tmp/cdr_do365_XXXXXX.json";
+  const int fd = ::mkstemps(tmpl, 5);
+  ASSERT_GE(fd, 0);
+  const std::string json = api::MessageToJson(plain, false);
+  ASSERT_EQ(::write(fd, json.data(), json.size()), static_cast<ssize_t>(json.size()));
+  ::close(fd);
+  v1::ResolveResponse cylinder, ellipsoid;
+  const CliRun a = RunCli("resolve '" + file + "' --json");
+  const CliRun b = RunCli(std::string("resolve '") + tmpl + "' --json");
+  ::unlink(tmpl);
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  ASSERT_TRUE(api::JsonToMessage(a.out, &cylinder).ok()) << a.out;
+  ASSERT_TRUE(api::JsonToMessage(b.out, &ellipsoid).ok()) << b.out;
+  for (const v1::ResolveResponse* r : {&cylinder, &ellipsoid}) {
+    EXPECT_EQ(r->termination(), v1::TERMINATION_RESOLVED);
+    EXPECT_TRUE(r->safe());
+    EXPECT_TRUE(r->current_plan().conflict());
+  }
+  EXPECT_GT(cylinder.current_plan().max_pc(), 2 * ellipsoid.current_plan().max_pc());
+  EXPECT_LT(cylinder.current_plan().earliest_conflict_step(),
+            ellipsoid.current_plan().earliest_conflict_step());
+  EXPECT_GT(cylinder.maneuver().cost(), ellipsoid.maneuver().cost());
+}
+
 INSTANTIATE_TEST_SUITE_P(PaperScenarios, CliCertified,
                          ::testing::Values("h1-1.json", "h1-2.json", "h2-1.json", "h2-2.json",
                                            "v-1.json", "v-2.json"),

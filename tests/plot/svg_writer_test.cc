@@ -184,6 +184,29 @@ TEST(RenderSvg, VerticalPictureDrawsTheZoneAsAnEllipseToScale) {
   }
 }
 
+TEST(RenderSvg, ACylinderZoneIsARectangleInTheVerticalPlaneAndACircleFromAbove) {
+  EncounterPicture vertical = HandMadePicture(Plane::kVertical);
+  vertical.zone.shape = ZoneShape::kCylinder;
+  const auto doc = ParseXml(RenderSvg(vertical));
+  ASSERT_THAT(doc, IsOk());
+  const auto [px_per_km_x, px_per_km_z] = PixelsPerKm(**doc);
+  EXPECT_EQ((*doc)->Count("ellipse", "zone"), 0);
+  const auto rects = (*doc)->FindAll("rect", "zone");
+  ASSERT_EQ(rects.size(), 1u);
+  EXPECT_NEAR(rects[0]->Number("width"), 10 * px_per_km_x, 0.2);
+  EXPECT_NEAR(rects[0]->Number("height"), 2 * px_per_km_z, 0.2);
+  bool legend = false;
+  for (const auto* text : (*doc)->FindAll("text"))
+    legend |= text->text.find("protected zone cylinder") != std::string::npos;
+  EXPECT_TRUE(legend);
+  EncounterPicture horizontal = HandMadePicture(Plane::kHorizontal);
+  horizontal.zone.shape = ZoneShape::kCylinder;
+  const auto top = ParseXml(RenderSvg(horizontal));
+  ASSERT_THAT(top, IsOk());
+  EXPECT_EQ((*top)->Count("ellipse", "zone"), 1);
+  EXPECT_EQ((*top)->Count("rect", "zone"), 0);
+}
+
 TEST(RenderSvg, DrawsEveryCloudPointTrackAndStepLabel) {
   const EncounterPicture pic = HandMadePicture(Plane::kHorizontal);
   const auto doc = ParseXml(RenderSvg(pic));

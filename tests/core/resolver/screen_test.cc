@@ -9,6 +9,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <string>
 #include <tuple>
 #include <vector>
 
@@ -184,7 +185,14 @@ INSTANTIATE_TEST_SUITE_P(
                       std::tuple{PcMethod::kExact, ZoneShape::kEllipsoid},
                       std::tuple{PcMethod::kMonteCarloConfidence, ZoneShape::kEllipsoid},
                       std::tuple{PcMethod::kMonteCarlo, ZoneShape::kCylinder},
-                      std::tuple{PcMethod::kExact, ZoneShape::kCylinder}));
+                      std::tuple{PcMethod::kExact, ZoneShape::kCylinder}),
+    [](const auto& info) {
+      const PcMethod m = std::get<0>(info.param);
+      return std::string(m == PcMethod::kExact         ? "Exact"
+                         : m == PcMethod::kMonteCarlo ? "MonteCarlo"
+                                                      : "Confidence") +
+             (std::get<1>(info.param) == ZoneShape::kCylinder ? "Cylinder" : "Ellipsoid");
+    });
 
 // The confidence method screens as the others do once R can decide at all
 // (fewer samples are refused by ValidateOptions).
