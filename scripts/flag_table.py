@@ -120,6 +120,9 @@ def parse_server(text):
     return flags
 
 
+SOURCE_DIR = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+
+
 def collect(build_dir):
     """{(program, flag): row} with rows in --help order."""
     rows = {}
@@ -131,6 +134,8 @@ def collect(build_dir):
         text = run_help(binary, sub)
         parsed = parse_server(text) if program == "cdr-server" else parse_cli11(text)
         for flag, short, env, default, help_text in parsed:
+            if default and SOURCE_DIR in default:  # the build's source tree, wherever it is
+                default = default.replace(SOURCE_DIR, "<source>")
             key = (program, flag, help_text)
             if key not in rows:
                 rows[key] = {"program": program, "subs": [], "flag": flag, "short": short,

@@ -36,11 +36,8 @@ struct LoadedSector {
 absl::StatusOr<LoadedSector> Load(const SectorSimFlags& f) {
   LoadedSector out;
   if (!f.file.empty()) {
-    absl::StatusOr<std::string> text = api::ReadTextFile(f.file);
-    if (!text.ok()) return text.status();
     v1::ResolveSectorRequest request;
-    if (absl::Status s = api::JsonToMessage(*text, &request); !s.ok())
-      return absl::InvalidArgumentError(absl::StrCat(f.file, ": ", s.message()));
+    if (absl::Status s = api::LoadJsonFile(f.file, &request); !s.ok()) return s;
     absl::StatusOr<api::ConvertedSectorRequest> c = api::ConvertResolveSectorRequest(request);
     if (!c.ok()) return absl::InvalidArgumentError(absl::StrCat(f.file, ": ", c.status().message()));
     out.name = f.file;

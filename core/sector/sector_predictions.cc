@@ -22,7 +22,8 @@ SectorPredictions::SectorPredictions(const Sector& sector, const ResolverOptions
   for (size_t j = 0; j < count; ++j) {
     bool relevant = false;
     for (size_t k = 0; k < count && !relevant; ++k)
-      relevant = k != j && !ScreenPieces(own_reach_[k], intent_pieces_[j], n, scale_, epsilon_)
+      relevant = k != j && !ScreenPieces(own_reach_[k], intent_pieces_[j], n, scale_,
+                                         sector.zone.shape, epsilon_)
                                 .screened;
     relevant_intents_ += relevant;
   }
