@@ -99,7 +99,7 @@ class ExampleTest(unittest.TestCase):
         """Runs the example on scenario `name` (as a subprocess, or its main() here) and
         compares what it prints with cdr-cli's JSON, and the golden answer without flags."""
         path = scenario(name)
-        args = (path, "--target", self.server.target, *flags)
+        args = (path, "--server", self.server.target, *flags)
         if subprocess:
             run = run_example(*args)
             self.assertEqual(run.returncode, 0, run.stderr)
@@ -175,15 +175,15 @@ class ExampleTest(unittest.TestCase):
             path = os.path.join(d, "bad.json")
             with open(path, "w") as f:
                 json.dump(bad, f)
-            run = run_example(path, "--target", self.server.target)
+            run = run_example(path, "--server", self.server.target)
         self.assertEqual(run.returncode, 2, run.stdout)
         self.assertIn("INVALID_ARGUMENT", run.stderr)
         self.assertIn("encounter.intruders[0].transition_probabilities", run.stderr)
         self.assertEqual(run.stdout, "")
 
     def test_tiny_timeout_exits_1_with_deadline_exceeded(self):
-        run = run_example(scenario("unavoidable"), "--target", self.server.target,
-                          "--algorithm", "slva", "--timeout", "0.001")
+        run = run_example(scenario("unavoidable"), "--server", self.server.target,
+                          "--algorithm", "slva", "--timeout-s", "0.001")
         self.assertEqual(run.returncode, 1, run.stdout)
         self.assertIn("DEADLINE_EXCEEDED", run.stderr)
 

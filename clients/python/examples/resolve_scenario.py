@@ -2,8 +2,8 @@
 """Resolves a scenario file on a cdr-server and prints the maneuver, as cdr-cli does.
 
     PYTHONPATH=build/clients/python /usr/bin/python3 \
-        clients/python/examples/resolve_scenario.py SCENARIO.json [--target HOST:PORT]
-        [--timeout S] [--seed N] [--algorithm best-first|cslva|slva|brute]
+        clients/python/examples/resolve_scenario.py SCENARIO.json [--server HOST:PORT]
+        [--timeout-s S] [--seed N] [--algorithm best-first|cslva|slva|brute]
         [--pc-method exact|monte-carlo|confidence]
 
 SCENARIO.json is a cdr.v1.ResolveRequest in protobuf's JSON mapping (the format
@@ -121,8 +121,10 @@ def report(r: Resolution) -> str:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("scenario", metavar="SCENARIO.json", help="ResolveRequest JSON file")
-    parser.add_argument("--target", default="127.0.0.1:50051", help="cdr-server gRPC address")
-    parser.add_argument("--timeout", type=float, default=30.0, help="deadline in seconds")
+    parser.add_argument("--server", "--target", dest="target", default="127.0.0.1:50051",
+                        help="cdr-server gRPC HOST:PORT (--target: the old spelling)")
+    parser.add_argument("--timeout-s", "--timeout", dest="timeout", type=float, default=30.0,
+                        help="deadline in seconds (--timeout: the old spelling)")
     parser.add_argument("--seed", type=int, help="seed of all random draws (overrides the file)")
     parser.add_argument("--algorithm", choices=sorted(ALGORITHMS), help="search algorithm")
     parser.add_argument("--pc-method", choices=sorted(PC_METHODS),

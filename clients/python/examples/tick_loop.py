@@ -2,7 +2,7 @@
 """A ground station's tick loop over one ResolveStream call (Client.stream()).
 
     PYTHONPATH=build/clients/python /usr/bin/python3 clients/python/examples/tick_loop.py \
-        SCENARIO.json [--target HOST:PORT] [--ticks N] [--period-s S]
+        SCENARIO.json [--server HOST:PORT] [--ticks N] [--period-s S]
         [--tls-ca CA.pem [--tls-cert CERT.pem --tls-key KEY.pem]]
 
 Stands in for a surveillance feed: every tick it moves the scenario's aircraft along
@@ -49,7 +49,8 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("scenario",
                         help="a ResolveRequest JSON file, e.g. clients/scenarios/paper/h1-2.json")
-    parser.add_argument("--target", default="127.0.0.1:50051", help="cdr-server gRPC HOST:PORT")
+    parser.add_argument("--server", "--target", dest="target", default="127.0.0.1:50051",
+                        help="cdr-server gRPC HOST:PORT (--target: the old spelling)")
     parser.add_argument("--ticks", type=int, default=5, help="how many ticks (default 5)")
     parser.add_argument("--period-s", type=float, default=1.0,
                         help="seconds between ticks (default 1)")
